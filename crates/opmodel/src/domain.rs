@@ -1,0 +1,278 @@
+//! What a domain is: typed tasks, commands, state, parameters, and its
+//! refinement methods in the paper's four parts (task, pre, body, params).
+
+use crate::context::{Context, Outcome};
+use crate::rng::Rng;
+use crate::time::Cost;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::fmt::{self, Debug};
+
+/// What every piece of domain data must be: cloneable, printable,
+/// shareable between planner threads, and saveable to a file.
+pub trait Data: Clone + Debug + Send + Sync + Serialize + DeserializeOwned + 'static {}
+impl<T: Clone + Debug + Send + Sync + Serialize + DeserializeOwned + 'static> Data for T {}
+
+/// A planning and acting domain: its types, its methods and its command models.
+///
+/// The same methods run under the actor (commands go to the robot) and the
+/// planner (commands are sampled from [`Domain::model`]).
+pub trait Domain: Send + Sync + Sized + 'static {
+    /// The state variables (the planner works on copies of it).
+    type State: Data;
+    /// A task or an event, with its arguments.
+    type Task: Data + PartialEq;
+    /// A command (a robot's low-level routine), with its arguments.
+    type Command: Data + PartialEq;
+    /// Values of the method arguments a task does not bind (`()`-like `Default` when none).
+    type Params: Data + PartialEq + Default;
+    /// A state change a robot reports when a command ends.
+    type Observation: Data;
+
+    /// The refinement methods, in the order their instances are enumerated.
+    fn methods(&self) -> &[Method<Self>];
+
+    /// The planner's model of a command: check its preconditions on `state`,
+    /// sample an outcome, apply its effects and say what it cost.
+    fn model(&self, command: &Self::Command, state: &mut Self::State, rng: &mut Rng) -> Sampled;
+
+    /// Reward earned by a command that ended (`ok` or not) in state `after`
+    /// (e.g. an object put on the target table); the same function serves
+    /// the planner's rollouts and the actor's bookkeeping.
+    fn reward(&self, _command: &Self::Command, _ok: bool, _after: &Self::State) -> f64 {
+        0.0
+    }
+
+    /// Adopt a state change that the robot reported.
+    fn observe(&self, state: &mut Self::State, observation: &Self::Observation);
+
+    /// Value added to a rollout cut off at the depth limit inside `task`.
+    fn heuristic(&self, _task: &Self::Task, _state: &Self::State) -> f64 {
+        0.0
+    }
+
+    /// How long the actor waits for a command before it counts as failed.
+    fn timeout(&self, _command: &Self::Command) -> crate::Seconds {
+        crate::Seconds(600.0)
+    }
+
+    /// The method with this id, if there is one.
+    fn method(&self, id: MethodId) -> Option<&Method<Self>> {
+        self.methods().get(id.0 as usize)
+    }
+}
+
+/// A discrete outcome label for a sampled command, so that the planner can
+/// share statistics between rollouts whose sampled values are continuous.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Label(pub u32);
+
+impl Label {
+    /// The label of a plain success.
+    pub const OK: Label = Label(0);
+    /// The label of a plain failure.
+    pub const FAILED: Label = Label(1);
+}
+
+/// One sampled outcome of a command model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sampled {
+    /// Whether the command succeeded.
+    pub ok: bool,
+    /// Its cost (the time it took).
+    pub cost: Cost,
+    /// The outcome class, for the planner's tree.
+    pub label: Label,
+}
+
+impl Sampled {
+    /// A success that cost `seconds`.
+    pub fn success(seconds: f64) -> Sampled {
+        Sampled { ok: true, cost: crate::Seconds(seconds), label: Label::OK }
+    }
+
+    /// A failure that cost `seconds`.
+    pub fn failure(seconds: f64) -> Sampled {
+        Sampled { ok: false, cost: crate::Seconds(seconds), label: Label::FAILED }
+    }
+
+    /// The same outcome with a domain-given label.
+    pub fn labelled(self, label: Label) -> Sampled {
+        Sampled { label, ..self }
+    }
+}
+
+/// The index of a method in [`Domain::methods`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct MethodId(pub u16);
+
+/// A method with its parameters instantiated: one way to do one task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MethodInstance<P> {
+    /// Which method.
+    pub method: MethodId,
+    /// The values of the arguments the task does not bind.
+    pub params: P,
+}
+
+/// The method instances of domain `D`.
+pub type Instance<D> = MethodInstance<<D as Domain>::Params>;
+
+type RefinesFn<D> = Box<dyn Fn(&<D as Domain>::Task) -> bool + Send + Sync>;
+type ParamsFn<D> = Box<
+    dyn Fn(&<D as Domain>::Task, &<D as Domain>::State, &mut Vec<<D as Domain>::Params>)
+        + Send
+        + Sync,
+>;
+type PreFn<D> = Box<
+    dyn Fn(&<D as Domain>::Task, &<D as Domain>::Params, &<D as Domain>::State) -> bool
+        + Send
+        + Sync,
+>;
+type BodyFn<D> = Box<
+    dyn Fn(&mut dyn Context<D>, &<D as Domain>::Task, &<D as Domain>::Params) -> Outcome
+        + Send
+        + Sync,
+>;
+
+/// A refinement method: the task it refines, a precondition, a body, and a
+/// parameter expression, plus how often one instance may be retried.
+pub struct Method<D: Domain> {
+    name: String,
+    refines: RefinesFn<D>,
+    params: Option<ParamsFn<D>>,
+    pre: Option<PreFn<D>>,
+    body: BodyFn<D>,
+    retries: u32,
+}
+
+impl<D: Domain> Method<D> {
+    /// A method called `name` for the tasks `refines` accepts, doing `body`.
+    /// Without [`Method::params`] it has one instance with default parameters;
+    /// without [`Method::pre`] it is always applicable.
+    pub fn new(
+        name: impl Into<String>,
+        refines: impl Fn(&D::Task) -> bool + Send + Sync + 'static,
+        body: impl Fn(&mut dyn Context<D>, &D::Task, &D::Params) -> Outcome + Send + Sync + 'static,
+    ) -> Method<D> {
+        Method {
+            name: name.into(),
+            refines: Box::new(refines),
+            params: None,
+            pre: None,
+            body: Box::new(body),
+            retries: 0,
+        }
+    }
+
+    /// The parameter expression: push every value of the unbound arguments,
+    /// in a stable order.
+    pub fn params(
+        mut self,
+        params: impl Fn(&D::Task, &D::State, &mut Vec<D::Params>) + Send + Sync + 'static,
+    ) -> Method<D> {
+        self.params = Some(Box::new(params));
+        self
+    }
+
+    /// The precondition of an instance in a state.
+    pub fn pre(
+        mut self,
+        pre: impl Fn(&D::Task, &D::Params, &D::State) -> bool + Send + Sync + 'static,
+    ) -> Method<D> {
+        self.pre = Some(Box::new(pre));
+        self
+    }
+
+    /// How many times a failed instance is tried again before it is discarded.
+    pub fn retries(mut self, retries: u32) -> Method<D> {
+        self.retries = retries;
+        self
+    }
+
+    /// The method's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The retry count.
+    pub fn retry_count(&self) -> u32 {
+        self.retries
+    }
+
+    /// Whether this method refines `task`.
+    pub fn refines(&self, task: &D::Task) -> bool {
+        (self.refines)(task)
+    }
+
+    /// Push this method's applicable parameter values for `task` in `state`
+    /// onto `out` (using `scratch` for the unfiltered values).
+    pub fn applicable(
+        &self,
+        task: &D::Task,
+        state: &D::State,
+        scratch: &mut Vec<D::Params>,
+        out: &mut Vec<D::Params>,
+    ) {
+        scratch.clear();
+        match &self.params {
+            Some(params) => params(task, state, scratch),
+            None => scratch.push(D::Params::default()),
+        }
+        for p in scratch.drain(..) {
+            if self.pre.as_ref().is_none_or(|pre| pre(task, &p, state)) {
+                out.push(p);
+            }
+        }
+    }
+
+    /// Run the body.
+    pub fn run(&self, cx: &mut dyn Context<D>, task: &D::Task, params: &D::Params) -> Outcome {
+        (self.body)(cx, task, params)
+    }
+}
+
+impl<D: Domain> Debug for Method<D> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Method")
+            .field("name", &self.name)
+            .field("retries", &self.retries)
+            .finish_non_exhaustive()
+    }
+}
+
+/// All applicable instances of `task` in `state`, in the stable order
+/// (method order, then parameter order). Panics in domain code are not
+/// caught here; the interpreter does that.
+pub fn instances<D: Domain>(domain: &D, task: &D::Task, state: &D::State) -> Vec<Instance<D>> {
+    let mut out = Vec::new();
+    let (mut scratch, mut params) = (Vec::new(), Vec::new());
+    for (i, m) in domain.methods().iter().enumerate() {
+        if m.refines(task) {
+            m.applicable(task, state, &mut scratch, &mut params);
+            out.extend(params.drain(..).map(|params| MethodInstance {
+                method: MethodId(i as u16),
+                params,
+            }));
+        }
+    }
+    out
+}
+
+/// A readable name for an instance: `method(params)`.
+pub fn describe<D: Domain>(domain: &D, instance: &Instance<D>) -> String {
+    match domain.method(instance.method) {
+        Some(m) => format!("{}{}", m.name(), params_suffix(&instance.params)),
+        None => format!("<unknown method #{}>", instance.method.0),
+    }
+}
+
+fn params_suffix<P: Debug + PartialEq + Default>(p: &P) -> String {
+    if *p == P::default() {
+        String::new()
+    } else {
+        format!("({p:?})")
+    }
+}

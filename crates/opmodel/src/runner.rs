@@ -1,0 +1,688 @@
+//! The interpreter of bodies: it runs a root task, replaying its [`Record`]
+//! up to the record's end (the frontier), then hands every new event to a
+//! [`Live`] driver: the planner's sampler or the actor's dispatcher. The same
+//! code thus scores a candidate on the rest of the whole root task and
+//! executes it for real.
+
+use crate::context::{Context, Fail, Outcome};
+use crate::domain::{Domain, Instance, Label, MethodId, MethodInstance};
+use crate::record::{CommandRecord, Entry, Record};
+use crate::time::{Cost, Seconds};
+use crate::utility::{Earned, Utility};
+use serde::{Deserialize, Serialize};
+use std::any::Any;
+use std::cell::Cell;
+use std::fmt;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::Arc;
+
+/// Why a run was stopped from outside its bodies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AbortKind {
+    /// The planner's depth limit was reached.
+    Depth,
+    /// Simulated time passed the utility's time limit.
+    TimeLimit,
+    /// The step budget ran out (a body that loops forever).
+    Steps,
+    /// The live driver needs the outside world (the actor: a command was
+    /// dispatched or a decision needs the planner).
+    Stop,
+    /// A body did not do what its record says it did.
+    Diverged,
+}
+
+/// A body that diverged from its record: a domain bug.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Divergence {
+    /// The innermost method running when it happened (`<root>` if none).
+    pub method: String,
+    /// Index of the record entry that was expected.
+    pub entry: usize,
+    /// What the record holds there.
+    pub expected: String,
+    /// What the body did instead.
+    pub got: String,
+}
+
+impl fmt::Display for Divergence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "method `{}` diverged from its record at entry {}: expected {}, but the body did {}",
+            self.method, self.entry, self.expected, self.got
+        )
+    }
+}
+
+/// A panic in domain code, caught and attributed.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DomainPanic {
+    /// The method (or `model`, `reward`, ... of a command) that panicked.
+    pub method: String,
+    /// The panic message.
+    pub message: String,
+}
+
+/// A command run by a live driver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Executed {
+    /// Whether it succeeded.
+    pub ok: bool,
+    /// What it cost.
+    pub cost: Cost,
+    /// Its outcome class.
+    pub label: Label,
+}
+
+/// What happens past the frontier of the record.
+pub trait Live<D: Domain> {
+    /// Whether a failed attempt past the frontier is retried with the next
+    /// instance (the actor), or its failure propagates at once (the
+    /// planner's rollouts, as in the reference).
+    fn retries_failures(&self) -> bool;
+
+    /// Time after which the run stops (the planner's η).
+    fn time_limit(&self) -> Option<Seconds> {
+        None
+    }
+
+    /// Choose one of `candidates` (never empty) for `task` in `state`.
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        candidates: &[Instance<D>],
+        state: &D::State,
+    ) -> Result<usize, AbortKind>;
+
+    /// Run `command` on `state`.
+    fn command(
+        &mut self,
+        domain: &D,
+        command: &D::Command,
+        state: &mut D::State,
+    ) -> Result<Executed, AbortKind>;
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Ended {
+    /// The root task returned.
+    Done(Outcome),
+    /// The run was stopped from outside.
+    Aborted(AbortKind),
+}
+
+/// The unwinding payload that stops a body which keeps calling its context
+/// after its step budget is gone.
+struct BudgetSpent;
+
+/// How many more context calls a body may make after it was told to abort.
+const CALLS_AFTER_ABORT: u64 = 1_000;
+
+struct Frame<D: Domain> {
+    task: D::Task,
+    method: Option<MethodId>,
+    attempts_start: usize,
+    last: Option<usize>,
+}
+
+/// Runs one root task against its record and a live driver.
+pub struct Runner<'a, D: Domain, L: Live<D>> {
+    domain: &'a D,
+    utility: &'a Utility,
+    record: &'a Record<D>,
+    current: &'a D::State,
+    now: Seconds,
+    /// The live driver.
+    pub live: L,
+    record_tail: bool,
+    step_budget: u64,
+
+    pos: usize,
+    live_mode: bool,
+    state: D::State,
+    snapshot: Option<&'a D::State>,
+    time: Seconds,
+    earned: Earned,
+    abort: Option<AbortKind>,
+    divergence: Option<Divergence>,
+    cut: f64,
+    steps: Cell<u64>,
+    budget: Cell<u64>,
+    frames: Vec<Frame<D>>,
+    attempts: Vec<(Instance<D>, u32)>,
+    cands: Vec<Instance<D>>,
+    scratch: Vec<D::Params>,
+    params_out: Vec<D::Params>,
+    tail: Vec<Entry<D>>,
+    panics: Vec<DomainPanic>,
+}
+
+impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
+    /// A runner for `record`'s root task. Past the record, the state is
+    /// `current` and the time (since the root started) is `now`.
+    pub fn new(
+        domain: &'a D,
+        utility: &'a Utility,
+        record: &'a Record<D>,
+        current: &'a D::State,
+        now: Seconds,
+        live: L,
+    ) -> Self {
+        Runner {
+            domain,
+            utility,
+            record,
+            current,
+            now,
+            live,
+            record_tail: false,
+            step_budget: 100_000,
+            pos: 0,
+            live_mode: false,
+            state: current.clone(),
+            snapshot: None,
+            time: Seconds::ZERO,
+            earned: Earned::default(),
+            abort: None,
+            divergence: None,
+            cut: 0.0,
+            steps: Cell::new(0),
+            budget: Cell::new(0),
+            frames: Vec::new(),
+            attempts: Vec::new(),
+            cands: Vec::new(),
+            scratch: Vec::new(),
+            params_out: Vec::new(),
+            tail: Vec::new(),
+            panics: Vec::new(),
+        }
+    }
+
+    /// Write the events past the frontier as record entries (see [`Runner::tail`]).
+    pub fn recording(mut self, on: bool) -> Self {
+        self.record_tail = on;
+        self
+    }
+
+    /// How many context calls one run may make before it is stopped.
+    pub fn step_budget(mut self, steps: u64) -> Self {
+        self.step_budget = steps.max(1);
+        self
+    }
+
+    /// Run the root task once, from the start of its record.
+    pub fn run(&mut self) -> Ended {
+        self.reset();
+        let root = self.record.root.clone();
+        let result = match catch_unwind(AssertUnwindSafe(|| self.task_impl(root))) {
+            Ok(r) => r,
+            Err(payload) => self.caught(payload, "<root>".to_string()),
+        };
+        if self.abort.is_none() && !self.live_mode {
+            // The body finished while record entries were left over.
+            let _ = self.diverge("finish the root task".to_string());
+        }
+        match self.abort {
+            Some(kind) => Ended::Aborted(kind),
+            None => Ended::Done(result),
+        }
+    }
+
+    /// The utility of the last run, as the planner scores a rollout.
+    pub fn value(&self, ended: &Ended) -> f64 {
+        let u = self.utility;
+        match ended {
+            Ended::Done(r) => u.value(&self.earned, r.is_ok()),
+            Ended::Aborted(AbortKind::Depth) => u.value(&self.earned, true) + self.cut,
+            Ended::Aborted(AbortKind::TimeLimit) => u.value(&self.earned, true),
+            Ended::Aborted(AbortKind::Steps) => u.value(&self.earned, false),
+            Ended::Aborted(AbortKind::Stop | AbortKind::Diverged) => 0.0,
+        }
+    }
+
+    /// What the last run earned.
+    pub fn earned(&self) -> Earned {
+        self.earned
+    }
+
+    /// The state where the last run stopped.
+    pub fn state(&self) -> &D::State {
+        self.snapshot.unwrap_or(&self.state)
+    }
+
+    /// Time since the root started, where the last run stopped.
+    pub fn time(&self) -> Seconds {
+        self.time
+    }
+
+    /// Whether the last run got past the record.
+    pub fn reached_frontier(&self) -> bool {
+        self.live_mode
+    }
+
+    /// The divergence that aborted the last run, if any.
+    pub fn divergence(&self) -> Option<&Divergence> {
+        self.divergence.as_ref()
+    }
+
+    /// Panics caught in domain code, over all runs so far.
+    pub fn panics(&self) -> &[DomainPanic] {
+        &self.panics
+    }
+
+    /// Forget the panics caught so far.
+    pub fn clear_panics(&mut self) {
+        self.panics.clear();
+    }
+
+    /// The entries written past the frontier (when recording).
+    pub fn take_tail(&mut self) -> Vec<Entry<D>> {
+        std::mem::take(&mut self.tail)
+    }
+
+    /// The task whose method is running innermost, if any.
+    pub fn innermost_task(&self) -> Option<&D::Task> {
+        self.frames.last().map(|f| &f.task)
+    }
+
+    fn reset(&mut self) {
+        self.pos = 0;
+        self.live_mode = false;
+        self.snapshot = Some(&self.record.start);
+        self.time = Seconds::ZERO;
+        self.earned = Earned::default();
+        self.abort = None;
+        self.divergence = None;
+        self.cut = 0.0;
+        self.steps.set(0);
+        self.budget.set(self.step_budget);
+        self.frames.clear();
+        self.attempts.clear();
+        self.cands.clear();
+        self.tail.clear();
+        if self.record.entries.is_empty() {
+            self.go_live();
+        }
+    }
+
+    fn go_live(&mut self) {
+        self.live_mode = true;
+        self.snapshot = Some(self.current);
+        self.time = self.now;
+    }
+
+    fn consume(&mut self) {
+        self.pos += 1;
+        if self.pos == self.record.entries.len() {
+            self.go_live();
+        }
+    }
+
+    fn peek(&self) -> Option<&'a Entry<D>> {
+        if self.live_mode {
+            None
+        } else {
+            self.record.entries.get(self.pos)
+        }
+    }
+
+    fn materialize(&mut self) {
+        if let Some(s) = self.snapshot.take() {
+            self.state.clone_from(s);
+        }
+    }
+
+    fn tick(&self) {
+        let s = self.steps.get() + 1;
+        self.steps.set(s);
+        if s > self.budget.get() {
+            resume_unwind(Box::new(BudgetSpent));
+        }
+    }
+
+    fn method_name(&self, id: Option<MethodId>) -> String {
+        match id.and_then(|id| self.domain.method(id)) {
+            Some(m) => m.name().to_string(),
+            None => "<root>".to_string(),
+        }
+    }
+
+    fn set_abort(&mut self, kind: AbortKind) -> Fail {
+        if self.abort.is_none() {
+            self.abort = Some(kind);
+            self.budget.set(self.steps.get() + CALLS_AFTER_ABORT);
+            if kind == AbortKind::Depth {
+                self.cut = self.heuristic_here();
+            }
+        }
+        Fail::Aborted
+    }
+
+    fn heuristic_here(&mut self) -> f64 {
+        let Some(task) = self.frames.last().map(|f| &f.task) else { return 0.0 };
+        let state = self.snapshot.unwrap_or(&self.state);
+        let domain = self.domain;
+        match catch_unwind(AssertUnwindSafe(|| domain.heuristic(task, state))) {
+            Ok(h) => h,
+            Err(p) => {
+                let name = format!("heuristic({task:?})");
+                let _ = self.caught(p, name);
+                0.0
+            }
+        }
+    }
+
+    fn diverge(&mut self, got: String) -> Fail {
+        let expected = match self.record.entries.get(self.pos) {
+            Some(e) => format!("{e:?}"),
+            None => "the end of the record".to_string(),
+        };
+        let method = self.method_name(self.frames.last().and_then(|f| f.method));
+        self.divergence = Some(Divergence { method, entry: self.pos, expected, got });
+        self.set_abort(AbortKind::Diverged)
+    }
+
+    /// Handle an unwinding payload caught from domain code.
+    fn caught(&mut self, payload: Box<dyn Any + Send>, method: String) -> Outcome {
+        if payload.downcast_ref::<BudgetSpent>().is_some() {
+            return Err(self.set_abort(AbortKind::Steps));
+        }
+        let message = if let Some(s) = payload.downcast_ref::<&str>() {
+            (*s).to_string()
+        } else if let Some(s) = payload.downcast_ref::<String>() {
+            s.clone()
+        } else {
+            "panic with a non-text payload".to_string()
+        };
+        self.panics.push(DomainPanic { method, message });
+        Err(Fail::Panicked)
+    }
+
+    fn task_impl(&mut self, task: D::Task) -> Outcome {
+        self.tick();
+        if self.abort.is_some() {
+            return Err(Fail::Aborted);
+        }
+        match self.peek() {
+            Some(Entry::Task(t)) if *t == task => self.consume(),
+            Some(_) => return Err(self.diverge(format!("task {task:?}"))),
+            None => {
+                if self.record_tail {
+                    self.tail.push(Entry::Task(task.clone()));
+                }
+            }
+        }
+        let attempts_start = self.attempts.len();
+        self.frames.push(Frame { task, method: None, attempts_start, last: None });
+        let result = self.refine();
+        self.frames.pop();
+        self.attempts.truncate(attempts_start);
+        result
+    }
+
+    /// The attempts loop of the innermost frame: Retry, as in the reference.
+    fn refine(&mut self) -> Outcome {
+        let mut last_fail: Option<Fail> = None;
+        loop {
+            let instance = match self.next_instance(last_fail.is_some()) {
+                Ok(Some(i)) => i,
+                Ok(None) => return Err(last_fail.unwrap_or(Fail::NoMethod)),
+                Err(f) => return Err(f),
+            };
+            let Some(method) = self.domain.method(instance.method) else {
+                return Err(self.diverge(format!("choose unknown method #{}", instance.method.0)));
+            };
+            self.note_attempt(&instance);
+            let task = self.frames.last().map(|f| f.task.clone()).expect("refine runs inside a frame");
+            let frames = self.frames.len();
+            let attempts = self.attempts.len();
+            let result = match catch_unwind(AssertUnwindSafe(|| {
+                method.run(self as &mut dyn Context<D>, &task, &instance.params)
+            })) {
+                Ok(r) => r,
+                Err(payload) => {
+                    self.frames.truncate(frames);
+                    self.attempts.truncate(attempts);
+                    self.caught(payload, method.name().to_string())
+                }
+            };
+            if self.abort.is_some() {
+                return Err(Fail::Aborted);
+            }
+            let ok = result.is_ok();
+            match self.peek() {
+                Some(Entry::AttemptEnd { ok: rec }) if *rec == ok => self.consume(),
+                Some(_) => {
+                    let what = if ok { "succeeded" } else { "failed" };
+                    return Err(self.diverge(format!("return ({what})")));
+                }
+                None => {
+                    if self.record_tail {
+                        self.tail.push(Entry::AttemptEnd { ok });
+                    }
+                }
+            }
+            match result {
+                Ok(()) => return Ok(()),
+                Err(f) => {
+                    if f.is_abort() {
+                        // A body that returns Aborted without being aborted is
+                        // lying; treat it as its own failure.
+                        last_fail = Some(Fail::because("body returned Aborted on its own"));
+                    } else {
+                        last_fail = Some(f);
+                    }
+                    if self.live_mode && !self.live.retries_failures() {
+                        return Err(last_fail.take().expect("set just above"));
+                    }
+                }
+            }
+        }
+    }
+
+    fn note_attempt(&mut self, instance: &Instance<D>) {
+        let frame = self.frames.last_mut().expect("attempts happen inside a frame");
+        frame.method = Some(instance.method);
+        let start = frame.attempts_start;
+        let found = self.attempts[start..].iter().position(|(i, _)| i == instance);
+        let idx = match found {
+            Some(k) => {
+                self.attempts[start + k].1 += 1;
+                start + k
+            }
+            None => {
+                self.attempts.push((instance.clone(), 1));
+                self.attempts.len() - 1
+            }
+        };
+        self.frames.last_mut().expect("checked above").last = Some(idx);
+    }
+
+    fn exhausted(&self, instance: &Instance<D>, start: usize) -> bool {
+        self.attempts[start..].iter().any(|(i, n)| {
+            i == instance && *n > self.domain.method(i.method).map_or(0, |m| m.retry_count())
+        })
+    }
+
+    /// The next instance to attempt, or `None` when the task fails.
+    fn next_instance(&mut self, after_failure: bool) -> Result<Option<Instance<D>>, Fail> {
+        match self.peek() {
+            Some(Entry::Choose(i)) => {
+                self.consume();
+                return Ok(Some(i.clone()));
+            }
+            // The record goes on with something else: the task failed here.
+            Some(_) => return Ok(None),
+            None => {}
+        }
+        let frame = self.frames.last().expect("choices happen inside a frame");
+        let start = frame.attempts_start;
+        let chosen = match frame.last {
+            // Retry the same instance while its retry count allows.
+            Some(last) if after_failure && !self.exhausted(&self.attempts[last].0, start) => {
+                self.attempts[last].0.clone()
+            }
+            _ => {
+                self.enumerate();
+                let mut k = 0;
+                while k < self.cands.len() {
+                    if self.exhausted(&self.cands[k], start) {
+                        self.cands.remove(k);
+                    } else {
+                        k += 1;
+                    }
+                }
+                if self.cands.is_empty() {
+                    return Ok(None);
+                }
+                let state = self.snapshot.unwrap_or(&self.state);
+                let task = &self.frames.last().expect("inside a frame").task;
+                match self.live.choose(task, &self.cands, state) {
+                    Ok(i) if i < self.cands.len() => self.cands.swap_remove(i),
+                    Ok(i) => {
+                        return Err(self.diverge(format!(
+                            "live driver chose candidate {i} of {}",
+                            self.cands.len()
+                        )))
+                    }
+                    Err(kind) => return Err(self.set_abort(kind)),
+                }
+            }
+        };
+        if self.record_tail {
+            self.tail.push(Entry::Choose(chosen.clone()));
+        }
+        Ok(Some(chosen))
+    }
+
+    /// Fill `cands` with the applicable instances of the innermost task.
+    fn enumerate(&mut self) {
+        self.cands.clear();
+        let domain = self.domain;
+        let task = &self.frames.last().expect("inside a frame").task;
+        let state = self.snapshot.unwrap_or(&self.state);
+        for (i, m) in domain.methods().iter().enumerate() {
+            let (scratch, out) = (&mut self.scratch, &mut self.params_out);
+            out.clear();
+            let r = catch_unwind(AssertUnwindSafe(|| {
+                if m.refines(task) {
+                    m.applicable(task, state, scratch, out);
+                }
+            }));
+            match r {
+                Ok(()) => {
+                    let id = MethodId(i as u16);
+                    self.cands
+                        .extend(out.drain(..).map(|params| MethodInstance { method: id, params }));
+                }
+                Err(p) => {
+                    let message = match p.downcast_ref::<&str>() {
+                        Some(s) => (*s).to_string(),
+                        None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
+                    };
+                    self.panics.push(DomainPanic {
+                        method: format!("{} (task, pre or params)", m.name()),
+                        message,
+                    });
+                }
+            }
+        }
+    }
+
+    fn command_impl(&mut self, command: D::Command) -> Outcome {
+        self.tick();
+        if self.abort.is_some() {
+            return Err(Fail::Aborted);
+        }
+        if let Some(e) = self.peek() {
+            return match e {
+                Entry::Command(rec) if rec.command == command => {
+                    self.snapshot = Some(&rec.state_after);
+                    self.time = rec.time_after;
+                    self.utility.book(&mut self.earned, rec.cost, rec.reward, rec.time_after);
+                    self.consume();
+                    if rec.ok {
+                        Ok(())
+                    } else {
+                        Err(Fail::Command)
+                    }
+                }
+                _ => Err(self.diverge(format!("command {command:?}"))),
+            };
+        }
+        self.materialize();
+        let domain = self.domain;
+        let executed = catch_unwind(AssertUnwindSafe(|| {
+            self.live.command(domain, &command, &mut self.state)
+        }));
+        let executed = match executed {
+            Ok(Ok(e)) => e,
+            Ok(Err(kind)) => return Err(self.set_abort(kind)),
+            // A panicking model is a failed command, reported.
+            Err(p) => return self.caught(p, format!("model of {command:?}")),
+        };
+        self.time += executed.cost;
+        if self.live.time_limit().is_some_and(|limit| self.time.0 > limit.0) {
+            return Err(self.set_abort(AbortKind::TimeLimit));
+        }
+        let state = &self.state;
+        let reward = match catch_unwind(AssertUnwindSafe(|| {
+            domain.reward(&command, executed.ok, state)
+        })) {
+            Ok(r) => r,
+            Err(p) => {
+                let _ = self.caught(p, format!("reward of {command:?}"));
+                0.0
+            }
+        };
+        self.utility.book(&mut self.earned, executed.cost, reward, self.time);
+        if self.record_tail {
+            self.tail.push(Entry::Command(CommandRecord {
+                command,
+                ok: executed.ok,
+                cost: executed.cost,
+                reward,
+                time_after: self.time,
+                state_after: Arc::new(self.state.clone()),
+            }));
+        }
+        if executed.ok {
+            Ok(())
+        } else {
+            Err(Fail::Command)
+        }
+    }
+}
+
+impl<D: Domain, L: Live<D>> Context<D> for Runner<'_, D, L> {
+    fn task(&mut self, task: D::Task) -> Outcome {
+        self.task_impl(task)
+    }
+
+    fn command(&mut self, command: D::Command) -> Outcome {
+        self.command_impl(command)
+    }
+
+    fn state(&self) -> &D::State {
+        self.tick();
+        self.snapshot.unwrap_or(&self.state)
+    }
+
+    fn state_mut(&mut self) -> &mut D::State {
+        self.tick();
+        self.materialize();
+        &mut self.state
+    }
+
+    fn time(&self) -> Seconds {
+        self.tick();
+        self.time
+    }
+
+    fn domain(&self) -> &D {
+        self.domain
+    }
+}

@@ -1,0 +1,266 @@
+//! A planner call: rollouts over the decision's candidates, in parallel
+//! workers if asked, and the answer with its statistics.
+
+use crate::sim::{First, Sim};
+use crate::{Decision, PlanError, Settings};
+use opmodel::{AbortKind, Domain, DomainPanic, Ended, Instance, Rng, Runner, Utility};
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// How one rollout ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RolloutEnd {
+    /// The root task succeeded.
+    Success,
+    /// A failure propagated to the root task.
+    Failure,
+    /// The depth limit cut it off (heuristic added).
+    DepthCut,
+    /// Simulated time passed the utility's time limit.
+    TimeLimit,
+    /// Its bodies used up the step budget.
+    StepBudget,
+}
+
+/// One rollout, for logs and figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RolloutRecord {
+    /// Which worker ran it.
+    pub worker: u32,
+    /// Index of the candidate it chose at the decision point.
+    pub choice: u32,
+    /// Identical paths (choices and outcome labels) share a signature.
+    pub signature: u64,
+    /// Its utility.
+    pub utility: f64,
+    /// How it ended.
+    pub end: RolloutEnd,
+}
+
+/// A candidate's statistics at the decision point.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Candidate<D: Domain> {
+    /// The method instance.
+    pub instance: Instance<D>,
+    /// Its Q: the mean utility of the rollouts that chose it.
+    pub q: f64,
+    /// How many rollouts chose it.
+    pub visits: u32,
+}
+
+/// What the planner recommends, and why.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Answer<D: Domain> {
+    /// The recommended instance (the first candidate when nothing earned utility).
+    pub chosen: Instance<D>,
+    /// Its index among the candidates.
+    pub chosen_index: usize,
+    /// Its Q.
+    pub q: f64,
+    /// Whether any candidate earned utility; when not, the choice is the
+    /// fallback (first untried instance), not a recommendation.
+    pub found_utility: bool,
+    /// Every candidate, in enumeration order.
+    pub candidates: Vec<Candidate<D>>,
+    /// Rollouts run (over all workers).
+    pub rollouts: u32,
+    /// Wall time of the call.
+    pub wall_s: f64,
+    /// Nodes in the search trees, summed over workers.
+    pub tree_nodes: usize,
+    /// Bytes held by the search trees, summed over workers.
+    pub tree_bytes: usize,
+    /// Every rollout, when `record_rollouts` is set.
+    pub records: Vec<RolloutRecord>,
+    /// Panics caught in domain code (first few).
+    pub panics: Vec<DomainPanic>,
+}
+
+struct WorkerOut<P> {
+    root: Vec<opmodel::MethodInstance<P>>,
+    stats: Vec<(f64, u32)>,
+    rollouts: u32,
+    nodes: usize,
+    bytes: usize,
+    records: Vec<RolloutRecord>,
+    panics: Vec<DomainPanic>,
+}
+
+/// Keep at most this many caught panics in an answer.
+const MAX_PANICS: usize = 8;
+
+/// Plan one decision: which instance for the task at the record's frontier?
+pub fn plan<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+) -> Result<Answer<D>, PlanError> {
+    if let Some(problem) = settings.problem() {
+        return Err(PlanError::Settings(problem));
+    }
+    let started = Instant::now();
+    let deadline = settings.deadline_s.map(|s| started + Duration::from_secs_f64(s));
+    let workers = settings.workers;
+    let quota = |w: usize| {
+        settings.rollouts.map(|n| {
+            let (base, rem) = (n / workers as u32, n % workers as u32);
+            base + u32::from((w as u32) < rem)
+        })
+    };
+    let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
+        vec![work(domain, utility, decision, settings, 0, quota(0), deadline)]
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..workers)
+                .map(|w| {
+                    let q = quota(w);
+                    scope.spawn(move || work(domain, utility, decision, settings, w, q, deadline))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into()))))
+                .collect()
+        })
+    };
+    let mut merged: Option<WorkerOut<D::Params>> = None;
+    for out in outs {
+        let out = out?;
+        match &mut merged {
+            None => merged = Some(out),
+            Some(m) => {
+                if m.root != out.root {
+                    return Err(PlanError::Worker("workers saw different candidates".into()));
+                }
+                for (acc, (q, n)) in m.stats.iter_mut().zip(out.stats) {
+                    let total = acc.1 + n;
+                    if total > 0 {
+                        acc.0 = (acc.0 * acc.1 as f64 + q * n as f64) / total as f64;
+                    }
+                    acc.1 = total;
+                }
+                m.rollouts += out.rollouts;
+                m.nodes += out.nodes;
+                m.bytes += out.bytes;
+                m.records.extend(out.records);
+                m.panics.extend(out.panics);
+            }
+        }
+    }
+    let m = merged.expect("at least one worker runs");
+    let mut best = 0;
+    for (i, s) in m.stats.iter().enumerate() {
+        if s.0 > m.stats[best].0 {
+            best = i;
+        }
+    }
+    let found_utility = m.stats[best].0 > 0.0;
+    let chosen_index = if found_utility { best } else { 0 };
+    let candidates: Vec<Candidate<D>> = m
+        .root
+        .into_iter()
+        .zip(&m.stats)
+        .map(|(instance, &(q, visits))| Candidate { instance, q, visits })
+        .collect();
+    let mut panics = m.panics;
+    panics.truncate(MAX_PANICS);
+    Ok(Answer {
+        chosen: candidates[chosen_index].instance.clone(),
+        chosen_index,
+        q: candidates[chosen_index].q,
+        found_utility,
+        candidates,
+        rollouts: m.rollouts,
+        wall_s: started.elapsed().as_secs_f64(),
+        tree_nodes: m.nodes,
+        tree_bytes: m.bytes,
+        records: m.records,
+        panics,
+    })
+}
+
+fn work<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    worker: usize,
+    quota: Option<u32>,
+    deadline: Option<Instant>,
+) -> Result<WorkerOut<D::Params>, PlanError> {
+    let sim = Sim::new(
+        Rng::stream(settings.seed, worker as u64),
+        settings.depth,
+        settings.exploration,
+        settings.simulate_retries,
+        utility.time_limit(),
+    );
+    let mut runner = Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
+        .step_budget(settings.step_budget);
+    let mut done = 0u32;
+    let mut records = Vec::new();
+    let mut panics = Vec::new();
+    loop {
+        if quota.is_some_and(|q| done >= q) {
+            break;
+        }
+        if done > 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        let ended = runner.run();
+        if let Some(d) = runner.divergence() {
+            return Err(PlanError::Diverged(d.clone()));
+        }
+        match runner.live.first {
+            Some(First::Choice) => {}
+            Some(First::Command) => return Err(PlanError::NotADecision),
+            None => return Err(PlanError::NoCandidates),
+        }
+        if panics.len() < MAX_PANICS {
+            panics.extend(runner.panics().iter().take(MAX_PANICS - panics.len()).cloned());
+        }
+        runner.clear_panics();
+        let value = runner.value(&ended);
+        if settings.record_rollouts {
+            records.push(RolloutRecord {
+                worker: worker as u32,
+                choice: runner.live.root_pick.unwrap_or(0) as u32,
+                signature: runner.live.signature,
+                utility: value,
+                end: classify(&ended),
+            });
+        }
+        runner.live.finish(value);
+        done += 1;
+    }
+    let sim = &runner.live;
+    let root = sim.root.clone().unwrap_or_default();
+    if root.is_empty() {
+        return Err(PlanError::NoCandidates);
+    }
+    let stats = root.iter().map(|i| sim.root_stats(i)).collect();
+    Ok(WorkerOut {
+        root,
+        stats,
+        rollouts: done,
+        nodes: sim.tree.node_count(),
+        bytes: sim.tree.bytes(),
+        records,
+        panics,
+    })
+}
+
+fn classify(ended: &Ended) -> RolloutEnd {
+    match ended {
+        Ended::Done(Ok(())) => RolloutEnd::Success,
+        Ended::Done(Err(_)) => RolloutEnd::Failure,
+        Ended::Aborted(AbortKind::Depth) => RolloutEnd::DepthCut,
+        Ended::Aborted(AbortKind::TimeLimit) => RolloutEnd::TimeLimit,
+        Ended::Aborted(AbortKind::Steps) => RolloutEnd::StepBudget,
+        Ended::Aborted(AbortKind::Stop | AbortKind::Diverged) => RolloutEnd::Failure,
+    }
+}

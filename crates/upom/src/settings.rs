@@ -1,0 +1,83 @@
+//! The planner's knobs.
+
+use serde::{Deserialize, Serialize};
+
+/// How a planner call searches and when it stops.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Settings {
+    /// Rollouts per call (over all workers); `None` runs until the deadline.
+    pub rollouts: Option<u32>,
+    /// Wall-clock budget per call in seconds; on it the best so far is returned.
+    pub deadline_s: Option<f64>,
+    /// UCB1 exploration constant C (the reference uses 2, Q not normalised).
+    pub exploration: f64,
+    /// Depth limit over tasks and commands, counted from the decision point.
+    pub depth: u32,
+    /// Context calls one rollout may make before it is stopped (runaway bodies).
+    pub step_budget: u64,
+    /// Whether rollouts retry failed instances like the actor does; the
+    /// reference lets the failure propagate (false).
+    pub simulate_retries: bool,
+    /// Parallel workers (root parallelisation, merged in worker order).
+    pub workers: usize,
+    /// Seed of the call's random generators.
+    pub seed: u64,
+    /// Keep a record of every rollout in the answer (for logs and figures).
+    pub record_rollouts: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            rollouts: Some(100),
+            deadline_s: None,
+            exploration: 2.0,
+            depth: 50,
+            step_budget: 100_000,
+            simulate_retries: false,
+            workers: 1,
+            seed: 0,
+            record_rollouts: false,
+        }
+    }
+}
+
+impl Settings {
+    /// These settings with `n` rollouts.
+    pub fn with_rollouts(mut self, n: u32) -> Self {
+        self.rollouts = Some(n);
+        self
+    }
+
+    /// These settings with seed `seed`.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// A description of what is wrong with these settings, if anything.
+    pub fn problem(&self) -> Option<String> {
+        if self.rollouts.is_none() && self.deadline_s.is_none() {
+            return Some("neither `rollouts` nor `deadline_s` is set: the call would never end".into());
+        }
+        if self.rollouts == Some(0) {
+            return Some("`rollouts` must be at least 1".into());
+        }
+        if let Some(d) = self.deadline_s {
+            if !(d.is_finite() && d > 0.0) {
+                return Some(format!("`deadline_s` must be a positive number of seconds, got {d}"));
+            }
+        }
+        if !(self.exploration.is_finite() && self.exploration >= 0.0) {
+            return Some(format!("`exploration` must be >= 0, got {}", self.exploration));
+        }
+        if self.depth == 0 {
+            return Some("`depth` must be at least 1".into());
+        }
+        if self.workers == 0 {
+            return Some("`workers` must be at least 1".into());
+        }
+        None
+    }
+}
