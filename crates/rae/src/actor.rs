@@ -1,0 +1,514 @@
+//! The actor: a task queue, one refinement stack per root task, Retry, and
+//! the loop that dispatches commands and adopts what the robot reports.
+
+use crate::platform::{CommandId, Platform, PlatformError, Status};
+use crate::report::{
+    CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport,
+};
+use opmodel::{
+    describe, AbortKind, CommandRecord, Domain, Ended, Entry, Executed, Fail, Instance, Live,
+    Outcome, Record, Rng, Runner, Seconds, Utility,
+};
+use serde::{Deserialize, Serialize};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::Arc;
+use thiserror::Error;
+
+/// How the actor chooses between several applicable instances.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Ask UPOM, with these settings (the seed is varied per decision).
+    Plan(upom::Settings),
+    /// No planning: the first applicable instance (the baseline).
+    First,
+    /// No planning: a uniformly random applicable instance.
+    Random,
+}
+
+/// The actor's settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActorSettings {
+    /// How to choose.
+    pub mode: Mode,
+    /// Seed of the actor's own random choices and of its planner calls.
+    pub seed: u64,
+    /// Context calls one re-run of a root task may make.
+    pub step_budget: u64,
+}
+
+impl ActorSettings {
+    /// Settings for a mode, seed 0.
+    pub fn new(mode: Mode) -> Self {
+        ActorSettings { mode, seed: 0, step_budget: 1_000_000 }
+    }
+}
+
+/// Why the actor could not go on.
+#[derive(Debug, Error)]
+pub enum ActorError {
+    /// The platform failed.
+    #[error(transparent)]
+    Platform(#[from] PlatformError),
+    /// The planner settings make no sense.
+    #[error("bad planner settings: {0}")]
+    Settings(String),
+}
+
+/// Submit root tasks to a running actor (cloneable, usable from any thread).
+pub struct TaskQueue<D: Domain> {
+    tx: Sender<D::Task>,
+}
+
+impl<D: Domain> Clone for TaskQueue<D> {
+    fn clone(&self) -> Self {
+        TaskQueue { tx: self.tx.clone() }
+    }
+}
+
+impl<D: Domain> TaskQueue<D> {
+    /// Put a task on the queue; false if the actor is gone.
+    pub fn submit(&self, task: D::Task) -> bool {
+        self.tx.send(task).is_ok()
+    }
+}
+
+enum StackState {
+    Runnable,
+    Waiting { id: CommandId, dispatched: Seconds, deadline: Seconds, log: usize },
+    Finished,
+}
+
+struct Stack<D: Domain> {
+    record: Record<D>,
+    started: Seconds,
+    state: StackState,
+}
+
+enum Request<D: Domain> {
+    Dispatch(D::Command),
+    Decide { task: D::Task, candidates: Vec<Instance<D>> },
+}
+
+/// The actor's live driver: past the record, it stops for the outside world.
+struct Acting<'x, D: Domain> {
+    mode: &'x Mode,
+    rng: &'x mut Rng,
+    request: Option<Request<D>>,
+    stop_state: Option<D::State>,
+    baseline: Vec<(D::Task, Vec<Instance<D>>, usize)>,
+}
+
+impl<D: Domain> Live<D> for Acting<'_, D> {
+    fn retries_failures(&self) -> bool {
+        true
+    }
+
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        candidates: &[Instance<D>],
+        state: &D::State,
+    ) -> Result<usize, AbortKind> {
+        if candidates.len() == 1 {
+            return Ok(0);
+        }
+        let pick = match self.mode {
+            Mode::First => 0,
+            Mode::Random => self.rng.below(candidates.len()),
+            Mode::Plan(_) => {
+                self.request =
+                    Some(Request::Decide { task: task.clone(), candidates: candidates.to_vec() });
+                self.stop_state = Some(state.clone());
+                return Err(AbortKind::Stop);
+            }
+        };
+        self.baseline.push((task.clone(), candidates.to_vec(), pick));
+        Ok(pick)
+    }
+
+    fn command(
+        &mut self,
+        _domain: &D,
+        command: &D::Command,
+        state: &mut D::State,
+    ) -> Result<Executed, AbortKind> {
+        self.request = Some(Request::Dispatch(command.clone()));
+        self.stop_state = Some(state.clone());
+        Err(AbortKind::Stop)
+    }
+}
+
+/// The refinement acting engine.
+pub struct Actor<'d, D: Domain, P: Platform<D>> {
+    domain: &'d D,
+    utility: Utility,
+    settings: ActorSettings,
+    platform: P,
+    state: D::State,
+    stacks: Vec<Stack<D>>,
+    tasks: Receiver<D::Task>,
+    queue: Sender<D::Task>,
+    rng: Rng,
+    next_id: u64,
+    report: RunReport<D>,
+}
+
+impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
+    /// An actor for `domain` on `platform`, believing `state`.
+    pub fn new(
+        domain: &'d D,
+        utility: Utility,
+        settings: ActorSettings,
+        platform: P,
+        state: D::State,
+    ) -> Result<Self, ActorError> {
+        if let Mode::Plan(s) = &settings.mode {
+            if let Some(problem) = s.problem() {
+                return Err(ActorError::Settings(problem));
+            }
+        }
+        let (queue, tasks) = mpsc::channel();
+        let rng = Rng::stream(settings.seed, 0xAC70);
+        Ok(Actor {
+            domain,
+            utility,
+            settings,
+            platform,
+            state,
+            stacks: Vec::new(),
+            tasks,
+            queue,
+            rng,
+            next_id: 0,
+            report: RunReport::default(),
+        })
+    }
+
+    /// The task queue, for submitting root tasks while the actor runs.
+    pub fn queue(&self) -> TaskQueue<D> {
+        TaskQueue { tx: self.queue.clone() }
+    }
+
+    /// Submit a root task.
+    pub fn submit(&mut self, task: D::Task) {
+        self.start_root(task, false);
+    }
+
+    /// What the actor believes now.
+    pub fn state(&self) -> &D::State {
+        &self.state
+    }
+
+    /// The platform.
+    pub fn platform(&self) -> &P {
+        &self.platform
+    }
+
+    /// The platform, mutably.
+    pub fn platform_mut(&mut self) -> &mut P {
+        &mut self.platform
+    }
+
+    /// What has been recorded so far.
+    pub fn report(&self) -> &RunReport<D> {
+        &self.report
+    }
+
+    /// Stop and hand over the record of the run.
+    pub fn into_report(self) -> RunReport<D> {
+        self.report
+    }
+
+    /// Run until every root task has ended and the queue is empty.
+    pub fn run_until_idle(&mut self) -> Result<&RunReport<D>, ActorError> {
+        while self.step()? {}
+        Ok(&self.report)
+    }
+
+    /// One round: take queued tasks, advance every runnable stack, then wait
+    /// for one status (or timeout). Returns false when there is nothing to do.
+    pub fn step(&mut self) -> Result<bool, ActorError> {
+        while let Ok(task) = self.tasks.try_recv() {
+            self.start_root(task, false);
+        }
+        for i in 0..self.stacks.len() {
+            if matches!(self.stacks[i].state, StackState::Runnable) {
+                self.advance(i)?;
+            }
+        }
+        let deadline = self
+            .stacks
+            .iter()
+            .filter_map(|s| match s.state {
+                StackState::Waiting { deadline, .. } => Some(deadline),
+                _ => None,
+            })
+            .fold(Seconds::NEVER, Seconds::min);
+        if !deadline.0.is_finite() {
+            return Ok(self.stacks.iter().any(|s| matches!(s.state, StackState::Runnable)));
+        }
+        match self.platform.wait(deadline)? {
+            Some(Status::Done { id, ok, observations }) => self.completed(id, ok, &observations),
+            Some(Status::Event { event, observations }) => {
+                self.adopt(&observations);
+                self.start_root(event, true);
+            }
+            None => self.time_out(),
+        }
+        Ok(true)
+    }
+
+    fn start_root(&mut self, task: D::Task, event: bool) {
+        let now = self.platform.now();
+        let record = Record::new(task, self.state.clone());
+        self.report.roots.push(RootReport {
+            record: record.clone(),
+            started: now,
+            ended: None,
+            outcome: None,
+            event,
+            utility: 0.0,
+            reward: 0.0,
+        });
+        self.stacks.push(Stack { record, started: now, state: StackState::Runnable });
+    }
+
+    fn adopt(&mut self, observations: &[D::Observation]) {
+        for o in observations {
+            let (domain, state) = (self.domain, &mut self.state);
+            if catch_unwind(AssertUnwindSafe(|| domain.observe(state, o))).is_err() {
+                self.report.problems.push(Problem::ObservePanic { observation: format!("{o:?}") });
+            }
+        }
+    }
+
+    fn completed(&mut self, id: CommandId, ok: bool, observations: &[D::Observation]) {
+        let Some(i) = self.stacks.iter().position(
+            |s| matches!(s.state, StackState::Waiting { id: w, .. } if w == id),
+        ) else {
+            self.report.problems.push(Problem::UnknownStatus { id: id.0 });
+            self.adopt(observations);
+            return;
+        };
+        self.adopt(observations);
+        self.resume(i, ok, false);
+    }
+
+    fn time_out(&mut self) {
+        let now = self.platform.now();
+        for i in 0..self.stacks.len() {
+            if let StackState::Waiting { id, deadline, .. } = self.stacks[i].state {
+                if deadline.0 <= now.0 {
+                    self.platform.cancel(id);
+                    self.resume(i, false, true);
+                }
+            }
+        }
+    }
+
+    /// Book the end of stack `i`'s command and make it runnable again.
+    fn resume(&mut self, i: usize, ok: bool, timed_out: bool) {
+        let now = self.platform.now();
+        let StackState::Waiting { dispatched, log, .. } = self.stacks[i].state else { return };
+        let stack = &mut self.stacks[i];
+        let command = self.report.commands[log].command.clone();
+        let domain = self.domain;
+        let state = &self.state;
+        let reward = catch_unwind(AssertUnwindSafe(|| domain.reward(&command, ok, state))).unwrap_or(0.0);
+        stack.record.entries.push(Entry::Command(CommandRecord {
+            command,
+            ok,
+            cost: now - dispatched,
+            reward,
+            time_after: now - stack.started,
+            state_after: Arc::new(self.state.clone()),
+        }));
+        stack.state = StackState::Runnable;
+        let c = &mut self.report.commands[log];
+        c.ended = Some(now);
+        c.ok = Some(ok);
+        c.timed_out = timed_out;
+    }
+
+    /// Re-run stack `i`'s root task up to its next command or decision.
+    fn advance(&mut self, i: usize) -> Result<(), ActorError> {
+        loop {
+            let now = self.platform.now();
+            let (ended, tail, stop_state, request, baseline, panics, divergence, end_state) = {
+                let stack = &self.stacks[i];
+                let acting = Acting {
+                    mode: &self.settings.mode,
+                    rng: &mut self.rng,
+                    request: None,
+                    stop_state: None,
+                    baseline: Vec::new(),
+                };
+                let mut runner = Runner::new(
+                    self.domain,
+                    &self.utility,
+                    &stack.record,
+                    &self.state,
+                    now - stack.started,
+                    acting,
+                )
+                .recording(true)
+                .step_budget(self.settings.step_budget);
+                let ended = runner.run();
+                let end_state = matches!(ended, Ended::Done(_)).then(|| runner.state().clone());
+                (
+                    ended,
+                    runner.take_tail(),
+                    runner.live.stop_state.take(),
+                    runner.live.request.take(),
+                    std::mem::take(&mut runner.live.baseline),
+                    runner.panics().to_vec(),
+                    runner.divergence().cloned(),
+                    end_state,
+                )
+            };
+            for p in panics {
+                self.report.problems.push(Problem::Panic { root: i, method: p.method, message: p.message });
+            }
+            for (task, cands, pick) in baseline {
+                let by = if matches!(self.settings.mode, Mode::Random) { ChoiceBy::Random } else { ChoiceBy::First };
+                self.log_decision(i, task, &cands, None, pick, by, now);
+            }
+            self.stacks[i].record.entries.extend(tail);
+            if let Some(s) = stop_state.or(end_state) {
+                self.state = s;
+            }
+            match (ended, request) {
+                (Ended::Aborted(AbortKind::Stop), Some(Request::Dispatch(command))) => {
+                    return self.dispatch(i, command, now);
+                }
+                (Ended::Aborted(AbortKind::Stop), Some(Request::Decide { task, candidates })) => {
+                    self.decide(i, task, candidates, now);
+                }
+                (Ended::Done(outcome), _) => {
+                    self.finish(i, outcome, now);
+                    return Ok(());
+                }
+                (Ended::Aborted(kind), _) => {
+                    match (kind, divergence) {
+                        (AbortKind::Diverged, Some(d)) => self
+                            .report
+                            .problems
+                            .push(Problem::Divergence { root: i, message: d.to_string() }),
+                        (AbortKind::Steps, _) => self.report.problems.push(Problem::StepBudget { root: i }),
+                        _ => {}
+                    }
+                    self.finish(i, Err(Fail::because("the actor stopped this root task")), now);
+                    return Ok(());
+                }
+            }
+        }
+    }
+
+    fn dispatch(&mut self, i: usize, command: D::Command, now: Seconds) -> Result<(), ActorError> {
+        self.next_id += 1;
+        let id = CommandId(self.next_id);
+        let timeout = self.domain.timeout(&command);
+        self.platform.dispatch(id, &command)?;
+        self.report.commands.push(CommandLog {
+            id,
+            root: i,
+            command,
+            dispatched: now,
+            ended: None,
+            ok: None,
+            timed_out: false,
+        });
+        let log = self.report.commands.len() - 1;
+        self.stacks[i].state = StackState::Waiting { id, dispatched: now, deadline: now + timeout, log };
+        Ok(())
+    }
+
+    /// Ask the planner for the choice at stack `i`'s frontier and record it.
+    fn decide(&mut self, i: usize, task: D::Task, candidates: Vec<Instance<D>>, now: Seconds) {
+        let Mode::Plan(settings) = &self.settings.mode else { return };
+        let stack = &self.stacks[i];
+        let decision = upom::Decision {
+            record: stack.record.clone(),
+            state: self.state.clone(),
+            time: now - stack.started,
+        };
+        let mut settings = settings.clone();
+        settings.seed =
+            Rng::stream(self.settings.seed, self.report.decisions.len() as u64 + 1).next_u64();
+        match upom::plan(self.domain, &self.utility, &decision, &settings) {
+            Ok(answer) => {
+                let stats: Vec<_> = answer.candidates.iter().map(|c| (c.q, c.visits)).collect();
+                let by = if answer.found_utility { ChoiceBy::Planner } else { ChoiceBy::Fallback };
+                for p in &answer.panics {
+                    self.report.problems.push(Problem::Panic {
+                        root: i,
+                        method: p.method.clone(),
+                        message: p.message.clone(),
+                    });
+                }
+                self.stacks[i].record.entries.push(Entry::Choose(answer.chosen.clone()));
+                self.log_decision(i, task, &candidates, Some(&stats), answer.chosen_index, by, now);
+                let d = self.report.decisions.last_mut().expect("log_decision just pushed one");
+                d.rollouts = answer.rollouts;
+                d.planning_s = answer.wall_s;
+                d.rollout_records = answer.records;
+            }
+            Err(e) => {
+                // The planner cannot answer (e.g. replay diverged): say so,
+                // and act on the first untried instance as the reference does.
+                self.report.problems.push(Problem::Planner { root: i, message: e.to_string() });
+                self.stacks[i].record.entries.push(Entry::Choose(candidates[0].clone()));
+                self.log_decision(i, task, &candidates, None, 0, ChoiceBy::Fallback, now);
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn log_decision(
+        &mut self,
+        root: usize,
+        task: D::Task,
+        cands: &[Instance<D>],
+        stats: Option<&[(f64, u32)]>,
+        chosen: usize,
+        by: ChoiceBy,
+        at: Seconds,
+    ) {
+        let candidates = cands
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let (q, visits) = stats.map_or((0.0, 0), |s| s[k]);
+                CandidateLog { instance: describe(self.domain, c), q, visits }
+            })
+            .collect();
+        self.report.decisions.push(DecisionLog {
+            root,
+            task,
+            at,
+            candidates,
+            chosen,
+            by,
+            rollouts: 0,
+            planning_s: 0.0,
+            rollout_records: Vec::new(),
+        });
+    }
+
+    fn finish(&mut self, i: usize, outcome: Outcome, now: Seconds) {
+        let stack = &mut self.stacks[i];
+        stack.state = StackState::Finished;
+        let mut earned = opmodel::Earned::default();
+        for c in stack.record.commands() {
+            self.utility.book(&mut earned, c.cost, c.reward, c.time_after);
+        }
+        let root = &mut self.report.roots[i];
+        root.utility = self.utility.value(&earned, outcome.is_ok());
+        root.reward = earned.raw;
+        root.outcome = Some(outcome);
+        root.ended = Some(now);
+        root.record = stack.record.clone();
+    }
+}

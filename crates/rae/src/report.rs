@@ -1,0 +1,177 @@
+//! What a run recorded: root tasks with their records, commands, decisions
+//! and problems met on the way.
+
+use opmodel::{Domain, Fail, Record, Seconds};
+use serde::{Deserialize, Serialize};
+
+use crate::platform::CommandId;
+
+/// How the actor chose at a decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChoiceBy {
+    /// UPOM recommended it.
+    Planner,
+    /// UPOM found no utility; the first untried instance was taken.
+    Fallback,
+    /// The no-planning baseline: first applicable instance.
+    First,
+    /// The random baseline.
+    Random,
+}
+
+/// One candidate at a decision, as logged.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CandidateLog {
+    /// `method(params)`.
+    pub instance: String,
+    /// Its Q (0 when not planned).
+    pub q: f64,
+    /// Its visits (0 when not planned).
+    pub visits: u32,
+}
+
+/// One decision the actor made between several instances.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct DecisionLog<D: Domain> {
+    /// Which root task (index into [`RunReport::roots`]).
+    pub root: usize,
+    /// The task refined.
+    pub task: D::Task,
+    /// When (platform time).
+    pub at: Seconds,
+    /// The candidates, in enumeration order.
+    pub candidates: Vec<CandidateLog>,
+    /// The index of the chosen one.
+    pub chosen: usize,
+    /// How it was chosen.
+    pub by: ChoiceBy,
+    /// Rollouts the planner ran (0 when not planned).
+    pub rollouts: u32,
+    /// Wall time the planner took.
+    pub planning_s: f64,
+    /// The planner's rollouts, when the planner settings record them.
+    pub rollout_records: Vec<upom::RolloutRecord>,
+}
+
+/// One command the actor dispatched.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct CommandLog<D: Domain> {
+    /// Its id.
+    pub id: CommandId,
+    /// Which root task.
+    pub root: usize,
+    /// The command.
+    pub command: D::Command,
+    /// When it was dispatched.
+    pub dispatched: Seconds,
+    /// When it ended (or timed out).
+    pub ended: Option<Seconds>,
+    /// Whether it succeeded.
+    pub ok: Option<bool>,
+    /// Whether the actor stopped waiting for it.
+    pub timed_out: bool,
+}
+
+/// One root task (or event) and how it went.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct RootReport<D: Domain> {
+    /// Its record: replayable, and the source of its refinement tree.
+    pub record: Record<D>,
+    /// When it started (platform time).
+    pub started: Seconds,
+    /// When it ended.
+    pub ended: Option<Seconds>,
+    /// How it ended (`None` while running).
+    pub outcome: Option<Result<(), Fail>>,
+    /// Whether it came from the platform as an event.
+    pub event: bool,
+    /// Its utility under the actor's utility function.
+    pub utility: f64,
+    /// Its rewards, undecayed.
+    pub reward: f64,
+}
+
+/// Something that went wrong without stopping the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Problem {
+    /// Domain code panicked; the method failed.
+    Panic {
+        /// Which root task.
+        root: usize,
+        /// The method.
+        method: String,
+        /// The panic message.
+        message: String,
+    },
+    /// A body diverged from its own record (a domain bug); the root failed.
+    Divergence {
+        /// Which root task.
+        root: usize,
+        /// What happened.
+        message: String,
+    },
+    /// A root task's bodies used up their step budget; it failed.
+    StepBudget {
+        /// Which root task.
+        root: usize,
+    },
+    /// The planner could not answer; the first candidate was taken.
+    Planner {
+        /// Which root task.
+        root: usize,
+        /// Why.
+        message: String,
+    },
+    /// Adopting an observation panicked; it was skipped.
+    ObservePanic {
+        /// The observation.
+        observation: String,
+    },
+    /// The robot reported a command id nobody waits for.
+    UnknownStatus {
+        /// The id.
+        id: u64,
+    },
+}
+
+/// Everything a run recorded.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct RunReport<D: Domain> {
+    /// Root tasks and events, in arrival order.
+    pub roots: Vec<RootReport<D>>,
+    /// Dispatched commands, in dispatch order.
+    pub commands: Vec<CommandLog<D>>,
+    /// Decisions between several instances, in order.
+    pub decisions: Vec<DecisionLog<D>>,
+    /// Problems met.
+    pub problems: Vec<Problem>,
+}
+
+impl<D: Domain> Default for RunReport<D> {
+    fn default() -> Self {
+        RunReport { roots: Vec::new(), commands: Vec::new(), decisions: Vec::new(), problems: Vec::new() }
+    }
+}
+
+impl<D: Domain> RunReport<D> {
+    /// Total utility over all root tasks.
+    pub fn utility(&self) -> f64 {
+        self.roots.iter().map(|r| r.utility).sum()
+    }
+
+    /// Total planner wall time.
+    pub fn planning_s(&self) -> f64 {
+        self.decisions.iter().map(|d| d.planning_s).sum()
+    }
+
+    /// When the last root task ended (acting time on the platform's clock).
+    pub fn finished_at(&self) -> Seconds {
+        self.roots.iter().filter_map(|r| r.ended).fold(Seconds::ZERO, Seconds::max)
+    }
+}
