@@ -252,10 +252,11 @@ pub fn instances<D: Domain>(domain: &D, task: &D::Task, state: &D::State) -> Vec
     for (i, m) in domain.methods().iter().enumerate() {
         if m.refines(task) {
             m.applicable(task, state, &mut scratch, &mut params);
-            out.extend(params.drain(..).map(|params| MethodInstance {
-                method: MethodId(i as u16),
-                params,
-            }));
+            out.extend(
+                params
+                    .drain(..)
+                    .map(|params| MethodInstance { method: MethodId(i as u16), params }),
+            );
         }
     }
     out

@@ -24,12 +24,7 @@ impl Rng {
     /// A generator from a seed; different seeds give unrelated streams.
     pub fn seed(seed: u64) -> Rng {
         let mut x = seed;
-        let s = [
-            splitmix(&mut x),
-            splitmix(&mut x),
-            splitmix(&mut x),
-            splitmix(&mut x),
-        ];
+        let s = [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)];
         Rng { s }
     }
 

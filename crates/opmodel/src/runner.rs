@@ -397,7 +397,10 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         } else {
             "panic with a non-text payload".to_string()
         };
-        self.panics.push(DomainPanic { method, message });
+        // A panic inside the replayed prefix was reported when it first happened.
+        if self.live_mode {
+            self.panics.push(DomainPanic { method, message });
+        }
         Err(Fail::Panicked)
     }
 
@@ -436,7 +439,8 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                 return Err(self.diverge(format!("choose unknown method #{}", instance.method.0)));
             };
             self.note_attempt(&instance);
-            let task = self.frames.last().map(|f| f.task.clone()).expect("refine runs inside a frame");
+            let task =
+                self.frames.last().map(|f| f.task.clone()).expect("refine runs inside a frame");
             let frames = self.frames.len();
             let attempts = self.attempts.len();
             let result = match catch_unwind(AssertUnwindSafe(|| {
@@ -520,13 +524,17 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         }
         let frame = self.frames.last().expect("choices happen inside a frame");
         let start = frame.attempts_start;
-        let chosen = match frame.last {
-            // Retry the same instance while its retry count allows.
-            Some(last) if after_failure && !self.exhausted(&self.attempts[last].0, start) => {
-                self.attempts[last].0.clone()
-            }
-            _ => {
-                self.enumerate();
+        let last = frame.last.filter(|_| after_failure);
+        self.enumerate();
+        // Retry the same instance while its retry count allows and it is
+        // still applicable in the current state.
+        let again = last.and_then(|l| {
+            let inst = &self.attempts[l].0;
+            (!self.exhausted(inst, start)).then(|| self.cands.iter().position(|c| c == inst))?
+        });
+        let chosen = match again {
+            Some(k) => self.cands.swap_remove(k),
+            None => {
                 let mut k = 0;
                 while k < self.cands.len() {
                     if self.exhausted(&self.cands[k], start) {
@@ -578,7 +586,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                     self.cands
                         .extend(out.drain(..).map(|params| MethodInstance { method: id, params }));
                 }
-                Err(p) => {
+                Err(p) if self.live_mode => {
                     let message = match p.downcast_ref::<&str>() {
                         Some(s) => (*s).to_string(),
                         None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
@@ -588,6 +596,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                         message,
                     });
                 }
+                Err(_) => {}
             }
         }
     }
@@ -615,9 +624,8 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         }
         self.materialize();
         let domain = self.domain;
-        let executed = catch_unwind(AssertUnwindSafe(|| {
-            self.live.command(domain, &command, &mut self.state)
-        }));
+        let executed =
+            catch_unwind(AssertUnwindSafe(|| self.live.command(domain, &command, &mut self.state)));
         let executed = match executed {
             Ok(Ok(e)) => e,
             Ok(Err(kind)) => return Err(self.set_abort(kind)),
@@ -629,15 +637,14 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             return Err(self.set_abort(AbortKind::TimeLimit));
         }
         let state = &self.state;
-        let reward = match catch_unwind(AssertUnwindSafe(|| {
-            domain.reward(&command, executed.ok, state)
-        })) {
-            Ok(r) => r,
-            Err(p) => {
-                let _ = self.caught(p, format!("reward of {command:?}"));
-                0.0
-            }
-        };
+        let reward =
+            match catch_unwind(AssertUnwindSafe(|| domain.reward(&command, executed.ok, state))) {
+                Ok(r) => r,
+                Err(p) => {
+                    let _ = self.caught(p, format!("reward of {command:?}"));
+                    0.0
+                }
+            };
         self.utility.book(&mut self.earned, executed.cost, reward, self.time);
         if self.record_tail {
             self.tail.push(Entry::Command(CommandRecord {
@@ -686,3 +693,7 @@ impl<D: Domain, L: Live<D>> Context<D> for Runner<'_, D, L> {
         self.domain
     }
 }
+
+#[cfg(test)]
+#[path = "runner_tests.rs"]
+mod tests;

@@ -78,7 +78,9 @@ impl Utility {
 
     /// The paper's decayed reward, checked; failures keep what they earned.
     pub fn decayed(decay: Decay) -> Result<Utility, UtilityError> {
-        for (name, value) in [("c1", decay.c1), ("c2", decay.c2), ("k", decay.k), ("eta", decay.eta.0)] {
+        for (name, value) in
+            [("c1", decay.c1), ("c2", decay.c2), ("k", decay.k), ("eta", decay.eta.0)]
+        {
             let fine = value >= 0.0 && (value.is_finite() || name == "eta");
             if !fine {
                 return Err(UtilityError::Negative { name, value });

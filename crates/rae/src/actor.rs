@@ -285,9 +285,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     }
 
     fn completed(&mut self, id: CommandId, ok: bool, observations: &[D::Observation]) {
-        let Some(i) = self.stacks.iter().position(
-            |s| matches!(s.state, StackState::Waiting { id: w, .. } if w == id),
-        ) else {
+        let Some(i) = self
+            .stacks
+            .iter()
+            .position(|s| matches!(s.state, StackState::Waiting { id: w, .. } if w == id))
+        else {
             self.report.problems.push(Problem::UnknownStatus { id: id.0 });
             self.adopt(observations);
             return;
@@ -316,7 +318,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let command = self.report.commands[log].command.clone();
         let domain = self.domain;
         let state = &self.state;
-        let reward = catch_unwind(AssertUnwindSafe(|| domain.reward(&command, ok, state))).unwrap_or(0.0);
+        let reward =
+            catch_unwind(AssertUnwindSafe(|| domain.reward(&command, ok, state))).unwrap_or(0.0);
         stack.record.entries.push(Entry::Command(CommandRecord {
             command,
             ok,
@@ -334,6 +337,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
 
     /// Re-run stack `i`'s root task up to its next command or decision.
     fn advance(&mut self, i: usize) -> Result<(), ActorError> {
+        self.resumes_now(i);
         loop {
             let now = self.platform.now();
             let (ended, tail, stop_state, request, baseline, panics, divergence, end_state) = {
@@ -369,10 +373,18 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 )
             };
             for p in panics {
-                self.report.problems.push(Problem::Panic { root: i, method: p.method, message: p.message });
+                self.report.problems.push(Problem::Panic {
+                    root: i,
+                    method: p.method,
+                    message: p.message,
+                });
             }
             for (task, cands, pick) in baseline {
-                let by = if matches!(self.settings.mode, Mode::Random) { ChoiceBy::Random } else { ChoiceBy::First };
+                let by = if matches!(self.settings.mode, Mode::Random) {
+                    ChoiceBy::Random
+                } else {
+                    ChoiceBy::First
+                };
                 self.log_decision(i, task, &cands, None, pick, by, now);
             }
             self.stacks[i].record.entries.extend(tail);
@@ -396,13 +408,31 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                             .report
                             .problems
                             .push(Problem::Divergence { root: i, message: d.to_string() }),
-                        (AbortKind::Steps, _) => self.report.problems.push(Problem::StepBudget { root: i }),
+                        (AbortKind::Steps, _) => {
+                            self.report.problems.push(Problem::StepBudget { root: i })
+                        }
                         _ => {}
                     }
                     self.finish(i, Err(Fail::because("the actor stopped this root task")), now);
                     return Ok(());
                 }
             }
+        }
+    }
+
+    /// The body of stack `i` resumes now: what it reads at this point of its
+    /// record is the state and time of now, not of when its last event was
+    /// booked (other stacks may have run in between).
+    fn resumes_now(&mut self, i: usize) {
+        let now = self.platform.now();
+        let stack = &mut self.stacks[i];
+        match stack.record.entries.last_mut() {
+            None => stack.record.start = Arc::new(self.state.clone()),
+            Some(Entry::Command(c)) => {
+                c.state_after = Arc::new(self.state.clone());
+                c.time_after = now - stack.started;
+            }
+            Some(_) => {}
         }
     }
 
@@ -421,7 +451,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             timed_out: false,
         });
         let log = self.report.commands.len() - 1;
-        self.stacks[i].state = StackState::Waiting { id, dispatched: now, deadline: now + timeout, log };
+        self.stacks[i].state =
+            StackState::Waiting { id, dispatched: now, deadline: now + timeout, log };
         Ok(())
     }
 

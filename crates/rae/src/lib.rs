@@ -26,7 +26,5 @@ mod sim;
 
 pub use actor::{Actor, ActorError, ActorSettings, Mode, TaskQueue};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
-pub use report::{
-    CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport,
-};
+pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};

@@ -155,7 +155,12 @@ pub struct RunReport<D: Domain> {
 
 impl<D: Domain> Default for RunReport<D> {
     fn default() -> Self {
-        RunReport { roots: Vec::new(), commands: Vec::new(), decisions: Vec::new(), problems: Vec::new() }
+        RunReport {
+            roots: Vec::new(),
+            commands: Vec::new(),
+            decisions: Vec::new(),
+            problems: Vec::new(),
+        }
     }
 }
 

@@ -70,7 +70,13 @@ impl<D: Domain, W: World<D>> Platform<D> for SimPlatform<D, W> {
             None => Seconds::NEVER,
         };
         self.seq += 1;
-        self.running.push(Running { ends, seq: self.seq, id, command: command.clone(), started: self.clock });
+        self.running.push(Running {
+            ends,
+            seq: self.seq,
+            id,
+            command: command.clone(),
+            started: self.clock,
+        });
         Ok(())
     }
 
@@ -100,7 +106,11 @@ impl<D: Domain, W: World<D>> Platform<D> for SimPlatform<D, W> {
                 self.clock = self.clock.max(tc);
                 let r = self.running.remove(i);
                 let report = self.world.finish(&r.command, r.started, self.clock);
-                Ok(Some(Status::Done { id: r.id, ok: report.ok, observations: report.observations }))
+                Ok(Some(Status::Done {
+                    id: r.id,
+                    ok: report.ok,
+                    observations: report.observations,
+                }))
             }
             _ => {
                 if until.0.is_finite() {

@@ -123,7 +123,9 @@ pub fn plan<D: Domain>(
                 .collect();
             handles
                 .into_iter()
-                .map(|h| h.join().unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into()))))
+                .map(|h| {
+                    h.join().unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())))
+                })
                 .collect()
         })
     };
@@ -199,8 +201,9 @@ fn work<D: Domain>(
         settings.simulate_retries,
         utility.time_limit(),
     );
-    let mut runner = Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
-        .step_budget(settings.step_budget);
+    let mut runner =
+        Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
+            .step_budget(settings.step_budget);
     let mut done = 0u32;
     let mut records = Vec::new();
     let mut panics = Vec::new();

@@ -59,7 +59,9 @@ impl Settings {
     /// A description of what is wrong with these settings, if anything.
     pub fn problem(&self) -> Option<String> {
         if self.rollouts.is_none() && self.deadline_s.is_none() {
-            return Some("neither `rollouts` nor `deadline_s` is set: the call would never end".into());
+            return Some(
+                "neither `rollouts` nor `deadline_s` is set: the call would never end".into(),
+            );
         }
         if self.rollouts == Some(0) {
             return Some("`rollouts` must be at least 1".into());

@@ -40,7 +40,13 @@ fn mix(sig: u64, word: u64) -> u64 {
 }
 
 impl<P: PartialEq + Clone> Sim<P> {
-    pub fn new(rng: Rng, max_depth: u32, exploration: f64, retries: bool, limit: Option<Seconds>) -> Self {
+    pub fn new(
+        rng: Rng,
+        max_depth: u32,
+        exploration: f64,
+        retries: bool,
+        limit: Option<Seconds>,
+    ) -> Self {
         Sim {
             tree: Tree::new(),
             rng,
@@ -152,7 +158,8 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         }
         self.path.push(e);
         self.cursor = self.tree.child(e);
-        self.signature = mix(mix(self.signature, 1 + candidates[pick].method.0 as u64), pick as u64);
+        self.signature =
+            mix(mix(self.signature, 1 + candidates[pick].method.0 as u64), pick as u64);
         Ok(pick)
     }
 

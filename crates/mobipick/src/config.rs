@@ -1,0 +1,195 @@
+//! The static layout and the expert's estimates the planner's models use.
+//! The world's truth is not here: it lives in the scenario and the simulator.
+
+use crate::state::Pose;
+use crate::types::{ObjectClass, Place, TableId};
+use serde::{Deserialize, Serialize};
+
+/// A table: where it stands and how big it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TableSpec {
+    /// Its name in the scenario.
+    pub name: String,
+    /// Centre of the top and its yaw (the robot approaches along +x of the table frame).
+    pub center: Pose,
+    /// Extent along the table's x (depth, towards the robot), metres.
+    pub depth: f64,
+    /// Extent along the table's y (width), metres.
+    pub width: f64,
+    /// Height of the top above the floor, metres.
+    pub height: f64,
+}
+
+impl TableSpec {
+    /// Whether a planar point lies on the table top.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        let (dx, dy) = (x - self.center.x, y - self.center.y);
+        let (s, c) = self.center.theta.sin_cos();
+        let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+        lx.abs() <= self.depth / 2.0 && ly.abs() <= self.width / 2.0
+    }
+
+    /// A pose facing the table from `standoff` metres in front of its near edge.
+    pub fn facing(&self, standoff: f64) -> Pose {
+        let (s, c) = self.center.theta.sin_cos();
+        let back = self.depth / 2.0 + standoff;
+        Pose::new(self.center.x - c * back, self.center.y - s * back, self.center.theta)
+    }
+
+    /// A table-frame offset as a world pose.
+    pub fn local(&self, lx: f64, ly: f64, yaw: f64) -> Pose {
+        let (s, c) = self.center.theta.sin_cos();
+        Pose::new(
+            self.center.x + c * lx - s * ly,
+            self.center.y + s * lx + c * ly,
+            self.center.theta + yaw,
+        )
+    }
+}
+
+/// An object: what it is and what the expert thinks of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectSpec {
+    /// Its name (also its type: each type appears once).
+    pub name: String,
+    /// Tool or box.
+    pub class: ObjectClass,
+    /// R(o): reward for putting it on the target table.
+    pub reward: f64,
+    /// The expert's probability that collecting it (perceive + grasp) succeeds.
+    pub success: f64,
+    /// Bounding box size (x, y, z) in metres.
+    pub size: [f64; 3],
+}
+
+/// The expert's estimates for command costs and outcomes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Estimates {
+    /// Base speed the planner assumes, m/s.
+    pub speed: f64,
+    /// Fixed time per drive (planning, docking), s.
+    pub drive_overhead: f64,
+    /// Probability that a drive reaches its goal.
+    pub nav_success: f64,
+    /// Time of set_arm_joints / move_arm_to_pose, s.
+    pub arm_time: f64,
+    /// Time of perceive_table, s.
+    pub perceive_time: f64,
+    /// Time of read_current_pose, s.
+    pub read_time: f64,
+    /// Time of a grasp, s.
+    pub grasp_time: f64,
+    /// Time of a place, s.
+    pub place_time: f64,
+    /// Time of a store_object (into the box), s.
+    pub store_time: f64,
+    /// Probability that a place or store succeeds.
+    pub place_success: f64,
+    /// Factor on the grasp success of a box that holds objects.
+    pub loaded_box_grasp: f64,
+    /// Probability the operator has released the e-stop after one wait.
+    pub resume_per_wait: f64,
+    /// Seconds of one wait during an e-stop.
+    pub wait_time: u16,
+}
+
+impl Default for Estimates {
+    fn default() -> Self {
+        Estimates {
+            speed: 0.4,
+            drive_overhead: 6.0,
+            nav_success: 0.95,
+            arm_time: 4.0,
+            perceive_time: 5.0,
+            read_time: 3.0,
+            grasp_time: 14.0,
+            place_time: 10.0,
+            store_time: 10.0,
+            place_success: 0.97,
+            loaded_box_grasp: 0.8,
+            resume_per_wait: 0.3,
+            wait_time: 10,
+        }
+    }
+}
+
+/// Camera, viewing poses and distances used by perception.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Perception {
+    /// Horizontal field of view, degrees.
+    pub hfov_deg: f64,
+    /// Vertical field of view, degrees.
+    pub vfov_deg: f64,
+    /// Near clip, metres.
+    pub near: f64,
+    /// Far clip, metres.
+    pub far: f64,
+    /// d_MAX: farthest object distance for fine pose estimation, metres.
+    pub d_max: f64,
+    /// Values of the shoulder pan joint the planner may choose, degrees.
+    pub pan_set: Vec<i16>,
+    /// Values of the shoulder lift joint the planner may choose, degrees.
+    pub lift_set: Vec<i16>,
+    /// The default observation pose (pan, lift), degrees.
+    pub default_view: (i16, i16),
+    /// The wide scan pose of exploration (pan, lift), degrees.
+    pub scan_view: (i16, i16),
+    /// Metres between a table's near edge and the base pose for grasping.
+    pub base_standoff: f64,
+    /// Metres between a table's near edge and the scan pose.
+    pub scan_standoff: f64,
+}
+
+impl Default for Perception {
+    fn default() -> Self {
+        Perception {
+            hfov_deg: 62.8,
+            vfov_deg: 49.7,
+            near: 0.05,
+            far: 3.5,
+            d_max: 1.6,
+            pan_set: vec![-30, -15, 0, 15, 30],
+            lift_set: vec![-70, -60, -50],
+            default_view: (0, -60),
+            scan_view: (0, -90),
+            base_standoff: 0.45,
+            scan_standoff: 1.6,
+        }
+    }
+}
+
+/// The layout the domain knows: tables, objects, the target, the start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Layout {
+    /// Tables, by id.
+    pub tables: Vec<TableSpec>,
+    /// Objects, by id.
+    pub objects: Vec<ObjectSpec>,
+    /// The table objects are collected on.
+    pub target: TableId,
+    /// Where the robot starts.
+    pub start: Pose,
+}
+
+impl Layout {
+    /// The table of an id.
+    pub fn table(&self, tb: TableId) -> &TableSpec {
+        &self.tables[tb.0 as usize]
+    }
+
+    /// The world pose of a named place.
+    pub fn place(&self, p: Place, perception: &Perception) -> Pose {
+        match p {
+            Place::Start => self.start,
+            Place::Base(tb) => self.table(tb).facing(perception.base_standoff),
+            Place::Scan(tb) => self.table(tb).facing(perception.scan_standoff),
+        }
+    }
+
+    /// The table whose top holds a planar point, if any (the symbolic fact `on`).
+    pub fn table_at(&self, x: f64, y: f64) -> Option<TableId> {
+        self.tables.iter().position(|t| t.contains(x, y)).map(|i| TableId(i as u8))
+    }
+}

@@ -1,0 +1,405 @@
+//! The domain: tasks, commands, parameters, observations, and the
+//! planner's command models (the expert's estimates).
+
+use crate::config::{Estimates, Layout, Perception};
+use crate::state::{Pose, State};
+use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
+use crate::view::Viewer;
+use opmodel::{Decay, Domain, Label, Method, Rng, Sampled, Seconds, Utility};
+use serde::{Deserialize, Serialize};
+
+/// The ten tasks of the paper's Table I, plus the e-stop events.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Task {
+    /// Collect every object worth collecting onto the target table (the root).
+    CollectAllObjs(Robot),
+    /// Visit every source table and scan it wide from a distance.
+    Explore(Robot),
+    /// Collect from one (planner-chosen) unvisited source table.
+    CollectObjsFromTable(Robot),
+    /// Collect one object from table tb (with or without the box).
+    CollectObj(Robot, TableId),
+    /// Refine an object's pose estimate (planner chooses pan and lift).
+    Perceive(Robot, ObjId),
+    /// Drive the base to a place.
+    Drive(Robot, Place),
+    /// Perceive and grasp an object on a table.
+    GetObject(Robot, ObjId, TableId),
+    /// Put the held object on a table.
+    PutObject(Robot, ObjId, TableId),
+    /// Carry an object from one table to another.
+    MoveObject(Robot, ObjId, TableId, TableId),
+    /// Put the held object into a box standing on a table.
+    InsertObject(Robot, TableId, ObjId, ObjId),
+    /// Event: the emergency stop was engaged.
+    EStopEngaged(Robot),
+    /// Event: the operator released the emergency stop.
+    EStopReleased(Robot),
+}
+
+/// The eight commands of the paper's Table I, plus a wait used during an e-stop.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Command {
+    /// move(r, l1, l2): drive the base.
+    Move(Robot, Place, Place),
+    /// read_current_pose(r, o, pan, lift): fine pose estimate of one object.
+    ReadCurrentPose(Robot, ObjId, i16, i16),
+    /// grasp(r, o, from_what).
+    Grasp(Robot, ObjId, Surface),
+    /// perceive_table(r, tb, pan, lift): detect every visible object.
+    PerceiveTable(Robot, TableId, i16, i16),
+    /// move_arm_to_pose(r, arm_pose).
+    MoveArmToPose(Robot, ArmPose),
+    /// set_arm_joints(r, pan, lift).
+    SetArmJoints(Robot, i16, i16),
+    /// place(r, o, on_what).
+    Place(Robot, ObjId, TableId),
+    /// store_object(r, tb, o, box).
+    StoreObject(Robot, TableId, ObjId, ObjId),
+    /// Wait this many seconds (an extension: waiting out an e-stop).
+    Wait(Robot, u16),
+}
+
+impl Command {
+    /// Whether the command moves the arm (and so fails during an e-stop).
+    pub fn uses_arm(&self) -> bool {
+        matches!(
+            self,
+            Command::Grasp(..)
+                | Command::MoveArmToPose(..)
+                | Command::SetArmJoints(..)
+                | Command::Place(..)
+                | Command::StoreObject(..)
+        )
+    }
+}
+
+/// The method arguments a task does not bind.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Params {
+    /// None.
+    #[default]
+    None,
+    /// A table (collect_objs_from_table).
+    Table(TableId),
+    /// An object (collect_obj).
+    Obj(ObjId),
+    /// An object and the box to put it in (collect_obj with the box).
+    ObjInBox(ObjId, ObjId),
+    /// A camera pose: shoulder pan and lift, degrees (perceive).
+    View(i16, i16),
+}
+
+/// A state change the robot reports.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Observation {
+    /// The base's localised pose, and the place reached (if it was reached).
+    Base(Pose, Option<Place>),
+    /// An object was detected at this pose (fine: by read_current_pose).
+    Object(ObjId, Pose, bool),
+    /// An object is now in a box.
+    Inside(ObjId, ObjId),
+    /// The held object was put on a table.
+    Placed(ObjId, TableId),
+    /// What the gripper holds.
+    Holding(Option<ObjId>),
+    /// The arm's joints (pan, lift) and posture.
+    Arm(i16, i16, ArmPose),
+    /// The e-stop's state.
+    EStop(bool),
+}
+
+/// The object-collection domain with its layout, estimates and methods.
+pub struct Mobipick {
+    /// Tables, objects, target, start.
+    pub layout: Layout,
+    /// The expert's estimates.
+    pub estimates: Estimates,
+    /// Camera and viewing poses.
+    pub perception: Perception,
+    /// LIMIT of the collection loop: no new collection starts after it, s.
+    pub limit: Seconds,
+    /// The robot.
+    pub robot: Robot,
+    pub(crate) viewer: Viewer,
+    methods: Vec<Method<Mobipick>>,
+}
+
+impl Mobipick {
+    /// The domain for a layout.
+    pub fn new(
+        layout: Layout,
+        estimates: Estimates,
+        perception: Perception,
+        limit: Seconds,
+    ) -> Mobipick {
+        let viewer = Viewer::new(&perception);
+        let methods = crate::methods::all(&perception);
+        Mobipick { layout, estimates, perception, limit, robot: Robot(1), viewer, methods }
+    }
+
+    /// The state before anything is perceived.
+    pub fn initial_state(&self) -> State {
+        let classes: Vec<ObjectClass> = self.layout.objects.iter().map(|o| o.class).collect();
+        State::initial(self.layout.start, self.layout.tables.len(), &classes, self.layout.target)
+    }
+
+    /// The world pose of a place.
+    pub fn place_pose(&self, p: Place) -> Pose {
+        self.layout.place(p, &self.perception)
+    }
+
+    /// The class of an object.
+    pub fn class(&self, o: ObjId) -> ObjectClass {
+        self.layout.objects[o.0 as usize].class
+    }
+
+    /// The paper's utility with these constants.
+    pub fn utility(decay: Decay) -> Result<Utility, opmodel::UtilityError> {
+        Utility::decayed(decay)
+    }
+
+    /// Whether the planner's frustum check passes: `o`'s estimated box fully
+    /// inside the camera frustum at (pan, lift) from the believed base pose.
+    pub fn sees(&self, state: &State, o: ObjId, pan: i16, lift: i16) -> bool {
+        match state.obj(o).pose {
+            Some(pose) => self.viewer.box_visible(
+                state.base,
+                pan,
+                lift,
+                pose,
+                self.layout.objects[o.0 as usize].size,
+                self.table_height(pose),
+            ),
+            None => false,
+        }
+    }
+
+    /// Height of the table under a planar pose (0 on the floor).
+    pub fn table_height(&self, pose: Pose) -> f64 {
+        self.layout.table_at(pose.x, pose.y).map_or(0.0, |t| self.layout.table(t).height)
+    }
+
+    fn drive_time(&self, from: Pose, to: Pose) -> f64 {
+        from.distance(&to) / self.estimates.speed + self.estimates.drive_overhead
+    }
+
+    /// Set `on` from the pose estimate (the symbolic fact derived from poses).
+    pub fn place_belief(&self, state: &mut State, o: ObjId, pose: Pose, fine: bool) {
+        let on = self.layout.table_at(pose.x, pose.y);
+        let b = state.obj_mut(o);
+        b.pose = Some(pose);
+        b.fine = fine;
+        b.on = on;
+        if b.origin.is_none() {
+            b.origin = on;
+        }
+    }
+
+    /// Book the effects of a place on the believed state.
+    fn placed(&self, state: &mut State, o: ObjId, tb: TableId) {
+        let spot = self.layout.table(tb).local(0.0, 0.0, 0.0);
+        state.holding = None;
+        self.place_belief(state, o, spot, false);
+        let b = state.obj_mut(o);
+        b.inside = None;
+        if tb == self.layout.target {
+            for x in std::iter::once(o).chain(state.contents(o).collect::<Vec<_>>()) {
+                state.obj_mut(x).delivered = true;
+                if let Some(origin) = state.obj(x).origin {
+                    state.collected[origin.0 as usize].insert(x);
+                }
+            }
+        }
+    }
+}
+
+impl Domain for Mobipick {
+    type State = State;
+    type Task = Task;
+    type Command = Command;
+    type Params = Params;
+    type Observation = Observation;
+
+    fn methods(&self) -> &[Method<Self>] {
+        &self.methods
+    }
+
+    fn model(&self, command: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
+        let e = &self.estimates;
+        if s.estop && command.uses_arm() {
+            return Sampled::failure(1.0);
+        }
+        match *command {
+            Command::Move(_, _, to) => {
+                let goal = self.place_pose(to);
+                let t = self.drive_time(s.base, goal);
+                if rng.chance(e.nav_success) {
+                    s.base = goal;
+                    s.at = Some(to);
+                    for o in 0..s.n_objects {
+                        s.objects[o as usize].fine = false;
+                    }
+                    Sampled::success(t)
+                } else {
+                    s.at = None;
+                    Sampled::failure(t * 0.5)
+                }
+            }
+            Command::SetArmJoints(_, pan, lift) => {
+                s.pan = pan;
+                s.lift = lift;
+                s.arm = ArmPose::Observe;
+                Sampled::success(e.arm_time)
+            }
+            Command::MoveArmToPose(_, pose) => {
+                s.arm = pose;
+                Sampled::success(e.arm_time)
+            }
+            // The model cannot know what the scan will find: it finds nothing new.
+            Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
+            Command::ReadCurrentPose(_, o, pan, lift) => {
+                let near =
+                    s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max);
+                if near && self.sees(s, o, pan, lift) {
+                    s.obj_mut(o).fine = true;
+                    Sampled::success(e.read_time)
+                } else {
+                    Sampled::failure(e.read_time)
+                }
+            }
+            Command::Grasp(_, o, from) => {
+                let b = *s.obj(o);
+                let reachable = match from {
+                    Surface::Table(tb) => b.on == Some(tb) && s.at == Some(Place::Base(tb)),
+                    Surface::Box(bx) => b.inside == Some(bx),
+                };
+                if s.holding.is_some() || !reachable {
+                    return Sampled::failure(2.0);
+                }
+                let mut p = self.layout.objects[o.0 as usize].success;
+                if s.contents(o).next().is_some() {
+                    p *= e.loaded_box_grasp;
+                }
+                if !b.fine {
+                    p *= 0.5;
+                }
+                if rng.chance(p) {
+                    s.holding = Some(o);
+                    s.obj_mut(o).on = None;
+                    Sampled::success(e.grasp_time)
+                } else {
+                    Sampled::failure(e.grasp_time)
+                }
+            }
+            Command::Place(_, o, tb) => {
+                if s.holding != Some(o) || s.at != Some(Place::Base(tb)) {
+                    return Sampled::failure(2.0);
+                }
+                if rng.chance(e.place_success) {
+                    self.placed(s, o, tb);
+                    Sampled::success(e.place_time)
+                } else {
+                    Sampled::failure(e.place_time)
+                }
+            }
+            Command::StoreObject(_, tb, o, bx) => {
+                let box_here = s.obj(bx).on == Some(tb) && s.at == Some(Place::Base(tb));
+                if s.holding != Some(o) || !box_here {
+                    return Sampled::failure(2.0);
+                }
+                if rng.chance(e.place_success) {
+                    s.holding = None;
+                    let b = s.obj_mut(o);
+                    b.inside = Some(bx);
+                    b.on = None;
+                    Sampled::success(e.store_time)
+                } else {
+                    Sampled::failure(e.store_time)
+                }
+            }
+            Command::Wait(_, secs) => {
+                if s.estop && rng.chance(e.resume_per_wait) {
+                    s.estop = false;
+                    return Sampled::success(f64::from(secs)).labelled(Label(2));
+                }
+                Sampled::success(f64::from(secs))
+            }
+        }
+    }
+
+    fn reward(&self, command: &Command, ok: bool, after: &State) -> f64 {
+        match *command {
+            Command::Place(_, o, tb) if ok && tb == self.layout.target => {
+                let contents: f64 =
+                    after.contents(o).map(|x| self.layout.objects[x.0 as usize].reward).sum();
+                self.layout.objects[o.0 as usize].reward + contents
+            }
+            _ => 0.0,
+        }
+    }
+
+    fn observe(&self, s: &mut State, obs: &Observation) {
+        match *obs {
+            Observation::Base(pose, at) => {
+                if pose.distance(&s.base) > 1e-9 {
+                    for o in 0..s.n_objects {
+                        s.objects[o as usize].fine = false;
+                    }
+                }
+                s.base = pose;
+                s.at = at;
+            }
+            Observation::Object(o, pose, fine) => {
+                if (o.0) < s.n_objects {
+                    self.place_belief(s, o, pose, fine);
+                }
+            }
+            Observation::Inside(o, bx) => {
+                if (o.0) < s.n_objects {
+                    let b = s.obj_mut(o);
+                    b.inside = Some(bx);
+                    b.on = None;
+                }
+            }
+            Observation::Placed(o, tb) => {
+                if (o.0) < s.n_objects && (tb.0) < s.n_tables {
+                    self.placed(s, o, tb);
+                }
+            }
+            Observation::Holding(h) => {
+                s.holding = h;
+                if let Some(o) = h {
+                    s.obj_mut(o).on = None;
+                    s.obj_mut(o).inside = None;
+                }
+            }
+            Observation::Arm(pan, lift, pose) => {
+                s.pan = pan;
+                s.lift = lift;
+                s.arm = pose;
+            }
+            Observation::EStop(on) => s.estop = on,
+        }
+    }
+
+    fn heuristic(&self, _task: &Task, s: &State) -> f64 {
+        // An optimistic share of what is still known and not yet delivered:
+        // half of each reward, weighted by the expert's success estimate.
+        s.object_ids()
+            .filter(|&o| !s.obj(o).delivered && s.obj(o).pose.is_some())
+            .map(|o| {
+                let spec = &self.layout.objects[o.0 as usize];
+                0.5 * spec.reward * spec.success
+            })
+            .sum()
+    }
+
+    fn timeout(&self, command: &Command) -> Seconds {
+        match command {
+            Command::Move(..) => Seconds(240.0),
+            Command::Wait(_, s) => Seconds(f64::from(*s) + 30.0),
+            _ => Seconds(90.0),
+        }
+    }
+}

@@ -1,0 +1,236 @@
+//! The refinement methods: the paper's listings in Rust. The actor runs
+//! them for real and the planner runs them in simulation; neither is
+//! visible from here.
+
+use crate::config::Perception;
+use crate::domain::{Command, Mobipick, Params, Task};
+use crate::state::State;
+use crate::types::{ArmPose, Place, Robot, Surface, TableId};
+use opmodel::{Context, Fail, Method, Outcome};
+
+type Cx<'a> = dyn Context<Mobipick> + 'a;
+
+/// How many waits an arm command sits through during one e-stop before it gives up.
+const MAX_WAITS: u32 = 60;
+
+fn wrong_task() -> Fail {
+    Fail::because("method called for a task it does not refine")
+}
+
+/// Run an arm command; while the e-stop is engaged, wait for the operator
+/// and try again instead of failing the method (trial 3.1).
+fn arm(cx: &mut Cx<'_>, command: Command) -> Outcome {
+    let mut waits = 0;
+    loop {
+        match cx.command(command.clone()) {
+            Ok(()) => return Ok(()),
+            Err(f) if f.is_abort() || !cx.state().estop => return Err(f),
+            Err(f) => {
+                let (robot, secs) = (cx.domain().robot, cx.domain().estimates.wait_time);
+                while cx.state().estop {
+                    if waits >= MAX_WAITS {
+                        return Err(f);
+                    }
+                    cx.command(Command::Wait(robot, secs))?;
+                    waits += 1;
+                }
+            }
+        }
+    }
+}
+
+fn drive(cx: &mut Cx<'_>, r: Robot, to: Place) -> Outcome {
+    if cx.state().at == Some(to) {
+        return Ok(());
+    }
+    cx.task(Task::Drive(r, to))
+}
+
+fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::CollectAllObjs(r) = *t else { return Err(wrong_task()) };
+    cx.task(Task::Explore(r))?;
+    loop {
+        if cx.time() > cx.domain().limit {
+            break;
+        }
+        let left = cx.state().tables_left().next().is_some();
+        if !left || cx.task(Task::CollectObjsFromTable(r)).is_err() {
+            break;
+        }
+    }
+    Ok(())
+}
+
+fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::Explore(r) = *t else { return Err(wrong_task()) };
+    let (target, n, scan) = (
+        cx.domain().layout.target,
+        cx.domain().layout.tables.len(),
+        cx.domain().perception.scan_view,
+    );
+    for tb in (0..n as u8).map(TableId).filter(|&tb| tb != target) {
+        // A table the base cannot reach is skipped, not fatal.
+        if drive(cx, r, Place::Scan(tb)).is_err() {
+            continue;
+        }
+        arm(cx, Command::MoveArmToPose(r, ArmPose::Scan))?;
+        cx.command(Command::PerceiveTable(r, tb, scan.0, scan.1))?;
+    }
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::CollectObjsFromTable(r), Params::Table(tb)) = (t, p) else {
+        return Err(wrong_task());
+    };
+    let (r, tb) = (*r, *tb);
+    drive(cx, r, Place::Base(tb))?;
+    let view = cx.domain().perception.default_view;
+    arm(cx, Command::SetArmJoints(r, view.0, view.1))?;
+    cx.command(Command::PerceiveTable(r, tb, view.0, view.1))?;
+    cx.state_mut().visit(tb);
+    while cx.time() <= cx.domain().limit {
+        if cx.state().collectable(tb).next().is_none() {
+            break;
+        }
+        cx.task(Task::CollectObj(r, tb))?;
+        drive(cx, r, Place::Base(tb))?;
+    }
+    let s = cx.state();
+    let loaded = s.boxes_on(tb).find(|&b| s.contents(b).next().is_some());
+    if let Some(b) = loaded {
+        let target = s.target;
+        cx.task(Task::MoveObject(r, b, tb, target))?;
+    }
+    Ok(())
+}
+
+fn collect_obj_without_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::CollectObj(r, tb), Params::Obj(o)) = (t, p) else { return Err(wrong_task()) };
+    let (r, tb, o) = (*r, *tb, *o);
+    cx.task(Task::GetObject(r, o, tb))?;
+    let target = cx.state().target;
+    drive(cx, r, Place::Base(target))?;
+    cx.task(Task::PutObject(r, o, target))
+}
+
+fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::CollectObj(r, tb), Params::ObjInBox(o, b)) = (t, p) else {
+        return Err(wrong_task());
+    };
+    let (r, tb, o, b) = (*r, *tb, *o, *b);
+    cx.task(Task::GetObject(r, o, tb))?;
+    cx.task(Task::InsertObject(r, tb, o, b))
+}
+
+fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::Perceive(r, o), Params::View(pan, lift)) = (t, p) else { return Err(wrong_task()) };
+    let (r, o, pan, lift) = (*r, *o, *pan, *lift);
+    arm(cx, Command::SetArmJoints(r, pan, lift))?;
+    let s = cx.state();
+    let near =
+        s.obj(o).pose.is_some_and(|pose| pose.distance(&s.base) <= cx.domain().perception.d_max);
+    if !near {
+        return Err(Fail::because("object farther than d_MAX"));
+    }
+    cx.command(Command::ReadCurrentPose(r, o, pan, lift))
+}
+
+fn drive_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::Drive(r, to) = *t else { return Err(wrong_task()) };
+    if cx.state().arm != ArmPose::Transport {
+        arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))?;
+    }
+    let from = cx.state().at.unwrap_or(Place::Start);
+    cx.command(Command::Move(r, from, to))
+}
+
+fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::GetObject(r, o, tb) = *t else { return Err(wrong_task()) };
+    if cx.state().holding.is_some() {
+        return Err(Fail::because("the gripper is not free"));
+    }
+    cx.task(Task::Perceive(r, o))?;
+    arm(cx, Command::Grasp(r, o, Surface::Table(tb)))?;
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+fn put_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::PutObject(r, o, tb) = *t else { return Err(wrong_task()) };
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Place))?;
+    arm(cx, Command::Place(r, o, tb))?;
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+fn move_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::MoveObject(r, o, from, to) = *t else { return Err(wrong_task()) };
+    cx.task(Task::GetObject(r, o, from))?;
+    drive(cx, r, Place::Base(to))?;
+    cx.task(Task::PutObject(r, o, to))
+}
+
+fn insert_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::InsertObject(r, tb, o, b) = *t else { return Err(wrong_task()) };
+    arm(cx, Command::StoreObject(r, tb, o, b))
+}
+
+fn on_estop(cx: &mut Cx<'_>, _t: &Task, _p: &Params) -> Outcome {
+    cx.state_mut().estop = true;
+    Ok(())
+}
+
+fn on_release(cx: &mut Cx<'_>, _t: &Task, _p: &Params) -> Outcome {
+    cx.state_mut().estop = false;
+    Ok(())
+}
+
+/// Every method, in the order their instances are enumerated.
+pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
+    // The default view first: the no-planning baseline takes it.
+    let mut views = vec![perception.default_view];
+    for &pan in &perception.pan_set {
+        for &lift in &perception.lift_set {
+            if (pan, lift) != perception.default_view {
+                views.push((pan, lift));
+            }
+        }
+    }
+    vec![
+        Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
+        Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
+        Method::new(
+            "collect_objs_from_table",
+            |t| matches!(t, Task::CollectObjsFromTable(_)),
+            collect_objs_from_table,
+        )
+        // {tb | not_visited(tb), tb != target}, with something known to collect.
+        .params(|_t, s: &State, out| out.extend(s.tables_left().map(Params::Table))),
+        Method::new("collect_obj", |t| matches!(t, Task::CollectObj(..)), collect_obj_without_box)
+            .params(|t, s: &State, out| {
+                if let Task::CollectObj(_, tb) = *t {
+                    out.extend(s.collectable(tb).map(Params::Obj));
+                }
+            }),
+        Method::new(
+            "collect_obj_with_box",
+            |t| matches!(t, Task::CollectObj(..)),
+            collect_obj_with_box,
+        )
+        .params(|t, s: &State, out| {
+            if let Task::CollectObj(_, tb) = *t {
+                for o in s.collectable(tb) {
+                    out.extend(s.boxes_on(tb).map(|b| Params::ObjInBox(o, b)));
+                }
+            }
+        }),
+        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
+            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
+        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
+        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method),
+        Method::new("put_object", |t| matches!(t, Task::PutObject(..)), put_object_method),
+        Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method),
+        Method::new("insert_object", |t| matches!(t, Task::InsertObject(..)), insert_object_method),
+        Method::new("on_estop_engaged", |t| matches!(t, Task::EStopEngaged(_)), on_estop),
+        Method::new("on_estop_released", |t| matches!(t, Task::EStopReleased(_)), on_release),
+    ]
+}

@@ -1,0 +1,628 @@
+//! Scenario files (TOML): the layout, the expert's estimates, the world's
+//! truth, injected faults and settings of one trial, checked field by field
+//! with the line of anything wrong.
+
+use crate::config::{Estimates, Layout, ObjectSpec, Perception, TableSpec};
+use crate::state::Pose;
+use crate::types::{ObjectClass, TableId, MAX_OBJECTS, MAX_TABLES};
+use opmodel::{Decay, Seconds};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use thiserror::Error;
+use toml::Spanned;
+
+/// A scenario file could not be used.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{file}: {source}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML or a field has the wrong type or name.
+    #[error("{file}:{line}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// Line of the problem (1-based; 0 if unknown).
+        line: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A field has a value that makes no sense.
+    #[error("{file}:{line}: `{field}`: {message}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// Line of the field.
+        line: usize,
+        /// The field, as a path (`objects[2].reward`).
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+}
+
+/// The world's truth: how the simulated robot really behaves (the planner
+/// never sees these numbers).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Truth {
+    /// True base speed, m/s.
+    pub speed: f64,
+    /// True fixed time per drive, s.
+    pub drive_overhead: f64,
+    /// Probability that a drive fails on its own (besides injected faults).
+    pub nav_failure: f64,
+    /// Standard deviation of the localisation error after a drive, m.
+    pub localization_noise: f64,
+    /// Standard deviation of the heading error after a drive, rad.
+    pub heading_noise: f64,
+    /// Standard deviation of pose estimates from the wide scan, m.
+    pub scan_noise: f64,
+    /// Standard deviation of pose estimates from fine perception, m.
+    pub fine_noise: f64,
+    /// Farthest distance at which the detector ever fires, m.
+    pub detect_range: f64,
+    /// Relative spread of command durations (uniform ±).
+    pub duration_jitter: f64,
+    /// True time of arm motions, s.
+    pub arm_time: f64,
+    /// True time of perceive_table, s.
+    pub perceive_time: f64,
+    /// True time of read_current_pose, s.
+    pub read_time: f64,
+    /// True time of a grasp, s.
+    pub grasp_time: f64,
+    /// True time of a place, s.
+    pub place_time: f64,
+    /// True time of storing into the box, s.
+    pub store_time: f64,
+    /// Probability that a place or store works.
+    pub place_success: f64,
+    /// Grasp success lost per centimetre of pose error.
+    pub grasp_error_penalty: f64,
+    /// Factor on grasp success for a box holding objects.
+    pub loaded_box_grasp: f64,
+}
+
+impl Default for Truth {
+    fn default() -> Self {
+        Truth {
+            speed: 0.35,
+            drive_overhead: 8.0,
+            nav_failure: 0.02,
+            localization_noise: 0.03,
+            heading_noise: 0.02,
+            scan_noise: 0.06,
+            fine_noise: 0.008,
+            detect_range: 3.2,
+            duration_jitter: 0.15,
+            arm_time: 5.0,
+            perceive_time: 6.0,
+            read_time: 3.0,
+            grasp_time: 16.0,
+            place_time: 11.0,
+            store_time: 11.0,
+            place_success: 0.98,
+            grasp_error_penalty: 0.04,
+            loaded_box_grasp: 0.75,
+        }
+    }
+}
+
+/// Where an object really is, and how it really behaves.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectTruth {
+    /// The table it stands on.
+    pub table: TableId,
+    /// Its true pose (world frame).
+    pub pose: Pose,
+    /// True probability that a grasp of it works (with a perfect estimate).
+    pub grasp: f64,
+    /// Detection confidence at the best distance and angle (0..1).
+    pub visibility: f64,
+    /// How fast confidence falls with the viewing angle (0: not at all).
+    pub angle_sensitivity: f64,
+    /// Distance of the best detections, m.
+    pub best_distance: f64,
+}
+
+/// A fault injected into the world.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Fault {
+    /// The next `count` drives to a table's base pose fail (after exploration if `after_explore`).
+    Navigation {
+        /// The table.
+        table: TableId,
+        /// How many drives fail.
+        count: u32,
+        /// Only drives after the exploration scans count.
+        after_explore: bool,
+    },
+    /// The e-stop engages at `at` and the operator releases it `duration` later.
+    EStop {
+        /// When, simulated seconds.
+        at: f64,
+        /// For how long, simulated seconds.
+        duration: f64,
+    },
+}
+
+/// Planner settings in a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlannerSpec {
+    /// Rollouts per decision.
+    pub rollouts: u32,
+    /// Depth limit.
+    pub depth: u32,
+    /// UCB exploration constant.
+    pub exploration: f64,
+    /// Parallel workers.
+    pub workers: usize,
+}
+
+impl Default for PlannerSpec {
+    fn default() -> Self {
+        PlannerSpec { rollouts: 100, depth: 250, exploration: 2.0, workers: 1 }
+    }
+}
+
+/// A checked scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Trial id ("1.1").
+    pub trial: String,
+    /// Description.
+    pub name: String,
+    /// Seed of the run.
+    pub seed: u64,
+    /// The layout the domain knows.
+    pub layout: Layout,
+    /// The expert's estimates.
+    pub estimates: Estimates,
+    /// Camera and views.
+    pub perception: Perception,
+    /// The world's truth.
+    pub truth: Truth,
+    /// Per-object truth, by object id.
+    pub objects: Vec<ObjectTruth>,
+    /// Injected faults.
+    pub faults: Vec<Fault>,
+    /// Utility constants.
+    pub decay: Decay,
+    /// LIMIT of the collection loop, s.
+    pub limit: Seconds,
+    /// Planner settings.
+    pub planner: PlannerSpec,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    trial: Spanned<String>,
+    name: String,
+    #[serde(default)]
+    seed: u64,
+    utility: Spanned<RawUtility>,
+    limit: Spanned<f64>,
+    #[serde(default)]
+    planner: PlannerSpec,
+    start: RawPose,
+    #[serde(default)]
+    estimates: Estimates,
+    #[serde(default)]
+    perception: Perception,
+    #[serde(default)]
+    truth: Truth,
+    tables: Vec<RawTable>,
+    objects: Vec<RawObject>,
+    #[serde(default)]
+    faults: Vec<Spanned<RawFault>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawUtility {
+    c1: f64,
+    c2: f64,
+    k: f64,
+    eta: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPose {
+    x: f64,
+    y: f64,
+    #[serde(default)]
+    theta: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTable {
+    name: Spanned<String>,
+    x: f64,
+    y: f64,
+    #[serde(default)]
+    yaw_deg: f64,
+    depth: Spanned<f64>,
+    width: Spanned<f64>,
+    #[serde(default = "default_height")]
+    height: Spanned<f64>,
+    #[serde(default)]
+    target: bool,
+}
+
+fn default_height() -> Spanned<f64> {
+    Spanned::new(0..0, 0.72)
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    name: Spanned<String>,
+    class: ObjectClass,
+    reward: Option<Spanned<f64>>,
+    success: Spanned<f64>,
+    size: Option<Spanned<[f64; 3]>>,
+    table: Spanned<String>,
+    x: Spanned<f64>,
+    y: Spanned<f64>,
+    #[serde(default)]
+    yaw_deg: f64,
+    grasp: Spanned<f64>,
+    #[serde(default = "one")]
+    visibility: Spanned<f64>,
+    #[serde(default)]
+    angle_sensitivity: f64,
+    #[serde(default = "best_distance")]
+    best_distance: f64,
+}
+
+fn one() -> Spanned<f64> {
+    Spanned::new(0..0, 1.0)
+}
+
+fn best_distance() -> f64 {
+    1.0
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum RawFault {
+    Navigation {
+        table: String,
+        count: u32,
+        #[serde(default)]
+        after_explore: bool,
+    },
+    EStop {
+        at: f64,
+        duration: f64,
+    },
+}
+
+impl Default for RawPose {
+    fn default() -> Self {
+        RawPose { x: 0.0, y: 0.0, theta: 0.0 }
+    }
+}
+
+struct Checker<'s> {
+    file: String,
+    text: &'s str,
+}
+
+impl Checker<'_> {
+    fn line(&self, span: std::ops::Range<usize>) -> usize {
+        if span.start == 0 && span.end == 0 {
+            return 0;
+        }
+        self.text[..span.start.min(self.text.len())].matches('\n').count() + 1
+    }
+
+    fn invalid<T>(
+        &self,
+        field: impl Into<String>,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Result<T, ScenarioError> {
+        Err(ScenarioError::Invalid {
+            file: self.file.clone(),
+            line: self.line(span),
+            field: field.into(),
+            message: message.into(),
+        })
+    }
+
+    fn probability(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
+        let x = *v.get_ref();
+        if (0.0..=1.0).contains(&x) {
+            Ok(x)
+        } else {
+            self.invalid(field, v.span(), format!("must be a probability in [0, 1], got {x}"))
+        }
+    }
+
+    fn positive(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
+        let x = *v.get_ref();
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            self.invalid(field, v.span(), format!("must be a positive number, got {x}"))
+        }
+    }
+}
+
+impl Scenario {
+    /// Read and check a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| ScenarioError::Io { file: file.clone(), source })?;
+        Scenario::parse(&file, &text)
+    }
+
+    /// Check a scenario given as text (`file` names it in errors).
+    pub fn parse(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+        let ck = Checker { file: file.to_string(), text };
+        let raw: RawScenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            file: file.to_string(),
+            line: e.span().map_or(0, |s| ck.line(s)),
+            message: e.message().to_string(),
+        })?;
+        let trial = raw.trial.get_ref().trim().to_string();
+        if trial.is_empty() {
+            return ck.invalid("trial", raw.trial.span(), "must name the trial, e.g. \"1.1\"");
+        }
+        let u = raw.utility.get_ref();
+        let decay = Decay { c1: u.c1, c2: u.c2, k: u.k, eta: Seconds(u.eta) };
+        if let Err(e) = opmodel::Utility::decayed(decay) {
+            return ck.invalid("utility", raw.utility.span(), e.to_string());
+        }
+        let limit = ck.positive("limit".into(), &raw.limit)?;
+
+        if raw.tables.is_empty() || raw.tables.len() > MAX_TABLES {
+            return ck.invalid(
+                "tables",
+                0..0,
+                format!("between 1 and {MAX_TABLES} tables are needed, got {}", raw.tables.len()),
+            );
+        }
+        let mut tables = Vec::new();
+        let mut target = None;
+        for (i, t) in raw.tables.iter().enumerate() {
+            let name = t.name.get_ref().clone();
+            if tables.iter().any(|x: &TableSpec| x.name == name) {
+                return ck.invalid(
+                    format!("tables[{i}].name"),
+                    t.name.span(),
+                    format!("table `{name}` is defined twice"),
+                );
+            }
+            let depth = ck.positive(format!("tables[{i}].depth"), &t.depth)?;
+            let width = ck.positive(format!("tables[{i}].width"), &t.width)?;
+            let height = ck.positive(format!("tables[{i}].height"), &t.height)?;
+            if t.target {
+                if target.is_some() {
+                    return ck.invalid(
+                        format!("tables[{i}].target"),
+                        t.name.span(),
+                        "only one table can be the target",
+                    );
+                }
+                target = Some(TableId(i as u8));
+            }
+            tables.push(TableSpec {
+                name,
+                center: Pose::new(t.x, t.y, t.yaw_deg.to_radians()),
+                depth,
+                width,
+                height,
+            });
+        }
+        let Some(target) = target else {
+            return ck.invalid("tables", 0..0, "no table has `target = true`");
+        };
+
+        if raw.objects.is_empty() || raw.objects.len() > MAX_OBJECTS {
+            return ck.invalid(
+                "objects",
+                0..0,
+                format!(
+                    "between 1 and {MAX_OBJECTS} objects are needed, got {}",
+                    raw.objects.len()
+                ),
+            );
+        }
+        let mut objects = Vec::new();
+        let mut truths = Vec::new();
+        for (i, o) in raw.objects.iter().enumerate() {
+            let name = o.name.get_ref().clone();
+            if objects.iter().any(|x: &ObjectSpec| x.name == name) {
+                return ck.invalid(
+                    format!("objects[{i}].name"),
+                    o.name.span(),
+                    format!("object `{name}` is defined twice (each type appears once)"),
+                );
+            }
+            let (reward, rspan) =
+                o.reward.as_ref().map_or((0.0, o.name.span()), |r| (*r.get_ref(), r.span()));
+            if !(reward.is_finite() && reward >= 0.0) {
+                return ck.invalid(
+                    format!("objects[{i}].reward"),
+                    rspan,
+                    format!("must be >= 0, got {reward}"),
+                );
+            }
+            if o.class == ObjectClass::Box && reward != 0.0 {
+                return ck.invalid(
+                    format!("objects[{i}].reward"),
+                    rspan,
+                    "a box carries no reward of its own",
+                );
+            }
+            let success = ck.probability(format!("objects[{i}].success"), &o.success)?;
+            let grasp = ck.probability(format!("objects[{i}].grasp"), &o.grasp)?;
+            let visibility = ck.probability(format!("objects[{i}].visibility"), &o.visibility)?;
+            let size = match &o.size {
+                Some(s) => {
+                    let v = *s.get_ref();
+                    if v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+                        return ck.invalid(
+                            format!("objects[{i}].size"),
+                            s.span(),
+                            "every extent must be positive (metres)",
+                        );
+                    }
+                    v
+                }
+                None => match geometry::sizes::by_name(&name) {
+                    Some(v) => [v.x, v.y, v.z],
+                    None => {
+                        return ck.invalid(
+                            format!("objects[{i}].size"),
+                            o.name.span(),
+                            format!(
+                                "no known size for `{name}`: give `size = [x, y, z]` in metres"
+                            ),
+                        );
+                    }
+                },
+            };
+            let tname = o.table.get_ref();
+            let Some(ti) = tables.iter().position(|t| &t.name == tname) else {
+                return ck.invalid(
+                    format!("objects[{i}].table"),
+                    o.table.span(),
+                    format!("no table named `{tname}`"),
+                );
+            };
+            let table = &tables[ti];
+            let (lx, ly) = (*o.x.get_ref(), *o.y.get_ref());
+            if lx.abs() > table.depth / 2.0 {
+                return ck.invalid(
+                    format!("objects[{i}].x"),
+                    o.x.span(),
+                    format!("{lx} m is off table `{tname}` (depth {} m)", table.depth),
+                );
+            }
+            if ly.abs() > table.width / 2.0 {
+                return ck.invalid(
+                    format!("objects[{i}].y"),
+                    o.y.span(),
+                    format!("{ly} m is off table `{tname}` (width {} m)", table.width),
+                );
+            }
+            objects.push(ObjectSpec { name, class: o.class, reward, success, size });
+            truths.push(ObjectTruth {
+                table: TableId(ti as u8),
+                pose: table.local(lx, ly, o.yaw_deg.to_radians()),
+                grasp,
+                visibility,
+                angle_sensitivity: o.angle_sensitivity.max(0.0),
+                best_distance: o.best_distance.max(0.1),
+            });
+        }
+
+        let mut faults = Vec::new();
+        for (i, f) in raw.faults.iter().enumerate() {
+            faults.push(match f.get_ref() {
+                RawFault::Navigation { table, count, after_explore } => {
+                    let Some(ti) = tables.iter().position(|t| &t.name == table) else {
+                        return ck.invalid(
+                            format!("faults[{i}].table"),
+                            f.span(),
+                            format!("no table named `{table}`"),
+                        );
+                    };
+                    Fault::Navigation {
+                        table: TableId(ti as u8),
+                        count: *count,
+                        after_explore: *after_explore,
+                    }
+                }
+                RawFault::EStop { at, duration } => {
+                    if !(at.is_finite() && *at >= 0.0 && duration.is_finite() && *duration > 0.0) {
+                        return ck.invalid(
+                            format!("faults[{i}]"),
+                            f.span(),
+                            "an e-stop needs `at` >= 0 and `duration` > 0 seconds",
+                        );
+                    }
+                    Fault::EStop { at: *at, duration: *duration }
+                }
+            });
+        }
+        let p = &raw.perception;
+        if p.pan_set.is_empty() || p.lift_set.is_empty() {
+            return ck.invalid(
+                "perception.pan_set",
+                0..0,
+                "pan_set and lift_set need at least one value each",
+            );
+        }
+        if !(p.d_max > 0.0
+            && p.hfov_deg > 0.0
+            && p.hfov_deg < 180.0
+            && p.vfov_deg > 0.0
+            && p.vfov_deg < 180.0
+            && p.near > 0.0
+            && p.far > p.near)
+        {
+            return ck.invalid(
+                "perception",
+                0..0,
+                "camera needs 0 < fov < 180 degrees, 0 < near < far and d_max > 0",
+            );
+        }
+        if raw.planner.rollouts == 0 || raw.planner.depth == 0 || raw.planner.workers == 0 {
+            return ck.invalid("planner", 0..0, "rollouts, depth and workers must be at least 1");
+        }
+        let e = &raw.estimates;
+        if !(e.speed > 0.0 && raw.truth.speed > 0.0) {
+            return ck.invalid("estimates.speed", 0..0, "speeds must be positive");
+        }
+        Ok(Scenario {
+            trial,
+            name: raw.name,
+            seed: raw.seed,
+            layout: Layout {
+                tables,
+                objects,
+                target,
+                start: Pose::new(raw.start.x, raw.start.y, raw.start.theta),
+            },
+            estimates: raw.estimates,
+            perception: raw.perception,
+            truth: raw.truth,
+            objects: truths,
+            faults,
+            decay,
+            limit: Seconds(limit),
+            planner: raw.planner,
+        })
+    }
+
+    /// The domain this scenario describes.
+    pub fn domain(&self) -> crate::Mobipick {
+        crate::Mobipick::new(
+            self.layout.clone(),
+            self.estimates.clone(),
+            self.perception.clone(),
+            self.limit,
+        )
+    }
+
+    /// The utility of this scenario (Eq. 1 with its constants).
+    pub fn utility(&self) -> opmodel::Utility {
+        opmodel::Utility::decayed(self.decay).expect("checked when the scenario was loaded")
+    }
+}

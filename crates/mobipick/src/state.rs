@@ -1,0 +1,194 @@
+//! The state variables of the paper's Table I, in a fixed-size layout so
+//! that the planner's state copies are a plain memory copy.
+
+use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, TableId, MAX_OBJECTS, MAX_TABLES};
+use serde::{Deserialize, Serialize};
+
+/// A planar pose (x, y in metres, theta in radians), the paper's P_B and P_O.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// Heading (rad).
+    pub theta: f64,
+}
+
+impl Pose {
+    /// A pose.
+    pub const fn new(x: f64, y: f64, theta: f64) -> Pose {
+        Pose { x, y, theta }
+    }
+
+    /// Planar distance to another pose.
+    pub fn distance(&self, other: &Pose) -> f64 {
+        (self.x - other.x).hypot(self.y - other.y)
+    }
+
+    /// As the geometry crate's planar pose.
+    pub fn to_geometry(self) -> geometry::Pose2 {
+        geometry::Pose2::new(self.x, self.y, self.theta)
+    }
+}
+
+/// What the robot believes about one object.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Belief {
+    /// C_O: the object's class.
+    pub class: ObjectClass,
+    /// Estimated pose (P_O); `None` until perceived.
+    pub pose: Option<Pose>,
+    /// Whether the estimate was refined by fine perception (read_current_pose).
+    pub fine: bool,
+    /// on(o, tb), derived from the estimated pose.
+    pub on: Option<TableId>,
+    /// in(o, box).
+    pub inside: Option<ObjId>,
+    /// The table it was first seen on (for collected(tb)).
+    pub origin: Option<TableId>,
+    /// Whether it stands on the target table.
+    pub delivered: bool,
+}
+
+impl Belief {
+    /// Nothing known yet about an object of this class.
+    pub const fn unknown(class: ObjectClass) -> Belief {
+        Belief {
+            class,
+            pose: None,
+            fine: false,
+            on: None,
+            inside: None,
+            origin: None,
+            delivered: false,
+        }
+    }
+}
+
+/// The state variables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// P_B: the robot's believed base pose.
+    pub base: Pose,
+    /// The named place the base was last sent to and reached.
+    pub at: Option<Place>,
+    /// Beliefs about objects (first `n_objects` used).
+    pub objects: [Belief; MAX_OBJECTS],
+    /// Number of objects in the scenario.
+    pub n_objects: u8,
+    /// The target table.
+    pub target: TableId,
+    /// Number of tables in the scenario.
+    pub n_tables: u8,
+    /// What the gripper holds.
+    pub holding: Option<ObjId>,
+    /// not_visited(tb), one bit per table.
+    pub not_visited: u8,
+    /// collected(tb): objects from tb now on the target table.
+    pub collected: [ObjSet; MAX_TABLES],
+    /// Shoulder pan joint, degrees.
+    pub pan: i16,
+    /// Shoulder lift joint, degrees.
+    pub lift: i16,
+    /// The arm's named posture.
+    pub arm: ArmPose,
+    /// Whether the emergency stop is engaged.
+    pub estop: bool,
+}
+
+impl State {
+    /// A state with nothing perceived, every table unvisited, the robot at
+    /// `start`; `classes` are the objects' classes (at most [`MAX_OBJECTS`]).
+    pub fn initial(
+        start: Pose,
+        n_tables: usize,
+        classes: &[ObjectClass],
+        target: TableId,
+    ) -> State {
+        let mut objects = [Belief::unknown(ObjectClass::Tool); MAX_OBJECTS];
+        for (b, c) in objects.iter_mut().zip(classes) {
+            b.class = *c;
+        }
+        let n_tables = n_tables.min(MAX_TABLES);
+        State {
+            base: start,
+            at: Some(Place::Start),
+            objects,
+            n_objects: classes.len().min(MAX_OBJECTS) as u8,
+            target,
+            n_tables: n_tables as u8,
+            holding: None,
+            not_visited: if n_tables >= 8 { u8::MAX } else { (1u8 << n_tables) - 1 },
+            collected: [ObjSet::default(); MAX_TABLES],
+            pan: 0,
+            lift: 0,
+            arm: ArmPose::Transport,
+            estop: false,
+        }
+    }
+
+    /// The belief about `o`.
+    pub fn obj(&self, o: ObjId) -> &Belief {
+        &self.objects[o.0 as usize]
+    }
+
+    /// The belief about `o`, to assign.
+    pub fn obj_mut(&mut self, o: ObjId) -> &mut Belief {
+        &mut self.objects[o.0 as usize]
+    }
+
+    /// All object ids.
+    pub fn object_ids(&self) -> impl Iterator<Item = ObjId> {
+        (0..self.n_objects).map(ObjId)
+    }
+
+    /// All table ids.
+    pub fn table_ids(&self) -> impl Iterator<Item = TableId> {
+        (0..self.n_tables).map(TableId)
+    }
+
+    /// not_visited(tb).
+    pub fn is_unvisited(&self, tb: TableId) -> bool {
+        self.not_visited & (1 << tb.0) != 0
+    }
+
+    /// Mark tb visited.
+    pub fn visit(&mut self, tb: TableId) {
+        self.not_visited &= !(1 << tb.0);
+    }
+
+    /// Objects believed on `tb` (not held, not in a box).
+    pub fn on_table(&self, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
+        self.object_ids().filter(move |&o| {
+            let b = self.obj(o);
+            b.on == Some(tb) && b.inside.is_none() && self.holding != Some(o)
+        })
+    }
+
+    /// Tools believed on `tb`, known, not delivered and not in a box: what
+    /// is left to collect there.
+    pub fn collectable(&self, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
+        self.on_table(tb).filter(move |&o| {
+            let b = self.obj(o);
+            b.class == ObjectClass::Tool && !b.delivered
+        })
+    }
+
+    /// Boxes believed on `tb`.
+    pub fn boxes_on(&self, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
+        self.on_table(tb).filter(move |&o| self.obj(o).class == ObjectClass::Box)
+    }
+
+    /// Source tables still unvisited with something known to collect.
+    pub fn tables_left(&self) -> impl Iterator<Item = TableId> + '_ {
+        self.table_ids().filter(move |&tb| {
+            tb != self.target && self.is_unvisited(tb) && self.collectable(tb).next().is_some()
+        })
+    }
+
+    /// Objects believed inside box `b`.
+    pub fn contents(&self, b: ObjId) -> impl Iterator<Item = ObjId> + '_ {
+        self.object_ids().filter(move |&o| self.obj(o).inside == Some(b))
+    }
+}

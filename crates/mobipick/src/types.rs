@@ -1,0 +1,115 @@
+//! The domain's vocabulary: robots, tables, objects, places, arm postures,
+//! and the small fixed-size sets the state is built from.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Most tables a scenario may have.
+pub const MAX_TABLES: usize = 8;
+/// Most objects a scenario may have.
+pub const MAX_OBJECTS: usize = 16;
+
+/// A robot (the paper's `r`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Robot(pub u8);
+
+/// A table, by index into the scenario's tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct TableId(pub u8);
+
+/// An object (the box included), by index into the scenario's objects.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct ObjId(pub u8);
+
+impl fmt::Display for TableId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "table#{}", self.0)
+    }
+}
+
+impl fmt::Display for ObjId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "obj#{}", self.0)
+    }
+}
+
+/// Where the base can be sent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Place {
+    /// Where the robot started.
+    Start,
+    /// The base pose in front of a table, for fine perception and grasping.
+    Base(TableId),
+    /// A pose further back, for the wide scan of exploration.
+    Scan(TableId),
+}
+
+/// The paper's C_O: what kind of thing an object is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectClass {
+    /// Something worth collecting.
+    Tool,
+    /// A container that carries other objects (no reward of its own).
+    Box,
+}
+
+/// Named arm postures (`move_arm_to_pose`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmPose {
+    /// Folded for driving.
+    Transport,
+    /// The wide-angle scan posture of exploration.
+    Scan,
+    /// Reaching over a table to place.
+    Place,
+    /// The observation family (pan and lift set by `set_arm_joints`).
+    Observe,
+}
+
+/// What a grasp takes an object from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Surface {
+    /// A table top.
+    Table(TableId),
+    /// The inside of a box.
+    Box(ObjId),
+}
+
+/// A set of objects, as a bit set (no allocation in state copies).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct ObjSet(pub u16);
+
+impl ObjSet {
+    /// Whether `o` is in the set.
+    pub fn has(self, o: ObjId) -> bool {
+        self.0 & (1 << o.0) != 0
+    }
+
+    /// The set with `o` added.
+    pub fn insert(&mut self, o: ObjId) {
+        self.0 |= 1 << o.0;
+    }
+
+    /// The set with `o` removed.
+    pub fn remove(&mut self, o: ObjId) {
+        self.0 &= !(1 << o.0);
+    }
+
+    /// How many objects.
+    pub fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// Whether it is empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The members, in id order.
+    pub fn iter(self) -> impl Iterator<Item = ObjId> {
+        (0..MAX_OBJECTS as u8).filter(move |&i| self.0 & (1 << i) != 0).map(ObjId)
+    }
+}

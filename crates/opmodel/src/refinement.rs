@@ -1,0 +1,173 @@
+//! The refinement tree of a root task, rebuilt from its record: which
+//! method instances refined which tasks, down to commands, with failures and
+//! retries marked.
+
+use crate::domain::{describe, Domain, Instance};
+use crate::record::{Entry, Record};
+use crate::time::Seconds;
+use std::fmt::Write;
+
+/// A task and its attempts.
+pub struct TaskNode<D: Domain> {
+    /// The task.
+    pub task: D::Task,
+    /// Its attempts, in order (retries included).
+    pub attempts: Vec<AttemptNode<D>>,
+    /// `Some(true)` done, `Some(false)` failed, `None` still running.
+    pub ok: Option<bool>,
+}
+
+/// One attempt of a task with one method instance.
+pub struct AttemptNode<D: Domain> {
+    /// The instance.
+    pub instance: Instance<D>,
+    /// Its sub-tasks and commands, in order.
+    pub steps: Vec<Step<D>>,
+    /// `Some(true)` done, `Some(false)` failed, `None` still running.
+    pub ok: Option<bool>,
+}
+
+/// A step of an attempt.
+pub enum Step<D: Domain> {
+    /// A sub-task.
+    Task(TaskNode<D>),
+    /// A command, with whether it succeeded and when the body resumed.
+    Command {
+        /// The command.
+        command: D::Command,
+        /// Whether it succeeded.
+        ok: bool,
+        /// Time since the root started, when it ended.
+        at: Seconds,
+    },
+}
+
+impl<D: Domain> TaskNode<D> {
+    fn new(task: D::Task) -> Self {
+        TaskNode { task, attempts: Vec::new(), ok: None }
+    }
+
+    /// Whether the task waits for a (new) attempt: none yet, or the last failed.
+    fn between_attempts(&self) -> bool {
+        self.attempts.last().is_none_or(|a| a.ok == Some(false))
+    }
+
+    /// Number of nodes (tasks, attempts, commands) in this subtree.
+    pub fn size(&self) -> usize {
+        1 + self
+            .attempts
+            .iter()
+            .map(|a| {
+                1 + a
+                    .steps
+                    .iter()
+                    .map(|s| match s {
+                        Step::Task(t) => t.size(),
+                        Step::Command { .. } => 1,
+                    })
+                    .sum::<usize>()
+            })
+            .sum::<usize>()
+    }
+}
+
+/// Rebuild the refinement tree of `record`.
+pub fn refinement_tree<D: Domain>(record: &Record<D>) -> TaskNode<D> {
+    // The open tasks, outermost first; closed ones are attached to their parent.
+    let mut open: Vec<TaskNode<D>> = Vec::new();
+    fn close<D: Domain>(open: &mut Vec<TaskNode<D>>, ok: bool) -> Option<TaskNode<D>> {
+        let mut done = open.pop()?;
+        done.ok = Some(ok);
+        match open.last_mut().and_then(|p| p.attempts.last_mut()) {
+            Some(parent) => {
+                parent.steps.push(Step::Task(done));
+                None
+            }
+            None => Some(done),
+        }
+    }
+    let mut finished_root = None;
+    for e in &record.entries {
+        if !matches!(e, Entry::Choose(_)) {
+            // A task between attempts that the record moves on from failed.
+            while open.len() > 1 && open.last().is_some_and(|t| t.between_attempts()) {
+                close(&mut open, false);
+            }
+        }
+        match e {
+            Entry::Task(t) => open.push(TaskNode::new(t.clone())),
+            Entry::Choose(i) => {
+                if let Some(t) = open.last_mut() {
+                    t.attempts.push(AttemptNode {
+                        instance: i.clone(),
+                        steps: Vec::new(),
+                        ok: None,
+                    });
+                }
+            }
+            Entry::AttemptEnd { ok } => {
+                if let Some(a) = open.last_mut().and_then(|t| t.attempts.last_mut()) {
+                    a.ok = Some(*ok);
+                }
+                if *ok {
+                    if let Some(root) = close(&mut open, true) {
+                        finished_root = Some(root);
+                    }
+                }
+            }
+            Entry::Command(c) => {
+                if let Some(a) = open.last_mut().and_then(|t| t.attempts.last_mut()) {
+                    a.steps.push(Step::Command {
+                        command: c.command.clone(),
+                        ok: c.ok,
+                        at: c.time_after,
+                    });
+                }
+            }
+        }
+    }
+    if let Some(root) = finished_root {
+        return root;
+    }
+    // Attach what is still open to its parents, innermost first.
+    while open.len() > 1 {
+        let mut t = open.pop().expect("len > 1");
+        t.ok = None;
+        if let Some(a) = open.last_mut().and_then(|p| p.attempts.last_mut()) {
+            a.steps.push(Step::Task(t));
+        }
+    }
+    open.pop().unwrap_or_else(|| TaskNode::new(record.root.clone()))
+}
+
+/// The tree as indented text, one line per task, attempt and command.
+pub fn render_text<D: Domain>(domain: &D, tree: &TaskNode<D>) -> String {
+    let mut out = String::new();
+    render_task(domain, tree, 0, &mut out);
+    out
+}
+
+fn mark(ok: Option<bool>) -> &'static str {
+    match ok {
+        Some(true) => "ok",
+        Some(false) => "FAILED",
+        None => "running",
+    }
+}
+
+fn render_task<D: Domain>(domain: &D, t: &TaskNode<D>, depth: usize, out: &mut String) {
+    let pad = "  ".repeat(depth);
+    let _ = writeln!(out, "{pad}{:?} [{}]", t.task, mark(t.ok));
+    for (n, a) in t.attempts.iter().enumerate() {
+        let retry = if n > 0 { format!(" (attempt {})", n + 1) } else { String::new() };
+        let _ = writeln!(out, "{pad}  > {}{retry} [{}]", describe(domain, &a.instance), mark(a.ok));
+        for s in &a.steps {
+            match s {
+                Step::Task(sub) => render_task(domain, sub, depth + 2, out),
+                Step::Command { command, ok, at } => {
+                    let _ = writeln!(out, "{pad}      {command:?} [{}] at {at}", mark(Some(*ok)));
+                }
+            }
+        }
+    }
+}
