@@ -134,8 +134,11 @@ pub struct Perception {
     pub lift_set: Vec<i16>,
     /// The default observation pose (pan, lift), degrees.
     pub default_view: (i16, i16),
-    /// The wide scan pose of exploration (pan, lift), degrees.
+    /// The wide scan pose of exploration (pan, lift), degrees, as named in commands.
     pub scan_view: (i16, i16),
+    /// All six joints of the wide scan posture, degrees: the camera pitched
+    /// 45 degrees down, looking forward over a table from the scan pose.
+    pub scan_joints_deg: [f64; 6],
     /// Metres between a table's near edge and the base pose for grasping.
     pub base_standoff: f64,
     /// Metres between a table's near edge and the scan pose.
@@ -154,6 +157,7 @@ impl Default for Perception {
             lift_set: vec![-70, -60, -50],
             default_view: (0, -60),
             scan_view: (0, -90),
+            scan_joints_deg: [0.0, -90.0, 90.0, -135.0, -90.0, 90.0],
             base_standoff: 0.45,
             scan_standoff: 1.6,
         }

@@ -144,6 +144,11 @@ impl Mobipick {
         State::initial(self.layout.start, self.layout.tables.len(), &classes, self.layout.target)
     }
 
+    /// The camera geometry.
+    pub fn viewer(&self) -> &Viewer {
+        &self.viewer
+    }
+
     /// The world pose of a place.
     pub fn place_pose(&self, p: Place) -> Pose {
         self.layout.place(p, &self.perception)

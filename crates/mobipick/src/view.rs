@@ -27,7 +27,7 @@ impl Viewer {
             geometry::Pose2::new(0.0, 0.0, 0.0),
             &geo.mount,
             &geo.camera_mount,
-            &geo.scan_joints(),
+            &geometry::joints_from_deg(p.scan_joints_deg),
         );
         let mut v = Viewer { geo, views: Vec::new(), scan };
         let mut all = vec![p.default_view];

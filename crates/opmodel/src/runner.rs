@@ -236,7 +236,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         let u = self.utility;
         match ended {
             Ended::Done(r) => u.value(&self.earned, r.is_ok()),
-            Ended::Aborted(AbortKind::Depth) => u.value(&self.earned, true) + self.cut,
+            Ended::Aborted(AbortKind::Depth) => u.value_with_heuristic(&self.earned, self.cut),
             Ended::Aborted(AbortKind::TimeLimit) => u.value(&self.earned, true),
             Ended::Aborted(AbortKind::Steps) => u.value(&self.earned, false),
             Ended::Aborted(AbortKind::Stop | AbortKind::Diverged) => 0.0,
@@ -457,6 +457,9 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                 return Err(Fail::Aborted);
             }
             let ok = result.is_ok();
+            // Whether this attempt ended past the record (a simulated failure
+            // does not retry in rollouts; a recorded one was retried for real).
+            let ended_live = self.live_mode;
             match self.peek() {
                 Some(Entry::AttemptEnd { ok: rec }) if *rec == ok => self.consume(),
                 Some(_) => {
@@ -479,7 +482,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                     } else {
                         last_fail = Some(f);
                     }
-                    if self.live_mode && !self.live.retries_failures() {
+                    if ended_live && !self.live.retries_failures() {
                         return Err(last_fail.take().expect("set just above"));
                     }
                 }
@@ -515,6 +518,10 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
     fn next_instance(&mut self, after_failure: bool) -> Result<Option<Instance<D>>, Fail> {
         match self.peek() {
             Some(Entry::Choose(i)) => {
+                let task = &self.frames.last().expect("choices happen inside a frame").task;
+                if !self.domain.method(i.method).is_some_and(|m| m.refines(task)) {
+                    return Err(self.diverge(format!("refine {task:?}")));
+                }
                 self.consume();
                 return Ok(Some(i.clone()));
             }

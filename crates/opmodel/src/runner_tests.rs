@@ -209,8 +209,10 @@ fn depth_cut_off_adds_the_heuristic_and_is_not_a_failure() {
     let mut r = Runner::new(&d, &u, &fresh, &start, Seconds::ZERO, sim(3, false));
     let ended = r.run();
     assert_eq!(ended, Ended::Aborted(AbortKind::Depth));
-    // root choice, sub(1) choice, step 11: cut at the 4th event inside sub(2)'s choice.
-    assert!((r.value(&ended) - (1.0 / 11.0 + 100.0)).abs() < 1e-9);
+    // root choice, sub(1) choice, step 11: cut at the 4th event inside
+    // sub(2)'s choice; efficiency combines with the heuristic as e (+) h.
+    let (e, h) = (1.0 / 11.0, 100.0);
+    assert!((r.value(&ended) - e * h / (e + h)).abs() < 1e-9);
 }
 
 #[test]

@@ -136,6 +136,25 @@ impl Utility {
     }
 }
 
+impl Utility {
+    /// What a run cut off at the depth limit is worth with heuristic `h`:
+    /// efficiency combines them as the reference does (`e (+) h = e h / (e + h)`,
+    /// `h` alone before any cost), the others add `h`.
+    pub fn value_with_heuristic(&self, earned: &Earned, h: f64) -> f64 {
+        match &self.kind {
+            UtilityKind::Efficiency if h > 0.0 => {
+                if earned.cost.0 <= 0.0 {
+                    h
+                } else {
+                    let e = 1.0 / earned.cost.0.max(MIN_COST);
+                    e * h / (e + h)
+                }
+            }
+            _ => self.value(earned, true) + h,
+        }
+    }
+}
+
 /// What a run has earned so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Earned {

@@ -221,6 +221,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         self.report
     }
 
+    /// Stop and hand over the record of the run and the platform.
+    pub fn into_parts(self) -> (RunReport<D>, P) {
+        (self.report, self.platform)
+    }
+
     /// Run until every root task has ended and the queue is empty.
     pub fn run_until_idle(&mut self) -> Result<&RunReport<D>, ActorError> {
         while self.step()? {}

@@ -104,7 +104,11 @@ pub fn plan<D: Domain>(
     }
     let started = Instant::now();
     let deadline = settings.deadline_s.map(|s| started + Duration::from_secs_f64(s));
-    let workers = settings.workers;
+    // Never more workers than rollouts: an idle worker would see no candidate.
+    let workers = match settings.rollouts {
+        Some(n) => settings.workers.min(n as usize),
+        None => settings.workers,
+    };
     let quota = |w: usize| {
         settings.rollouts.map(|n| {
             let (base, rem) = (n / workers as u32, n % workers as u32);

@@ -1,0 +1,176 @@
+//! Running one scenario end to end: the actor with the planner (or a
+//! baseline) on the simulated robot, and the figures of the paper's Table II.
+
+use crate::world::SimWorld;
+use mobipick::{Command, Mobipick, ObjectClass, Scenario, Task};
+use rae::{Actor, ActorError, ActorSettings, ChoiceBy, Mode, Platform, RunReport, SimPlatform};
+use serde::{Deserialize, Serialize};
+
+/// How the actor chooses in a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Chooser {
+    /// UPOM (the system under test).
+    Planner,
+    /// The first applicable instance (no planning).
+    First,
+    /// A random applicable instance (no planning).
+    Random,
+}
+
+/// Overrides of a scenario's settings for one run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunOptions {
+    /// How to choose.
+    pub chooser: Chooser,
+    /// Seed (else the scenario's).
+    pub seed: Option<u64>,
+    /// Rollouts per decision (else the scenario's).
+    pub rollouts: Option<u32>,
+    /// Planner workers (else the scenario's).
+    pub workers: Option<usize>,
+    /// Keep every rollout in the report.
+    pub record_rollouts: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            chooser: Chooser::Planner,
+            seed: None,
+            rollouts: None,
+            workers: None,
+            record_rollouts: false,
+        }
+    }
+}
+
+/// One row of Table II, and what the tests look at.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialResult {
+    /// Trial id ("1.1").
+    pub trial: String,
+    /// Description.
+    pub name: String,
+    /// Seed used.
+    pub seed: u64,
+    /// Utility collected (Eq. 1 over the actor's record).
+    pub utility: f64,
+    /// Tools truly on the target table at the end.
+    pub collected: usize,
+    /// Tools in the scenario.
+    pub total: usize,
+    /// Planner wall time over the run, s.
+    pub planning_s: f64,
+    /// Acting time (simulated), s.
+    pub acting_s: f64,
+    /// Whether an object went into the box.
+    pub box_used: bool,
+    /// The table the first tool was collected from.
+    pub first_table: Option<String>,
+    /// Names of the collected tools.
+    pub collected_names: Vec<String>,
+    /// Decisions made between several instances.
+    pub decisions: usize,
+    /// (pan, lift) of every successful fine perception.
+    pub views: Vec<(i16, i16)>,
+    /// Arm commands that failed while the e-stop was engaged.
+    pub estop_failures: usize,
+}
+
+/// A finished run: its row, the actor's report and the world at the end.
+pub struct TrialRun {
+    /// The row.
+    pub result: TrialResult,
+    /// What the actor recorded.
+    pub report: RunReport<Mobipick>,
+    /// The world at the end.
+    pub world: SimWorld,
+}
+
+/// Run a scenario once.
+pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
+    let domain = sc.domain();
+    let seed = opts.seed.unwrap_or(sc.seed);
+    let mode = match opts.chooser {
+        Chooser::Planner => Mode::Plan(upom::Settings {
+            rollouts: Some(opts.rollouts.unwrap_or(sc.planner.rollouts)),
+            depth: sc.planner.depth,
+            exploration: sc.planner.exploration,
+            workers: opts.workers.unwrap_or(sc.planner.workers),
+            record_rollouts: opts.record_rollouts,
+            ..upom::Settings::default()
+        }),
+        Chooser::First => Mode::First,
+        Chooser::Random => Mode::Random,
+    };
+    let settings = ActorSettings { seed, ..ActorSettings::new(mode) };
+    let world = SimWorld::new(sc, seed);
+    let state = domain.initial_state();
+    let mut actor = Actor::new(&domain, sc.utility(), settings, SimPlatform::new(world), state)?;
+    actor.submit(Task::CollectAllObjs(domain.robot));
+    actor.run_until_idle()?;
+    let acting_s = actor.platform().now().0;
+    let (report, platform) = actor.into_parts();
+    let world = platform.world;
+    let result = summarise(sc, seed, &report, &world, acting_s);
+    Ok(TrialRun { result, report, world })
+}
+
+fn summarise(
+    sc: &Scenario,
+    seed: u64,
+    report: &RunReport<Mobipick>,
+    world: &SimWorld,
+    acting_s: f64,
+) -> TrialResult {
+    let names = |o: mobipick::ObjId| sc.layout.objects[o.0 as usize].name.clone();
+    let collected = world.collected();
+    let total = sc.layout.objects.iter().filter(|o| o.class == ObjectClass::Tool).count();
+    let box_used = report
+        .commands
+        .iter()
+        .any(|c| matches!(c.command, Command::StoreObject(..)) && c.ok == Some(true));
+    let views = report
+        .commands
+        .iter()
+        .filter(|c| c.ok == Some(true))
+        .filter_map(|c| match c.command {
+            Command::ReadCurrentPose(_, _, pan, lift) => Some((pan, lift)),
+            _ => None,
+        })
+        .collect();
+    let estop_failures =
+        world.log.iter().filter(|h| h.what.ends_with("stopped by the e-stop")).count();
+    let root_utility: f64 = report.roots.iter().filter(|r| !r.event).map(|r| r.utility).sum();
+    TrialResult {
+        trial: sc.trial.clone(),
+        name: sc.name.clone(),
+        seed,
+        utility: root_utility,
+        collected: collected.len(),
+        total,
+        planning_s: report.planning_s(),
+        acting_s,
+        box_used,
+        first_table: world.grasps.first().map(|&(_, tb)| sc.layout.table(tb).name.clone()),
+        collected_names: collected.into_iter().map(names).collect(),
+        decisions: report
+            .decisions
+            .iter()
+            .filter(|d| d.by != ChoiceBy::First || d.candidates.len() > 1)
+            .count(),
+        views,
+        estop_failures,
+    }
+}
+
+/// The first table chosen for collection in a report (the first
+/// `collect_objs_from_table` decision's choice), if any.
+pub fn first_table_choice(report: &RunReport<Mobipick>) -> Option<String> {
+    report
+        .decisions
+        .iter()
+        .find(|d| matches!(d.task, Task::CollectObjsFromTable(_)))
+        .map(|d| d.candidates[d.chosen].instance.clone())
+}

@@ -1,0 +1,466 @@
+//! The simulated world: the truth behind the platform. Commands take the
+//! time the truth says, fail the way the lab saw (navigation, perception,
+//! e-stop, grasp), and report what the robot would observe.
+
+use crate::detect::{confidence, THRESHOLD};
+use mobipick::{
+    ArmPose, Command, Fault, Mobipick, ObjId, ObjectClass, Observation, Place, Pose, Robot,
+    Scenario, Surface, TableId, Task,
+};
+use opmodel::{Rng, Seconds};
+use rae::{Report, World};
+use serde::{Deserialize, Serialize};
+
+/// Where an object truly is.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Whereabouts {
+    /// On a table, at a pose.
+    On(TableId, Pose),
+    /// In the gripper.
+    Held,
+    /// Inside a box.
+    Inside(ObjId),
+}
+
+/// Something the world did, for the live view and the tests.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Happening {
+    /// When.
+    pub at: Seconds,
+    /// What.
+    pub what: String,
+}
+
+/// The simulated Mobipick and its lab.
+pub struct SimWorld {
+    sc: Scenario,
+    domain: Mobipick,
+    rng: Rng,
+    /// True base pose.
+    pub base: Pose,
+    believed: Pose,
+    at: Option<Place>,
+    /// Where each object truly is.
+    pub objects: Vec<Whereabouts>,
+    /// The last pose estimate reported for each object (world frame, as the robot believes).
+    reported: Vec<Option<Pose>>,
+    holding: Option<ObjId>,
+    pan: i16,
+    lift: i16,
+    arm: ArmPose,
+    scanned: Vec<bool>,
+    nav_faults: Vec<(TableId, u32, bool)>,
+    estops: Vec<(f64, f64)>,
+    events: Vec<(Seconds, bool)>,
+    placed_slots: u32,
+    /// What happened, in order.
+    pub log: Vec<Happening>,
+    /// (time, object) of every object that reached the target table.
+    pub deliveries: Vec<(Seconds, ObjId)>,
+    /// Tools grasped from a table, in order (object, table).
+    pub grasps: Vec<(ObjId, TableId)>,
+}
+
+fn relative(base: Pose, p: Pose) -> Pose {
+    let (s, c) = base.theta.sin_cos();
+    let (dx, dy) = (p.x - base.x, p.y - base.y);
+    Pose::new(c * dx + s * dy, -s * dx + c * dy, p.theta - base.theta)
+}
+
+fn absolute(base: Pose, r: Pose) -> Pose {
+    let (s, c) = base.theta.sin_cos();
+    Pose::new(base.x + c * r.x - s * r.y, base.y + s * r.x + c * r.y, base.theta + r.theta)
+}
+
+impl SimWorld {
+    /// The world of a scenario, seeded.
+    pub fn new(sc: &Scenario, seed: u64) -> SimWorld {
+        let domain = sc.domain();
+        let objects = sc.objects.iter().map(|t| Whereabouts::On(t.table, t.pose)).collect();
+        let mut nav_faults = Vec::new();
+        let mut estops = Vec::new();
+        let mut events = Vec::new();
+        for f in &sc.faults {
+            match *f {
+                Fault::Navigation { table, count, after_explore } => {
+                    nav_faults.push((table, count, after_explore))
+                }
+                Fault::EStop { at, duration } => {
+                    estops.push((at, at + duration));
+                    events.push((Seconds(at), true));
+                    events.push((Seconds(at + duration), false));
+                }
+            }
+        }
+        events.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0));
+        SimWorld {
+            domain,
+            rng: Rng::stream(seed, 0x5157),
+            base: sc.layout.start,
+            believed: sc.layout.start,
+            at: Some(Place::Start),
+            objects,
+            reported: vec![None; sc.objects.len()],
+            holding: None,
+            pan: 0,
+            lift: 0,
+            arm: ArmPose::Transport,
+            scanned: vec![false; sc.layout.tables.len()],
+            nav_faults,
+            estops,
+            events,
+            placed_slots: 0,
+            log: Vec::new(),
+            deliveries: Vec::new(),
+            grasps: Vec::new(),
+            sc: sc.clone(),
+        }
+    }
+
+    /// Tools truly on the target table.
+    pub fn collected(&self) -> Vec<ObjId> {
+        (0..self.objects.len())
+            .map(|i| ObjId(i as u8))
+            .filter(|&o| {
+                self.sc.layout.objects[o.0 as usize].class == ObjectClass::Tool && self.on_target(o)
+            })
+            .collect()
+    }
+
+    fn on_target(&self, o: ObjId) -> bool {
+        match self.objects[o.0 as usize] {
+            Whereabouts::On(tb, _) => tb == self.sc.layout.target,
+            Whereabouts::Inside(b) => self.on_target(b),
+            Whereabouts::Held => false,
+        }
+    }
+
+    fn note(&mut self, at: Seconds, what: String) {
+        self.log.push(Happening { at, what });
+    }
+
+    fn estop_overlaps(&self, from: Seconds, to: Seconds) -> bool {
+        self.estops.iter().any(|&(a, b)| from.0 < b && to.0 >= a)
+    }
+
+    fn explored(&self) -> bool {
+        let target = self.sc.layout.target.0 as usize;
+        self.scanned.iter().enumerate().all(|(i, s)| *s || i == target)
+    }
+
+    fn jitter(&mut self, t: f64) -> f64 {
+        let j = self.sc.truth.duration_jitter;
+        t * self.rng.uniform(1.0 - j, 1.0 + j)
+    }
+
+    fn size(&self, o: ObjId) -> [f64; 3] {
+        self.sc.layout.objects[o.0 as usize].size
+    }
+
+    /// Detection confidence of `o` from the current true base and arm.
+    fn conf(&self, o: ObjId) -> f64 {
+        let Whereabouts::On(tb, pose) = self.objects[o.0 as usize] else { return 0.0 };
+        let Some(f) = self.domain.viewer().frustum(self.base, self.arm, self.pan, self.lift) else {
+            return 0.0;
+        };
+        let height = self.sc.layout.table(tb).height;
+        confidence(
+            &f,
+            &self.sc.objects[o.0 as usize],
+            pose,
+            self.size(o),
+            height,
+            self.sc.truth.detect_range,
+        )
+    }
+
+    /// What the robot estimates for `o`: its true pose seen from the true
+    /// base, placed in the world by the believed base, plus noise.
+    fn estimate(&mut self, o: ObjId, sd: f64) -> Option<Pose> {
+        let Whereabouts::On(_, truth) = self.objects[o.0 as usize] else { return None };
+        let rel = relative(self.base, truth);
+        let mut est = absolute(self.believed, rel);
+        est.x += self.rng.normal(0.0, sd);
+        est.y += self.rng.normal(0.0, sd);
+        est.theta += self.rng.normal(0.0, sd * 2.0);
+        self.reported[o.0 as usize] = Some(est);
+        Some(est)
+    }
+
+    /// The planar error of the robot's estimate of `o`, relative to the robot (m).
+    fn grasp_error(&self, o: ObjId) -> f64 {
+        let Whereabouts::On(_, truth) = self.objects[o.0 as usize] else { return 0.0 };
+        match self.reported[o.0 as usize] {
+            Some(est) => {
+                let (a, b) = (relative(self.believed, est), relative(self.base, truth));
+                (a.x - b.x).hypot(a.y - b.y)
+            }
+            None => 1.0,
+        }
+    }
+
+    fn loaded(&self, b: ObjId) -> bool {
+        self.objects.iter().any(|w| *w == Whereabouts::Inside(b))
+    }
+
+    fn finish_move(&mut self, to: Place, now: Seconds) -> Report<Mobipick> {
+        let fault = self.nav_faults.iter().position(|&(tb, n, after)| {
+            n > 0 && to == Place::Base(tb) && (!after || self.explored())
+        });
+        let random_fail = self.rng.chance(self.sc.truth.nav_failure);
+        if let Some(k) = fault {
+            self.nav_faults[k].1 -= 1;
+        }
+        if fault.is_some() || random_fail {
+            self.at = None;
+            let why = if fault.is_some() { "injected fault" } else { "no path found" };
+            self.note(now, format!("navigation to {to:?} failed ({why})"));
+            return Report {
+                ok: false,
+                observations: vec![Observation::Base(self.believed, None)],
+            };
+        }
+        let goal = self.domain.place_pose(to);
+        let t = &self.sc.truth;
+        let (nx, ny, nt) = (t.localization_noise, t.localization_noise, t.heading_noise);
+        self.base = Pose::new(
+            goal.x + self.rng.normal(0.0, nx),
+            goal.y + self.rng.normal(0.0, ny),
+            goal.theta + self.rng.normal(0.0, nt),
+        );
+        self.believed = goal;
+        self.at = Some(to);
+        self.note(now, format!("reached {to:?}"));
+        Report { ok: true, observations: vec![Observation::Base(goal, Some(to))] }
+    }
+
+    fn place_on(&mut self, o: ObjId, tb: TableId, now: Seconds) -> Vec<Observation> {
+        let slot = self.placed_slots;
+        self.placed_slots += 1;
+        let table = self.sc.layout.table(tb);
+        let (lx, ly) = (((slot % 3) as f64 - 1.0) * 0.2, ((slot / 3 % 3) as f64 - 1.0) * 0.25);
+        let pose = table.local(
+            lx.clamp(-table.depth / 2.5, table.depth / 2.5),
+            ly.clamp(-table.width / 2.5, table.width / 2.5),
+            0.0,
+        );
+        self.objects[o.0 as usize] = Whereabouts::On(tb, pose);
+        self.holding = None;
+        if tb == self.sc.layout.target {
+            let mut delivered = vec![o];
+            delivered.extend(
+                (0..self.objects.len())
+                    .map(|i| ObjId(i as u8))
+                    .filter(|&x| self.objects[x.0 as usize] == Whereabouts::Inside(o)),
+            );
+            for x in delivered {
+                self.deliveries.push((now, x));
+            }
+        }
+        self.note(
+            now,
+            format!("placed {} on {}", self.sc.layout.objects[o.0 as usize].name, table.name),
+        );
+        vec![Observation::Holding(None), Observation::Placed(o, tb)]
+    }
+}
+
+impl World<Mobipick> for SimWorld {
+    fn start(&mut self, command: &Command, now: Seconds) -> Option<Seconds> {
+        let t = self.sc.truth.clone();
+        if command.uses_arm() && self.estop_overlaps(now, now) {
+            return Some(Seconds(1.0));
+        }
+        let base = match *command {
+            Command::Move(_, _, to) => {
+                let goal = self.domain.place_pose(to);
+                let d = self.base.distance(&goal) / t.speed + t.drive_overhead;
+                if self.nav_faults.iter().any(|&(tb, n, after)| {
+                    n > 0 && to == Place::Base(tb) && (!after || self.explored())
+                }) {
+                    d * 0.6
+                } else {
+                    d
+                }
+            }
+            Command::SetArmJoints(..) | Command::MoveArmToPose(..) => t.arm_time,
+            Command::PerceiveTable(..) => t.perceive_time,
+            Command::ReadCurrentPose(..) => t.read_time,
+            Command::Grasp(..) => t.grasp_time,
+            Command::Place(..) => t.place_time,
+            Command::StoreObject(..) => t.store_time,
+            Command::Wait(_, s) => return Some(Seconds(f64::from(s))),
+        };
+        Some(Seconds(self.jitter(base)))
+    }
+
+    fn finish(&mut self, command: &Command, started: Seconds, now: Seconds) -> Report<Mobipick> {
+        let fail = |obs: Vec<Observation>| Report { ok: false, observations: obs };
+        if command.uses_arm() && self.estop_overlaps(started, now) {
+            self.note(now, format!("{command:?} stopped by the e-stop"));
+            return fail(vec![]);
+        }
+        let truth = self.sc.truth.clone();
+        match *command {
+            Command::Move(_, _, to) => self.finish_move(to, now),
+            Command::SetArmJoints(_, pan, lift) => {
+                (self.pan, self.lift, self.arm) = (pan, lift, ArmPose::Observe);
+                Report {
+                    ok: true,
+                    observations: vec![Observation::Arm(pan, lift, ArmPose::Observe)],
+                }
+            }
+            Command::MoveArmToPose(_, pose) => {
+                self.arm = pose;
+                Report { ok: true, observations: vec![Observation::Arm(self.pan, self.lift, pose)] }
+            }
+            Command::PerceiveTable(_, tb, _, _) => {
+                if self.arm == ArmPose::Scan {
+                    self.scanned[tb.0 as usize] = true;
+                }
+                let sd = if self.arm == ArmPose::Scan {
+                    truth.scan_noise
+                } else {
+                    truth.fine_noise * 3.0
+                };
+                let mut obs = Vec::new();
+                for i in 0..self.objects.len() {
+                    let o = ObjId(i as u8);
+                    let on_tb = matches!(self.objects[i], Whereabouts::On(t, _) if t == tb);
+                    if on_tb && self.conf(o) >= THRESHOLD {
+                        if let Some(est) = self.estimate(o, sd) {
+                            obs.push(Observation::Object(o, est, false));
+                        }
+                    }
+                }
+                let names: Vec<&str> = obs
+                    .iter()
+                    .filter_map(|x| match x {
+                        Observation::Object(o, ..) => {
+                            Some(self.sc.layout.objects[o.0 as usize].name.as_str())
+                        }
+                        _ => None,
+                    })
+                    .collect();
+                let what = format!("perceived {}: {:?}", self.sc.layout.table(tb).name, names);
+                self.note(now, what);
+                Report { ok: true, observations: obs }
+            }
+            Command::ReadCurrentPose(_, o, _, _) => {
+                let near = match self.objects.get(o.0 as usize) {
+                    Some(Whereabouts::On(_, p)) => {
+                        p.distance(&self.base) <= self.sc.perception.d_max
+                    }
+                    _ => false,
+                };
+                if near && self.conf(o) >= THRESHOLD {
+                    let est = self.estimate(o, truth.fine_noise);
+                    Report {
+                        ok: true,
+                        observations: est
+                            .map(|e| Observation::Object(o, e, true))
+                            .into_iter()
+                            .collect(),
+                    }
+                } else {
+                    self.note(
+                        now,
+                        format!("{} not detected", self.sc.layout.objects[o.0 as usize].name),
+                    );
+                    fail(vec![])
+                }
+            }
+            Command::Grasp(_, o, from) => {
+                let reachable = match (from, self.objects.get(o.0 as usize)) {
+                    (Surface::Table(tb), Some(Whereabouts::On(t, _))) => {
+                        *t == tb && self.at == Some(Place::Base(tb))
+                    }
+                    (Surface::Box(b), Some(Whereabouts::Inside(x))) => *x == b,
+                    _ => false,
+                };
+                if self.holding.is_some() || !reachable {
+                    return fail(vec![Observation::Holding(self.holding)]);
+                }
+                let spec = &self.sc.objects[o.0 as usize];
+                let err_cm = self.grasp_error(o) * 100.0;
+                let mut p = spec.grasp * (1.0 - truth.grasp_error_penalty * err_cm).max(0.0);
+                if self.loaded(o) {
+                    p *= truth.loaded_box_grasp;
+                }
+                let name = self.sc.layout.objects[o.0 as usize].name.clone();
+                if self.rng.chance(p) {
+                    if let (Surface::Table(tb), ObjectClass::Tool) =
+                        (from, self.sc.layout.objects[o.0 as usize].class)
+                    {
+                        self.grasps.push((o, tb));
+                    }
+                    self.objects[o.0 as usize] = Whereabouts::Held;
+                    self.holding = Some(o);
+                    self.note(now, format!("grasped {name}"));
+                    Report { ok: true, observations: vec![Observation::Holding(Some(o))] }
+                } else {
+                    self.note(now, format!("grasp of {name} failed (p = {p:.2})"));
+                    fail(vec![Observation::Holding(None)])
+                }
+            }
+            Command::Place(_, o, tb) => {
+                if self.holding != Some(o)
+                    || self.at != Some(Place::Base(tb))
+                    || !self.rng.chance(truth.place_success)
+                {
+                    return fail(vec![Observation::Holding(self.holding)]);
+                }
+                Report { ok: true, observations: self.place_on(o, tb, now) }
+            }
+            Command::StoreObject(_, tb, o, b) => {
+                let box_here = matches!(self.objects.get(b.0 as usize), Some(Whereabouts::On(t, _)) if *t == tb);
+                if self.holding != Some(o)
+                    || !box_here
+                    || self.at != Some(Place::Base(tb))
+                    || !self.rng.chance(truth.place_success)
+                {
+                    return fail(vec![Observation::Holding(self.holding)]);
+                }
+                self.objects[o.0 as usize] = Whereabouts::Inside(b);
+                self.holding = None;
+                self.note(
+                    now,
+                    format!("stored {} in the box", self.sc.layout.objects[o.0 as usize].name),
+                );
+                Report {
+                    ok: true,
+                    observations: vec![Observation::Holding(None), Observation::Inside(o, b)],
+                }
+            }
+            Command::Wait(..) => {
+                let on = self.estop_overlaps(now, now);
+                Report { ok: true, observations: vec![Observation::EStop(on)] }
+            }
+        }
+    }
+
+    fn next_event(&self) -> Option<Seconds> {
+        self.events.first().map(|e| e.0)
+    }
+
+    fn take_event(&mut self, now: Seconds) -> Option<(Task, Vec<Observation>)> {
+        if self.events.is_empty() {
+            return None;
+        }
+        let (_, engaged) = self.events.remove(0);
+        let r = Robot(1);
+        self.note(
+            now,
+            if engaged {
+                "e-stop engaged (cable entangled)".into()
+            } else {
+                "operator released the e-stop".into()
+            },
+        );
+        Some(if engaged {
+            (Task::EStopEngaged(r), vec![Observation::EStop(true)])
+        } else {
+            (Task::EStopReleased(r), vec![Observation::EStop(false)])
+        })
+    }
+}
