@@ -105,7 +105,7 @@ impl Default for Estimates {
             read_time: 3.0,
             grasp_time: 14.0,
             place_time: 10.0,
-            store_time: 10.0,
+            store_time: 5.0,
             place_success: 0.97,
             loaded_box_grasp: 0.8,
             resume_per_wait: 0.3,
@@ -136,8 +136,8 @@ pub struct Perception {
     pub default_view: (i16, i16),
     /// The wide scan pose of exploration (pan, lift), degrees, as named in commands.
     pub scan_view: (i16, i16),
-    /// All six joints of the wide scan posture, degrees: the camera pitched
-    /// 45 degrees down, looking forward over a table from the scan pose.
+    /// All six joints of the wide scan posture, degrees: the arm up, the
+    /// camera looking 40 degrees down over a whole table from the scan pose.
     pub scan_joints_deg: [f64; 6],
     /// Metres between a table's near edge and the base pose for grasping.
     pub base_standoff: f64,
@@ -153,13 +153,14 @@ impl Default for Perception {
             near: 0.05,
             far: 3.5,
             d_max: 1.6,
-            pan_set: vec![-30, -15, 0, 15, 30],
-            lift_set: vec![-70, -60, -50],
-            default_view: (0, -60),
-            scan_view: (0, -90),
-            scan_joints_deg: [0.0, -90.0, 90.0, -135.0, -90.0, 90.0],
-            base_standoff: 0.45,
-            scan_standoff: 1.6,
+            // The geometry crate's observation family (see its docs for why).
+            pan_set: geometry::PAN_SET.iter().map(|&d| d as i16).collect(),
+            lift_set: geometry::LIFT_SET.iter().map(|&d| d as i16).collect(),
+            default_view: (geometry::DEFAULT_PAN as i16, geometry::DEFAULT_LIFT as i16),
+            scan_view: (geometry::SCAN_JOINTS_DEG[0] as i16, geometry::SCAN_JOINTS_DEG[1] as i16),
+            scan_joints_deg: geometry::SCAN_JOINTS_DEG,
+            base_standoff: 0.7,
+            scan_standoff: 1.5,
         }
     }
 }

@@ -226,9 +226,12 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
         Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
             .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
         Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
-        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method),
-        Method::new("put_object", |t| matches!(t, Task::PutObject(..)), put_object_method),
-        Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method),
+        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
+            .retries(1),
+        Method::new("put_object", |t| matches!(t, Task::PutObject(..)), put_object_method)
+            .retries(2),
+        Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method)
+            .retries(1),
         Method::new("insert_object", |t| matches!(t, Task::InsertObject(..)), insert_object_method),
         Method::new("on_estop_engaged", |t| matches!(t, Task::EStopEngaged(_)), on_estop),
         Method::new("on_estop_released", |t| matches!(t, Task::EStopReleased(_)), on_release),

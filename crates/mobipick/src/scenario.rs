@@ -106,7 +106,7 @@ impl Default for Truth {
             read_time: 3.0,
             grasp_time: 16.0,
             place_time: 11.0,
-            store_time: 11.0,
+            store_time: 6.0,
             place_success: 0.98,
             grasp_error_penalty: 0.04,
             loaded_box_grasp: 0.75,
@@ -165,11 +165,21 @@ pub struct PlannerSpec {
     pub exploration: f64,
     /// Parallel workers.
     pub workers: usize,
+    /// Whether rollouts retry failed instances as the actor does. The
+    /// reference lets failures propagate; here a badly chosen camera pose
+    /// would then end most rollouts early, so the scenarios retry.
+    pub simulate_retries: bool,
 }
 
 impl Default for PlannerSpec {
     fn default() -> Self {
-        PlannerSpec { rollouts: 100, depth: 250, exploration: 2.0, workers: 1 }
+        PlannerSpec {
+            rollouts: 100,
+            depth: 250,
+            exploration: 2.0,
+            workers: 1,
+            simulate_retries: true,
+        }
     }
 }
 
@@ -275,6 +285,7 @@ struct RawObject {
     table: Spanned<String>,
     x: Spanned<f64>,
     y: Spanned<f64>,
+    /// Degrees from facing the robot's side of the table.
     #[serde(default)]
     yaw_deg: f64,
     grasp: Spanned<f64>,
@@ -524,7 +535,8 @@ impl Scenario {
             objects.push(ObjectSpec { name, class: o.class, reward, success, size });
             truths.push(ObjectTruth {
                 table: TableId(ti as u8),
-                pose: table.local(lx, ly, o.yaw_deg.to_radians()),
+                // yaw 0 faces the robot's side of the table (the table's -x).
+                pose: table.local(lx, ly, std::f64::consts::PI + o.yaw_deg.to_radians()),
                 grasp,
                 visibility,
                 angle_sensitivity: o.angle_sensitivity.max(0.0),

@@ -36,12 +36,16 @@ pub struct ActorSettings {
     pub seed: u64,
     /// Context calls one re-run of a root task may make.
     pub step_budget: u64,
+    /// Keep each planner call's input in its decision log (for replaying
+    /// real decisions in tests and benchmarks).
+    #[serde(default)]
+    pub keep_decision_inputs: bool,
 }
 
 impl ActorSettings {
     /// Settings for a mode, seed 0.
     pub fn new(mode: Mode) -> Self {
-        ActorSettings { mode, seed: 0, step_budget: 1_000_000 }
+        ActorSettings { mode, seed: 0, step_budget: 1_000_000, keep_decision_inputs: false }
     }
 }
 
@@ -490,6 +494,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 d.rollouts = answer.rollouts;
                 d.planning_s = answer.wall_s;
                 d.rollout_records = answer.records;
+                if self.settings.keep_decision_inputs {
+                    d.input = Some(decision);
+                }
             }
             Err(e) => {
                 // The planner cannot answer (e.g. replay diverged): say so,
@@ -530,6 +537,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             rollouts: 0,
             planning_s: 0.0,
             rollout_records: Vec::new(),
+            input: None,
         });
     }
 

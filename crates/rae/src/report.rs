@@ -53,6 +53,9 @@ pub struct DecisionLog<D: Domain> {
     pub planning_s: f64,
     /// The planner's rollouts, when the planner settings record them.
     pub rollout_records: Vec<upom::RolloutRecord>,
+    /// The planner's input, when the actor keeps them.
+    #[serde(default)]
+    pub input: Option<upom::Decision<D>>,
 }
 
 /// One command the actor dispatched.

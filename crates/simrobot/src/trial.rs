@@ -31,6 +31,8 @@ pub struct RunOptions {
     pub workers: Option<usize>,
     /// Keep every rollout in the report.
     pub record_rollouts: bool,
+    /// Keep every planner input in the report.
+    pub keep_decisions: bool,
 }
 
 impl Default for RunOptions {
@@ -41,6 +43,7 @@ impl Default for RunOptions {
             rollouts: None,
             workers: None,
             record_rollouts: false,
+            keep_decisions: false,
         }
     }
 }
@@ -99,12 +102,17 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
             exploration: sc.planner.exploration,
             workers: opts.workers.unwrap_or(sc.planner.workers),
             record_rollouts: opts.record_rollouts,
+            simulate_retries: sc.planner.simulate_retries,
             ..upom::Settings::default()
         }),
         Chooser::First => Mode::First,
         Chooser::Random => Mode::Random,
     };
-    let settings = ActorSettings { seed, ..ActorSettings::new(mode) };
+    let settings = ActorSettings {
+        seed,
+        keep_decision_inputs: opts.keep_decisions,
+        ..ActorSettings::new(mode)
+    };
     let world = SimWorld::new(sc, seed);
     let state = domain.initial_state();
     let mut actor = Actor::new(&domain, sc.utility(), settings, SimPlatform::new(world), state)?;

@@ -200,7 +200,7 @@ impl SimWorld {
     }
 
     fn loaded(&self, b: ObjId) -> bool {
-        self.objects.iter().any(|w| *w == Whereabouts::Inside(b))
+        self.objects.contains(&Whereabouts::Inside(b))
     }
 
     fn finish_move(&mut self, to: Place, now: Seconds) -> Report<Mobipick> {
