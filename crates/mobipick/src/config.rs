@@ -5,6 +5,9 @@ use crate::state::Pose;
 use crate::types::{ObjectClass, Place, TableId};
 use serde::{Deserialize, Serialize};
 
+/// How far (m) beyond a table's edge a pose estimate still counts as on it.
+pub const ON_TABLE_MARGIN: f64 = 0.12;
+
 /// A table: where it stands and how big it is.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TableSpec {
@@ -21,12 +24,12 @@ pub struct TableSpec {
 }
 
 impl TableSpec {
-    /// Whether a planar point lies on the table top.
-    pub fn contains(&self, x: f64, y: f64) -> bool {
+    /// Whether a planar point lies on the table top, give or take `margin` metres.
+    pub fn contains(&self, x: f64, y: f64, margin: f64) -> bool {
         let (dx, dy) = (x - self.center.x, y - self.center.y);
         let (s, c) = self.center.theta.sin_cos();
         let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
-        lx.abs() <= self.depth / 2.0 && ly.abs() <= self.width / 2.0
+        lx.abs() <= self.depth / 2.0 + margin && ly.abs() <= self.width / 2.0 + margin
     }
 
     /// A pose facing the table from `standoff` metres in front of its near edge.
@@ -193,8 +196,9 @@ impl Layout {
         }
     }
 
-    /// The table whose top holds a planar point, if any (the symbolic fact `on`).
+    /// The table whose top holds a planar point, if any (the symbolic fact
+    /// `on`); estimates may stray up to [`ON_TABLE_MARGIN`] beyond the edge.
     pub fn table_at(&self, x: f64, y: f64) -> Option<TableId> {
-        self.tables.iter().position(|t| t.contains(x, y)).map(|i| TableId(i as u8))
+        self.tables.iter().position(|t| t.contains(x, y, ON_TABLE_MARGIN)).map(|i| TableId(i as u8))
     }
 }

@@ -9,7 +9,7 @@ use opmodel::{Decay, Domain, Label, Method, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
 
 /// The ten tasks of the paper's Table I, plus the e-stop events.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Task {
     /// Collect every object worth collecting onto the target table (the root).
     CollectAllObjs(Robot),
@@ -38,7 +38,7 @@ pub enum Task {
 }
 
 /// The eight commands of the paper's Table I, plus a wait used during an e-stop.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Command {
     /// move(r, l1, l2): drive the base.
     Move(Robot, Place, Place),
@@ -84,8 +84,8 @@ pub enum Params {
     Table(TableId),
     /// An object (collect_obj).
     Obj(ObjId),
-    /// An object and the box to put it in (collect_obj with the box).
-    ObjInBox(ObjId, ObjId),
+    /// The box to put objects in (collect_obj with the box).
+    Box(ObjId),
     /// A camera pose: shoulder pan and lift, degrees (perceive).
     View(i16, i16),
 }

@@ -46,15 +46,22 @@ fn drive(cx: &mut Cx<'_>, r: Robot, to: Place) -> Outcome {
     cx.task(Task::Drive(r, to))
 }
 
+/// The unvisited source tables with something known to collect, as a bit set.
+fn tables_left(s: &State) -> u8 {
+    s.tables_left().fold(0, |acc, tb| acc | (1 << tb.0))
+}
+
 fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::CollectAllObjs(r) = *t else { return Err(wrong_task()) };
     cx.task(Task::Explore(r))?;
     loop {
-        if cx.time() > cx.domain().limit {
+        let left = tables_left(cx.state());
+        if cx.time() > cx.domain().limit || left == 0 {
             break;
         }
-        let left = cx.state().tables_left().next().is_some();
-        if !left || cx.task(Task::CollectObjsFromTable(r)).is_err() {
+        // A failure that visited some table still made progress: go on with
+        // the others; one that changed nothing would repeat forever.
+        if cx.task(Task::CollectObjsFromTable(r)).is_err() && tables_left(cx.state()) == left {
             break;
         }
     }
@@ -93,7 +100,10 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
         if cx.state().collectable(tb).next().is_none() {
             break;
         }
-        cx.task(Task::CollectObj(r, tb))?;
+        // What cannot be collected here stays; what is in the box still goes.
+        if cx.task(Task::CollectObj(r, tb)).is_err() {
+            break;
+        }
         drive(cx, r, Place::Base(tb))?;
     }
     let s = cx.state();
@@ -115,10 +125,15 @@ fn collect_obj_without_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
 }
 
 fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::CollectObj(r, tb), Params::ObjInBox(o, b)) = (t, p) else {
+    let (Task::CollectObj(r, tb), Params::Box(b)) = (t, p) else {
         return Err(wrong_task());
     };
-    let (r, tb, o, b) = (*r, *tb, *o, *b);
+    let (r, tb, b) = (*r, *tb, *b);
+    // Everything in the box travels together, so the order does not matter:
+    // the box method takes the tools in id order (one instance per box).
+    let Some(o) = cx.state().collectable(tb).next() else {
+        return Err(Fail::because("nothing left to put in the box"));
+    };
     cx.task(Task::GetObject(r, o, tb))?;
     cx.task(Task::InsertObject(r, tb, o, b))
 }
@@ -210,6 +225,11 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
                 if let Task::CollectObj(_, tb) = *t {
                     out.extend(s.collectable(tb).map(Params::Obj));
                 }
+            })
+            // Once a box on this table is being filled, the rest goes in too.
+            .pre(|t, _p, s: &State| match *t {
+                Task::CollectObj(_, tb) => !s.boxes_on(tb).any(|b| s.contents(b).next().is_some()),
+                _ => false,
             }),
         Method::new(
             "collect_obj_with_box",
@@ -218,10 +238,15 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
         )
         .params(|t, s: &State, out| {
             if let Task::CollectObj(_, tb) = *t {
-                for o in s.collectable(tb) {
-                    out.extend(s.boxes_on(tb).map(|b| Params::ObjInBox(o, b)));
-                }
+                out.extend(s.boxes_on(tb).map(Params::Box));
             }
+        })
+        // A box is worth carrying for two objects or more.
+        .pre(|t, p, s: &State| match (*t, *p) {
+            (Task::CollectObj(_, tb), Params::Box(b)) => {
+                s.contents(b).next().is_some() || s.collectable(tb).nth(1).is_some()
+            }
+            _ => false,
         }),
         Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
             .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
@@ -232,7 +257,8 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
             .retries(2),
         Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method)
             .retries(1),
-        Method::new("insert_object", |t| matches!(t, Task::InsertObject(..)), insert_object_method),
+        Method::new("insert_object", |t| matches!(t, Task::InsertObject(..)), insert_object_method)
+            .retries(2),
         Method::new("on_estop_engaged", |t| matches!(t, Task::EStopEngaged(_)), on_estop),
         Method::new("on_estop_released", |t| matches!(t, Task::EStopReleased(_)), on_release),
     ]
