@@ -22,7 +22,7 @@ fn wrong_task() -> Fail {
 fn arm(cx: &mut Cx<'_>, command: Command) -> Outcome {
     let mut waits = 0;
     loop {
-        match cx.command(command.clone()) {
+        match cx.command(command) {
             Ok(()) => return Ok(()),
             Err(f) if f.is_abort() || !cx.state().estop => return Err(f),
             Err(f) => {
