@@ -352,7 +352,7 @@ pub enum Command {
 
 /// The values of method arguments that a task does not bind (the paper's
 /// `params:`). One enum for the whole domain: each method uses one variant.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Params {
     /// The method has no arguments of its own.
     #[default]

@@ -55,7 +55,7 @@ pub enum Obs {
 }
 
 /// Method parameters.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Params {
     /// No parameters.
     #[default]

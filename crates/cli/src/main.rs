@@ -1,6 +1,7 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
 mod paper;
+mod sweep;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -48,6 +49,24 @@ enum Cmd {
         /// How the actor chooses.
         #[arg(long, value_enum, default_value = "planner")]
         mode: ModeArg,
+    },
+    /// Run every scenario over many seeds and print the rates of what the tests check.
+    Sweep {
+        /// Folder of scenario files.
+        #[arg(long, default_value = "scenarios")]
+        dir: PathBuf,
+        /// Seeds 1..=N.
+        #[arg(long, default_value_t = 200)]
+        seeds: u64,
+        /// Rollouts per decision (overrides each file's).
+        #[arg(long)]
+        rollouts: Option<u32>,
+        /// How the actor chooses.
+        #[arg(long, value_enum, default_value = "planner")]
+        mode: ModeArg,
+        /// Parallel runs (each run is deterministic on its own).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
     },
     /// Run one scenario and print what the robot does.
     Run {
@@ -115,6 +134,16 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{}", serde_json::to_string_pretty(&results)?);
             } else {
                 print_table(&results);
+            }
+        }
+        Cmd::Sweep { dir, seeds, rollouts, mode, jobs } => {
+            println!("{}", sweep::header());
+            for f in scenario_files(&dir)? {
+                let sc = Scenario::load(&f)?;
+                let base = RunOptions { chooser: chooser(mode), rollouts, ..RunOptions::default() };
+                let rows = sweep::run(&sc, &base, seeds, jobs.max(1))
+                    .with_context(|| format!("sweeping {}", f.display()))?;
+                println!("{}", sweep::line(&sc, &rows));
             }
         }
         Cmd::Run { file, seed, rollouts, mode, json } => {

@@ -75,7 +75,7 @@ impl Command {
 }
 
 /// The method arguments a task does not bind.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Params {
     /// None.
     #[default]
@@ -292,6 +292,7 @@ impl Domain for Mobipick {
                 if rng.chance(p) {
                     s.holding = Some(o);
                     s.obj_mut(o).on = None;
+                    s.obj_mut(o).inside = None;
                     Sampled::success(e.grasp_time)
                 } else {
                     Sampled::failure(e.grasp_time)
@@ -373,6 +374,9 @@ impl Domain for Mobipick {
                 }
             }
             Observation::Holding(h) => {
+                if h.is_some_and(|o| o.0 >= s.n_objects) {
+                    return;
+                }
                 s.holding = h;
                 if let Some(o) = h {
                     s.obj_mut(o).on = None;

@@ -205,7 +205,7 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
     let mut views = vec![perception.default_view];
     for &pan in &perception.pan_set {
         for &lift in &perception.lift_set {
-            if (pan, lift) != perception.default_view {
+            if !views.contains(&(pan, lift)) {
                 views.push((pan, lift));
             }
         }

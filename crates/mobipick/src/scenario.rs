@@ -353,6 +353,71 @@ impl Checker<'_> {
         })
     }
 
+    /// The line of `key = ...` inside `[section]` (the header's line if the
+    /// key is not written there, 0 if the section is absent).
+    fn key_line(&self, section: &str, key: &str) -> usize {
+        let header = format!("[{section}]");
+        let mut in_section = false;
+        let mut header_line = 0;
+        for (i, line) in self.text.lines().enumerate() {
+            let t = line.trim();
+            if t.starts_with('[') {
+                in_section = t.starts_with(&header);
+                if in_section {
+                    header_line = i + 1;
+                }
+                continue;
+            }
+            if in_section {
+                if let Some(rest) = t.strip_prefix(key) {
+                    if rest.trim_start().starts_with('=') {
+                        return i + 1;
+                    }
+                }
+            }
+        }
+        header_line
+    }
+
+    /// The line of the `n`-th (0-based) `[[name]]` header, else of a
+    /// top-level `name = ...`, else 0.
+    fn array_line(&self, name: &str, n: usize) -> usize {
+        let header = format!("[[{name}]]");
+        let headers = self.text.lines().enumerate().filter(|(_, l)| l.trim().starts_with(&header));
+        if let Some((i, _)) = headers.clone().nth(n).or_else(|| headers.last()) {
+            return i + 1;
+        }
+        self.text
+            .lines()
+            .position(|l| {
+                l.trim().strip_prefix(name).is_some_and(|r| r.trim_start().starts_with('='))
+            })
+            .map_or(0, |i| i + 1)
+    }
+
+    fn bad<T>(
+        &self,
+        section: &str,
+        key: &str,
+        message: impl Into<String>,
+    ) -> Result<T, ScenarioError> {
+        Err(ScenarioError::Invalid {
+            file: self.file.clone(),
+            line: self.key_line(section, key),
+            field: format!("{section}.{key}"),
+            message: message.into(),
+        })
+    }
+
+    fn finite(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            self.invalid(field, v.span(), format!("must be a finite number, got {x}"))
+        }
+    }
+
     fn probability(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
         let x = *v.get_ref();
         if (0.0..=1.0).contains(&x) {
@@ -370,6 +435,132 @@ impl Checker<'_> {
             self.invalid(field, v.span(), format!("must be a positive number, got {x}"))
         }
     }
+}
+
+/// Check the settings sections: each bad value named with its line.
+fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), ScenarioError> {
+    let p = &raw.perception;
+    for (key, set) in [("pan_set", &p.pan_set), ("lift_set", &p.lift_set)] {
+        if set.is_empty() {
+            return ck.bad("perception", key, "needs at least one value (degrees)");
+        }
+        let mut sorted = set.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        if sorted.len() != set.len() {
+            return ck.bad("perception", key, "lists a value twice");
+        }
+    }
+    for (key, v) in [("hfov_deg", p.hfov_deg), ("vfov_deg", p.vfov_deg)] {
+        if !(v > 0.0 && v < 180.0) {
+            return ck.bad("perception", key, format!("must be in (0, 180) degrees, got {v}"));
+        }
+    }
+    if !(p.near.is_finite() && p.near > 0.0) {
+        return ck.bad(
+            "perception",
+            "near",
+            format!("must be a positive distance, got {}", p.near),
+        );
+    }
+    if !(p.far.is_finite() && p.far > p.near) {
+        return ck.bad(
+            "perception",
+            "far",
+            format!("must be finite and beyond near ({}), got {}", p.near, p.far),
+        );
+    }
+    for (key, v) in
+        [("d_max", p.d_max), ("base_standoff", p.base_standoff), ("scan_standoff", p.scan_standoff)]
+    {
+        if !(v.is_finite() && v > 0.0) {
+            return ck.bad("perception", key, format!("must be a positive distance, got {v}"));
+        }
+    }
+    let pl = &raw.planner;
+    for (key, v) in [
+        ("rollouts", pl.rollouts as u64),
+        ("depth", pl.depth as u64),
+        ("workers", pl.workers as u64),
+    ] {
+        if v == 0 {
+            return ck.bad("planner", key, "must be at least 1");
+        }
+    }
+    if !(pl.exploration.is_finite() && pl.exploration >= 0.0) {
+        return ck.bad("planner", "exploration", format!("must be >= 0, got {}", pl.exploration));
+    }
+    let e = &raw.estimates;
+    let t = &raw.truth;
+    let probabilities = [
+        ("estimates", "nav_success", e.nav_success),
+        ("estimates", "place_success", e.place_success),
+        ("estimates", "loaded_box_grasp", e.loaded_box_grasp),
+        ("estimates", "resume_per_wait", e.resume_per_wait),
+        ("truth", "nav_failure", t.nav_failure),
+        ("truth", "place_success", t.place_success),
+        ("truth", "loaded_box_grasp", t.loaded_box_grasp),
+        ("truth", "duration_jitter", t.duration_jitter),
+    ];
+    for (section, key, v) in probabilities {
+        if !(0.0..=1.0).contains(&v) {
+            return ck.bad(section, key, format!("must be in [0, 1], got {v}"));
+        }
+    }
+    let positive = [
+        ("estimates", "speed", e.speed),
+        ("estimates", "arm_time", e.arm_time),
+        ("estimates", "perceive_time", e.perceive_time),
+        ("estimates", "read_time", e.read_time),
+        ("estimates", "grasp_time", e.grasp_time),
+        ("estimates", "place_time", e.place_time),
+        ("estimates", "store_time", e.store_time),
+        ("truth", "speed", t.speed),
+        ("truth", "arm_time", t.arm_time),
+        ("truth", "perceive_time", t.perceive_time),
+        ("truth", "read_time", t.read_time),
+        ("truth", "grasp_time", t.grasp_time),
+        ("truth", "place_time", t.place_time),
+        ("truth", "store_time", t.store_time),
+        ("truth", "detect_range", t.detect_range),
+    ];
+    for (section, key, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return ck.bad(section, key, format!("must be a positive number, got {v}"));
+        }
+    }
+    let non_negative = [
+        ("estimates", "drive_overhead", e.drive_overhead),
+        ("truth", "drive_overhead", t.drive_overhead),
+        ("truth", "localization_noise", t.localization_noise),
+        ("truth", "heading_noise", t.heading_noise),
+        ("truth", "scan_noise", t.scan_noise),
+        ("truth", "fine_noise", t.fine_noise),
+        ("truth", "grasp_error_penalty", t.grasp_error_penalty),
+    ];
+    for (section, key, v) in non_negative {
+        if !(v.is_finite() && v >= 0.0) {
+            return ck.bad(section, key, format!("must be a finite number >= 0, got {v}"));
+        }
+    }
+    if e.wait_time == 0 {
+        return ck.bad("estimates", "wait_time", "must be at least 1 second");
+    }
+    for (key, v) in [("x", raw.start.x), ("y", raw.start.y), ("theta", raw.start.theta)] {
+        if !v.is_finite() {
+            return Err(ScenarioError::Invalid {
+                file: ck.file.clone(),
+                line: ck
+                    .text
+                    .lines()
+                    .position(|l| l.trim_start().starts_with("start"))
+                    .map_or(0, |i| i + 1),
+                field: format!("start.{key}"),
+                message: format!("must be a finite number, got {v}"),
+            });
+        }
+    }
+    Ok(())
 }
 
 impl Scenario {
@@ -401,11 +592,15 @@ impl Scenario {
         let limit = ck.positive("limit".into(), &raw.limit)?;
 
         if raw.tables.is_empty() || raw.tables.len() > MAX_TABLES {
-            return ck.invalid(
-                "tables",
-                0..0,
-                format!("between 1 and {MAX_TABLES} tables are needed, got {}", raw.tables.len()),
-            );
+            return Err(ScenarioError::Invalid {
+                file: ck.file.clone(),
+                line: ck.array_line("tables", MAX_TABLES),
+                field: "tables".into(),
+                message: format!(
+                    "between 1 and {MAX_TABLES} tables are needed, got {}",
+                    raw.tables.len()
+                ),
+            });
         }
         let mut tables = Vec::new();
         let mut target = None;
@@ -417,6 +612,15 @@ impl Scenario {
                     t.name.span(),
                     format!("table `{name}` is defined twice"),
                 );
+            }
+            for (key, v) in [("x", t.x), ("y", t.y), ("yaw_deg", t.yaw_deg)] {
+                if !v.is_finite() {
+                    return ck.invalid(
+                        format!("tables[{i}].{key}"),
+                        t.name.span(),
+                        format!("must be a finite number, got {v}"),
+                    );
+                }
             }
             let depth = ck.positive(format!("tables[{i}].depth"), &t.depth)?;
             let width = ck.positive(format!("tables[{i}].width"), &t.width)?;
@@ -440,18 +644,24 @@ impl Scenario {
             });
         }
         let Some(target) = target else {
-            return ck.invalid("tables", 0..0, "no table has `target = true`");
+            return Err(ScenarioError::Invalid {
+                file: ck.file.clone(),
+                line: ck.array_line("tables", 0),
+                field: "tables".into(),
+                message: "no table has `target = true`".into(),
+            });
         };
 
         if raw.objects.is_empty() || raw.objects.len() > MAX_OBJECTS {
-            return ck.invalid(
-                "objects",
-                0..0,
-                format!(
+            return Err(ScenarioError::Invalid {
+                file: ck.file.clone(),
+                line: ck.array_line("objects", MAX_OBJECTS),
+                field: "objects".into(),
+                message: format!(
                     "between 1 and {MAX_OBJECTS} objects are needed, got {}",
                     raw.objects.len()
                 ),
-            );
+            });
         }
         let mut objects = Vec::new();
         let mut truths = Vec::new();
@@ -517,7 +727,17 @@ impl Scenario {
                 );
             };
             let table = &tables[ti];
-            let (lx, ly) = (*o.x.get_ref(), *o.y.get_ref());
+            let (lx, ly) = (
+                ck.finite(format!("objects[{i}].x"), &o.x)?,
+                ck.finite(format!("objects[{i}].y"), &o.y)?,
+            );
+            if !o.yaw_deg.is_finite() {
+                return ck.invalid(
+                    format!("objects[{i}].yaw_deg"),
+                    o.name.span(),
+                    format!("must be a finite number, got {}", o.yaw_deg),
+                );
+            }
             if lx.abs() > table.depth / 2.0 {
                 return ck.invalid(
                     format!("objects[{i}].x"),
@@ -573,35 +793,7 @@ impl Scenario {
                 }
             });
         }
-        let p = &raw.perception;
-        if p.pan_set.is_empty() || p.lift_set.is_empty() {
-            return ck.invalid(
-                "perception.pan_set",
-                0..0,
-                "pan_set and lift_set need at least one value each",
-            );
-        }
-        if !(p.d_max > 0.0
-            && p.hfov_deg > 0.0
-            && p.hfov_deg < 180.0
-            && p.vfov_deg > 0.0
-            && p.vfov_deg < 180.0
-            && p.near > 0.0
-            && p.far > p.near)
-        {
-            return ck.invalid(
-                "perception",
-                0..0,
-                "camera needs 0 < fov < 180 degrees, 0 < near < far and d_max > 0",
-            );
-        }
-        if raw.planner.rollouts == 0 || raw.planner.depth == 0 || raw.planner.workers == 0 {
-            return ck.invalid("planner", 0..0, "rollouts, depth and workers must be at least 1");
-        }
-        let e = &raw.estimates;
-        if !(e.speed > 0.0 && raw.truth.speed > 0.0) {
-            return ck.invalid("estimates.speed", 0..0, "speeds must be positive");
-        }
+        check_settings(&ck, &raw)?;
         Ok(Scenario {
             trial,
             name: raw.name,

@@ -11,8 +11,10 @@ use geometry::{Camera, Frustum, Iso3, Obb, RobotGeometry, Vec3};
 #[derive(Clone, Debug)]
 pub struct Viewer {
     geo: RobotGeometry,
-    /// Camera pose in the robot base frame, per (pan, lift) seen so far.
+    /// Camera pose in the robot base frame, per (pan, lift) of the sets.
     views: Vec<((i16, i16), Iso3)>,
+    /// The same views' frusta in the robot base frame (the planner's hot path).
+    frusta: Vec<((i16, i16), Frustum)>,
     scan: Iso3,
 }
 
@@ -29,13 +31,16 @@ impl Viewer {
             &geo.camera_mount,
             &geometry::joints_from_deg(p.scan_joints_deg),
         );
-        let mut v = Viewer { geo, views: Vec::new(), scan };
+        let mut v = Viewer { geo, views: Vec::new(), frusta: Vec::new(), scan };
         let mut all = vec![p.default_view];
         all.extend(p.pan_set.iter().flat_map(|&pan| p.lift_set.iter().map(move |&l| (pan, l))));
         for (pan, lift) in all {
             if v.lookup(pan, lift).is_none() {
                 let rel = v.relative(pan, lift);
                 v.views.push(((pan, lift), rel));
+                if let Ok(f) = Frustum::new(rel, &v.geo.camera) {
+                    v.frusta.push(((pan, lift), f));
+                }
             }
         }
         v
@@ -83,7 +88,19 @@ impl Viewer {
         size: [f64; 3],
         height: f64,
     ) -> bool {
-        self.frustum(base, ArmPose::Observe, pan, lift)
-            .is_some_and(|f| f.contains_box(&Viewer::obb(pose, size, height)))
+        match self.frusta.iter().find(|(k, _)| *k == (pan, lift)) {
+            // The object seen from the base frame, against the precomputed frustum.
+            Some((_, f)) => f.contains_box(&Viewer::obb(relative(base, pose), size, height)),
+            None => self
+                .frustum(base, ArmPose::Observe, pan, lift)
+                .is_some_and(|f| f.contains_box(&Viewer::obb(pose, size, height))),
+        }
     }
+}
+
+/// `p` in the frame of `base` (planar).
+fn relative(base: Pose, p: Pose) -> Pose {
+    let (s, c) = base.theta.sin_cos();
+    let (dx, dy) = (p.x - base.x, p.y - base.y);
+    Pose::new(c * dx + s * dy, -s * dx + c * dy, p.theta - base.theta)
 }

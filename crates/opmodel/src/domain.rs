@@ -24,8 +24,9 @@ pub trait Domain: Send + Sync + Sized + 'static {
     type Task: Data + PartialEq;
     /// A command (a robot's low-level routine), with its arguments.
     type Command: Data + PartialEq;
-    /// Values of the method arguments a task does not bind (`()`-like `Default` when none).
-    type Params: Data + PartialEq + Default;
+    /// Values of the method arguments a task does not bind (`()`-like
+    /// `Default` when none); hashable so the planner can intern instances.
+    type Params: Data + Eq + std::hash::Hash + Default;
     /// A state change a robot reports when a command ends.
     type Observation: Data;
 
@@ -109,7 +110,7 @@ impl Sampled {
 pub struct MethodId(pub u16);
 
 /// A method with its parameters instantiated: one way to do one task.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct MethodInstance<P> {
     /// Which method.
     pub method: MethodId,

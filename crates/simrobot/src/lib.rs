@@ -12,6 +12,7 @@
 //! expert's estimates, and the gap between the two is the point. It knows
 //! nothing of how the actor or planner work inside.
 
+pub mod bench;
 mod detect;
 mod trial;
 mod world;

@@ -204,6 +204,7 @@ fn work<D: Domain>(
         settings.exploration,
         settings.simulate_retries,
         utility.time_limit(),
+        settings.max_tree_nodes,
     );
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)

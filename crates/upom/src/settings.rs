@@ -25,6 +25,9 @@ pub struct Settings {
     pub seed: u64,
     /// Keep a record of every rollout in the answer (for logs and figures).
     pub record_rollouts: bool,
+    /// Most search-tree nodes per worker (24 bytes each); past it, rollouts
+    /// go on off the tree, choosing as at a fresh node and storing nothing.
+    pub max_tree_nodes: u32,
 }
 
 impl Default for Settings {
@@ -39,6 +42,7 @@ impl Default for Settings {
             workers: 1,
             seed: 0,
             record_rollouts: false,
+            max_tree_nodes: 4_000_000,
         }
     }
 }

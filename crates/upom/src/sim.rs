@@ -1,7 +1,7 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
-use crate::tree::{Key, Tree, NONE};
+use crate::tree::{Tree, NONE};
 use opmodel::{AbortKind, Domain, Executed, Instance, Live, MethodInstance, Rng, Seconds};
 
 /// What the first event past the record was.
@@ -29,6 +29,7 @@ pub(crate) struct Sim<P> {
     retries: bool,
     limit: Option<Seconds>,
     path: Vec<u32>,
+    keys: Vec<u32>,
     map: Vec<u32>,
     untried: Vec<usize>,
 }
@@ -39,16 +40,17 @@ fn mix(sig: u64, word: u64) -> u64 {
     (sig ^ word).wrapping_mul(0x0000_0100_0000_01B3).rotate_left(5)
 }
 
-impl<P: PartialEq + Clone> Sim<P> {
+impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     pub fn new(
         rng: Rng,
         max_depth: u32,
         exploration: f64,
         retries: bool,
         limit: Option<Seconds>,
+        max_nodes: u32,
     ) -> Self {
         Sim {
-            tree: Tree::new(),
+            tree: Tree::new(max_nodes),
             rng,
             root: None,
             first: None,
@@ -61,6 +63,7 @@ impl<P: PartialEq + Clone> Sim<P> {
             retries,
             limit,
             path: Vec::new(),
+            keys: Vec::new(),
             map: Vec::new(),
             untried: Vec::new(),
         }
@@ -80,8 +83,8 @@ impl<P: PartialEq + Clone> Sim<P> {
 
     /// Q and visits of the root's edge for `instance`.
     pub fn root_stats(&self, instance: &MethodInstance<P>) -> (f64, u32) {
-        match self.tree.find_instance(0, instance, NONE) {
-            Some(e) => (self.tree.edges[e as usize].q, self.tree.edges[e as usize].n),
+        match self.tree.find_instance(0, instance) {
+            Some(e) => (self.tree.get(e).q, self.tree.get(e).n),
             None => (0.0, 0),
         }
     }
@@ -124,27 +127,42 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         }
         self.map.clear();
         self.untried.clear();
-        let mut hint = self.tree.head(node);
         let mut total = 0u64;
-        for (i, c) in candidates.iter().enumerate() {
-            let e = match self.tree.find_instance(node, c, hint) {
-                Some(e) => e,
-                None => self.tree.add(node, Key::Instance(c.clone())),
-            };
-            let edge = &self.tree.edges[e as usize];
-            hint = edge.next;
-            total += edge.n as u64;
-            if edge.n == 0 {
-                self.untried.push(i);
+        if node != NONE && self.tree.get(node).first == NONE {
+            // A fresh node: every candidate is untried.
+            self.untried.extend(0..candidates.len());
+            self.map.resize(candidates.len(), NONE);
+        } else if node != NONE {
+            // One pass over the children (they are scattered in the arena):
+            // match each child's key against the candidates' keys.
+            self.keys.clear();
+            self.keys.extend(candidates.iter().map(|c| self.tree.key_of(c).unwrap_or(NONE)));
+            self.map.resize(candidates.len(), NONE);
+            let mut c = self.tree.get(node).first;
+            while c != NONE {
+                let child = self.tree.get(c);
+                if let Some(i) = self.keys.iter().position(|&k| k == child.key) {
+                    self.map[i] = c;
+                }
+                c = child.next;
             }
-            self.map.push(e);
+            for (i, &e) in self.map.iter().enumerate() {
+                let n = if e == NONE { 0 } else { self.tree.get(e).n };
+                total += n as u64;
+                if n == 0 {
+                    self.untried.push(i);
+                }
+            }
         }
-        let pick = if !self.untried.is_empty() {
+        let pick = if node == NONE {
+            // Off the tree (it is full): choose as at a fresh node.
+            self.rng.below(candidates.len())
+        } else if !self.untried.is_empty() {
             self.untried[self.rng.below(self.untried.len())]
         } else {
             let mut best = (0, f64::NEG_INFINITY);
             for (i, &e) in self.map.iter().enumerate() {
-                let edge = &self.tree.edges[e as usize];
+                let edge = self.tree.get(e);
                 let v = ucb(edge.q, edge.n, total, self.exploration);
                 if v > best.1 {
                     best = (i, v);
@@ -152,12 +170,17 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
             }
             best.0
         };
-        let e = self.map[pick];
         if node == 0 {
             self.root_pick = Some(pick);
         }
-        self.path.push(e);
-        self.cursor = self.tree.child(e);
+        self.cursor = match self.map.get(pick) {
+            Some(&e) if e != NONE => e,
+            Some(_) => self.tree.add_instance(node, &candidates[pick]).unwrap_or(NONE),
+            None => NONE,
+        };
+        if self.cursor != NONE {
+            self.path.push(self.cursor);
+        }
         self.signature =
             mix(mix(self.signature, 1 + candidates[pick].method.0 as u64), pick as u64);
         Ok(pick)
@@ -173,12 +196,12 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         self.deeper()?;
         let s = domain.model(command, state, &mut self.rng);
         let node = self.cursor;
-        let e = match self.tree.find_label(node, s.label) {
-            Some(e) => e,
-            None => self.tree.add(node, Key::Label(s.label)),
-        };
-        self.tree.edges[e as usize].n += 1;
-        self.cursor = self.tree.child(e);
+        if node != NONE {
+            self.cursor = match self.tree.find_label(node, s.label) {
+                Some(e) => e,
+                None => self.tree.add_label(node, s.label).unwrap_or(NONE),
+            };
+        }
         self.signature = mix(self.signature, 0x8000_0000 | s.label.0 as u64);
         Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
     }

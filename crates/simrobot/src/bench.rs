@@ -1,0 +1,103 @@
+//! Benchmark support: a real decision from trial 1.1, and the short
+//! measurements `rae bench` prints (the full ones are `cargo bench`).
+
+use mobipick::{Mobipick, Scenario, Task};
+use opmodel::Utility;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+use upom::{Decision, PlanError, Settings};
+
+/// The planner input at a run's first `collect_objs_from_table` decision
+/// (the first collection decision), replaying everything done before it.
+pub fn first_collection_decision(sc: &Scenario, seed: u64) -> Option<Decision<Mobipick>> {
+    let opts = crate::RunOptions {
+        seed: Some(seed),
+        keep_decisions: true,
+        ..crate::RunOptions::default()
+    };
+    let run = crate::run(sc, &opts).ok()?;
+    run.report
+        .decisions
+        .into_iter()
+        .find(|d| matches!(d.task, Task::CollectObjsFromTable(_)))
+        .and_then(|d| d.input)
+}
+
+/// The figures `rae bench --json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Figures {
+    /// Rollouts per second, one thread, at 10,000 rollouts.
+    pub rollouts_per_s: f64,
+    /// Median wall time of a 100-rollout call, ms.
+    pub call_ms_nro100: f64,
+    /// Speed-up of 2 workers over 1 at 10,000 rollouts.
+    pub parallel_speedup: f64,
+    /// Search-tree memory after 100,000 rollouts, MB.
+    pub tree_mb_100k: f64,
+    /// Tree nodes after 100,000 rollouts.
+    pub tree_nodes_100k: usize,
+    /// How far a 50 ms deadline call overran or underran, percent.
+    pub deadline_error_pct: f64,
+    /// Rollouts in the replayed prefix's decision record (entries).
+    pub record_entries: usize,
+}
+
+fn settings(rollouts: u32, workers: usize) -> Settings {
+    Settings {
+        rollouts: Some(rollouts),
+        workers,
+        depth: 250,
+        simulate_retries: true,
+        exploration: 15.0,
+        ..Settings::default()
+    }
+}
+
+fn timed(
+    d: &Mobipick,
+    u: &Utility,
+    dec: &Decision<Mobipick>,
+    s: &Settings,
+) -> Result<(Duration, upom::Answer<Mobipick>), PlanError> {
+    let t = Instant::now();
+    let a = upom::plan(d, u, dec, s)?;
+    Ok((t.elapsed(), a))
+}
+
+/// The short measurements, on `dec` (well under a minute).
+pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanError> {
+    let (d, u) = (sc.domain(), sc.utility());
+    let mut calls: Vec<f64> = Vec::new();
+    for seed in 0..200 {
+        let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings(100, 1) })?;
+        calls.push(t.as_secs_f64() * 1e3);
+    }
+    calls.sort_by(f64::total_cmp);
+    let best_of = |workers: usize| -> Result<f64, PlanError> {
+        let mut best = f64::INFINITY;
+        for seed in 0..5 {
+            let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings(10_000, workers) })?;
+            best = best.min(t.as_secs_f64());
+        }
+        Ok(best)
+    };
+    let one = best_of(1)?;
+    let two = best_of(2)?;
+    let (_, big) = timed(&d, &u, dec, &settings(100_000, 1))?;
+    let deadline = 0.05;
+    let (t, _) = timed(
+        &d,
+        &u,
+        dec,
+        &Settings { rollouts: None, deadline_s: Some(deadline), ..settings(1, 1) },
+    )?;
+    Ok(Figures {
+        rollouts_per_s: 10_000.0 / one,
+        call_ms_nro100: calls[calls.len() / 2],
+        parallel_speedup: one / two,
+        tree_mb_100k: big.tree_bytes as f64 / 1e6,
+        tree_nodes_100k: big.tree_nodes,
+        deadline_error_pct: 100.0 * (t.as_secs_f64() - deadline) / deadline,
+        record_entries: dec.record.entries.len(),
+    })
+}
