@@ -67,7 +67,7 @@ pub fn line(sc: &Scenario, rows: &[TrialResult]) -> String {
             None => tables.push((name, 1)),
         }
     }
-    tables.sort_by(|a, b| b.1.cmp(&a.1));
+    tables.sort_by_key(|t| std::cmp::Reverse(t.1));
     let first: Vec<String> =
         tables.iter().map(|(t, c)| format!("{t} {:.0}%", 100.0 * *c as f64 / n)).collect();
     format!(
