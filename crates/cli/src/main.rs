@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod live;
 mod paper;
 mod sweep;
 
@@ -7,6 +8,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use mobipick::Scenario;
 use simrobot::{Chooser, RunOptions, TrialResult};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -67,6 +69,27 @@ enum Cmd {
         /// Parallel runs (each run is deterministic on its own).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
+    },
+    /// Measure the planner on a real decision (a short version of `cargo bench`).
+    Bench {
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// The decision to plan (saved by `rae save-decision`).
+        #[arg(long, default_value = "benches/data/decision-1.1.json")]
+        decision: PathBuf,
+        /// The scenario the decision comes from.
+        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
+        scenario: PathBuf,
+    },
+    /// Save the first collection decision of a scenario's seeded run, for benchmarks.
+    SaveDecision {
+        /// The scenario.
+        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
+        scenario: PathBuf,
+        /// Where to write it.
+        #[arg(long, default_value = "benches/data/decision-1.1.json")]
+        out: PathBuf,
     },
     /// Run one scenario and print what the robot does.
     Run {
@@ -146,33 +169,61 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{}", sweep::line(&sc, &rows));
             }
         }
+        Cmd::Bench { json, decision, scenario } => {
+            let sc = Scenario::load(&scenario)?;
+            let dec = upom::Decision::load(&decision)?;
+            let f = simrobot::bench::quick(&sc, &dec)?;
+            if json {
+                println!("{}", serde_json::to_string(&f)?);
+            } else {
+                println!(
+                    "rollouts per second (1 thread, 10,000 rollouts): {:.0}",
+                    f.rollouts_per_s
+                );
+                println!(
+                    "100-rollout call, median:                        {:.3} ms",
+                    f.call_ms_nro100
+                );
+                println!(
+                    "2 workers over 1 at 10,000 rollouts:             {:.2}x",
+                    f.parallel_speedup
+                );
+                println!(
+                    "tree after 100,000 rollouts:                     {:.1} MB ({} nodes)",
+                    f.tree_mb_100k, f.tree_nodes_100k
+                );
+                println!(
+                    "50 ms deadline, error:                           {:+.1} %",
+                    f.deadline_error_pct
+                );
+            }
+        }
+        Cmd::SaveDecision { scenario, out } => {
+            let sc = Scenario::load(&scenario)?;
+            let dec = simrobot::bench::first_collection_decision(&sc, sc.seed)
+                .with_context(|| format!("{} made no collection decision", scenario.display()))?;
+            if let Some(dir) = out.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            dec.save(&out)?;
+            println!("saved {} ({} record entries)", out.display(), dec.record.entries.len());
+        }
         Cmd::Run { file, seed, rollouts, mode, json } => {
             let sc = Scenario::load(&file)?;
             let opts =
                 RunOptions { chooser: chooser(mode), seed, rollouts, ..RunOptions::default() };
-            let run = simrobot::run(&sc, &opts)?;
+            let domain = sc.domain();
+            let live = !json && std::io::stdout().is_terminal();
+            let mut view = live::LiveView::default();
+            let run = simrobot::run_observed(&sc, &opts, &mut |actor| {
+                if live {
+                    view.update(actor, &domain);
+                }
+            })?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&run.result)?);
                 return Ok(());
             }
-            for h in &run.world.log {
-                println!("{:>8}  {}", h.at, h.what);
-            }
-            println!();
-            for d in &run.report.decisions {
-                let c = &d.candidates[d.chosen];
-                println!(
-                    "{:>8}  decision {:?}: {} (Q {:.2}, {} of {} candidates, {:?})",
-                    d.at,
-                    d.task,
-                    c.instance,
-                    c.q,
-                    d.chosen + 1,
-                    d.candidates.len(),
-                    d.by
-                );
-            }
-            let domain = sc.domain();
             for root in &run.report.roots {
                 if !root.event {
                     println!(

@@ -217,13 +217,21 @@ impl<D: Domain> Method<D> {
         scratch: &mut Vec<D::Params>,
         out: &mut Vec<D::Params>,
     ) {
+        let Some(pre) = &self.pre else {
+            // No precondition: the values go straight out.
+            match &self.params {
+                Some(params) => params(task, state, out),
+                None => out.push(D::Params::default()),
+            }
+            return;
+        };
         scratch.clear();
         match &self.params {
             Some(params) => params(task, state, scratch),
             None => scratch.push(D::Params::default()),
         }
         for p in scratch.drain(..) {
-            if self.pre.as_ref().is_none_or(|pre| pre(task, &p, state)) {
+            if pre(task, &p, state) {
                 out.push(p);
             }
         }

@@ -56,7 +56,7 @@ pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
 pub use record::{CommandRecord, Entry, Record};
-pub use refinement::{refinement_tree, render_text, AttemptNode, Step, TaskNode};
+pub use refinement::{open_tasks, refinement_tree, render_text, AttemptNode, Step, TaskNode};
 pub use rng::Rng;
 pub use runner::{AbortKind, Divergence, DomainPanic, Ended, Executed, Live, Runner};
 pub use time::{Cost, Seconds};

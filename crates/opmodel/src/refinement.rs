@@ -140,6 +140,30 @@ pub fn refinement_tree<D: Domain>(record: &Record<D>) -> TaskNode<D> {
     open.pop().unwrap_or_else(|| TaskNode::new(record.root.clone()))
 }
 
+/// The tasks still open at the end of `record`, outermost first: the
+/// refinement stack of a running root task.
+pub fn open_tasks<D: Domain>(record: &Record<D>) -> Vec<D::Task> {
+    let mut stack = Vec::new();
+    let mut node = &refinement_tree(record);
+    loop {
+        if node.ok.is_some() {
+            break;
+        }
+        stack.push(node.task.clone());
+        let next = node.attempts.last().and_then(|a| {
+            a.steps.iter().rev().find_map(|s| match s {
+                Step::Task(t) if t.ok.is_none() => Some(t),
+                _ => None,
+            })
+        });
+        match next {
+            Some(t) => node = t,
+            None => break,
+        }
+    }
+    stack
+}
+
 /// The tree as indented text, one line per task, attempt and command.
 pub fn render_text<D: Domain>(domain: &D, tree: &TaskNode<D>) -> String {
     let mut out = String::new();

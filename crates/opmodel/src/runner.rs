@@ -577,33 +577,46 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
     fn enumerate(&mut self) {
         self.cands.clear();
         let domain = self.domain;
+        let methods = domain.methods();
         let task = &self.frames.last().expect("inside a frame").task;
         let state = self.snapshot.unwrap_or(&self.state);
-        for (i, m) in domain.methods().iter().enumerate() {
-            let (scratch, out) = (&mut self.scratch, &mut self.params_out);
-            out.clear();
+        // One unwinding guard for the whole loop (guards stop inlining); a
+        // panicking method is reported and skipped, and the loop goes on.
+        let mut start = 0;
+        while start < methods.len() {
+            let at = Cell::new(start);
+            let (scratch, out, cands) = (&mut self.scratch, &mut self.params_out, &mut self.cands);
+            let kept = Cell::new(cands.len());
             let r = catch_unwind(AssertUnwindSafe(|| {
-                if m.refines(task) {
-                    m.applicable(task, state, scratch, out);
+                for (i, m) in methods.iter().enumerate().skip(start) {
+                    at.set(i);
+                    kept.set(cands.len());
+                    if m.refines(task) {
+                        out.clear();
+                        m.applicable(task, state, scratch, out);
+                        let id = MethodId(i as u16);
+                        cands.extend(
+                            out.drain(..).map(|params| MethodInstance { method: id, params }),
+                        );
+                    }
                 }
             }));
             match r {
-                Ok(()) => {
-                    let id = MethodId(i as u16);
-                    self.cands
-                        .extend(out.drain(..).map(|params| MethodInstance { method: id, params }));
+                Ok(()) => break,
+                Err(p) => {
+                    self.cands.truncate(kept.get());
+                    if self.live_mode {
+                        let message = match p.downcast_ref::<&str>() {
+                            Some(s) => (*s).to_string(),
+                            None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
+                        };
+                        self.panics.push(DomainPanic {
+                            method: format!("{} (task, pre or params)", methods[at.get()].name()),
+                            message,
+                        });
+                    }
+                    start = at.get() + 1;
                 }
-                Err(p) if self.live_mode => {
-                    let message = match p.downcast_ref::<&str>() {
-                        Some(s) => (*s).to_string(),
-                        None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
-                    };
-                    self.panics.push(DomainPanic {
-                        method: format!("{} (task, pre or params)", m.name()),
-                        message,
-                    });
-                }
-                Err(_) => {}
             }
         }
     }

@@ -215,6 +215,25 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         &mut self.platform
     }
 
+    /// The refinement stack of root task `root` now (outermost first; empty
+    /// once it has ended or if there is no such root).
+    pub fn stack(&self, root: usize) -> Vec<D::Task> {
+        match self.stacks.get(root) {
+            Some(s) if !matches!(s.state, StackState::Finished) => opmodel::open_tasks(&s.record),
+            _ => Vec::new(),
+        }
+    }
+
+    /// What root task `root` has earned so far under the actor's utility.
+    pub fn utility_so_far(&self, root: usize) -> f64 {
+        let Some(s) = self.stacks.get(root) else { return 0.0 };
+        let mut earned = opmodel::Earned::default();
+        for c in s.record.commands() {
+            self.utility.book(&mut earned, c.cost, c.reward, c.time_after);
+        }
+        self.utility.value(&earned, true)
+    }
+
     /// What has been recorded so far.
     pub fn report(&self) -> &RunReport<D> {
         &self.report

@@ -18,5 +18,7 @@ mod trial;
 mod world;
 
 pub use detect::{confidence, THRESHOLD};
-pub use trial::{first_table_choice, run, Chooser, RunOptions, TrialResult, TrialRun};
+pub use trial::{
+    first_table_choice, run, run_observed, Chooser, RunOptions, SimActor, TrialResult, TrialRun,
+};
 pub use world::{Happening, SimWorld, Whereabouts};

@@ -91,8 +91,21 @@ pub struct TrialRun {
     pub world: SimWorld,
 }
 
+/// The actor of a simulated run, as an observer sees it between steps.
+pub type SimActor<'d> = Actor<'d, Mobipick, SimPlatform<Mobipick, SimWorld>>;
+
 /// Run a scenario once.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
+    run_observed(sc, opts, &mut |_| {})
+}
+
+/// Run a scenario once, calling `observe` after every step of the actor
+/// (for a live view: the report, the stacks and the world can be read).
+pub fn run_observed(
+    sc: &Scenario,
+    opts: &RunOptions,
+    observe: &mut dyn FnMut(&SimActor<'_>),
+) -> Result<TrialRun, ActorError> {
     let domain = sc.domain();
     let seed = opts.seed.unwrap_or(sc.seed);
     let mode = match opts.chooser {
@@ -117,7 +130,10 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
     let state = domain.initial_state();
     let mut actor = Actor::new(&domain, sc.utility(), settings, SimPlatform::new(world), state)?;
     actor.submit(Task::CollectAllObjs(domain.robot));
-    actor.run_until_idle()?;
+    observe(&actor);
+    while actor.step()? {
+        observe(&actor);
+    }
     let acting_s = actor.platform().now().0;
     let (report, platform) = actor.into_parts();
     let world = platform.world;
