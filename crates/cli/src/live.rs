@@ -28,10 +28,6 @@ impl LiveView {
     pub fn update(&mut self, actor: &SimActor<'_>, domain: &Mobipick) {
         let report = actor.report();
         let world = &actor.platform().world;
-        for h in &world.log[self.happenings..] {
-            println!("{:>9}  world    {}", h.at, h.what);
-        }
-        self.happenings = world.log.len();
         for d in &report.decisions[self.decisions..] {
             let c = &d.candidates[d.chosen];
             println!(
@@ -59,6 +55,10 @@ impl LiveView {
             println!("{:>9}  command  {:?}", c.dispatched, c.command);
         }
         self.dispatched = report.commands.len();
+        for h in &world.log[self.happenings..] {
+            println!("{:>9}  world    {}", h.at, h.what);
+        }
+        self.happenings = world.log.len();
         self.ended.resize(report.commands.len(), false);
         for (i, c) in report.commands.iter().enumerate() {
             if let (false, Some(at), Some(ok)) = (self.ended[i], c.ended, c.ok) {

@@ -56,6 +56,6 @@ impl Sub for Seconds {
 
 impl fmt::Display for Seconds {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:.2}s", self.0)
+        f.pad(&format!("{:.2}s", self.0))
     }
 }
