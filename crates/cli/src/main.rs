@@ -2,6 +2,7 @@
 
 mod live;
 mod paper;
+mod report;
 mod sweep;
 
 use anyhow::{bail, Context, Result};
@@ -32,6 +33,16 @@ enum ModeArg {
     Random,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum FigureArg {
+    /// The rollout heatmap (one row per scenario, one column per planner call).
+    Heatmap,
+    /// The refinement tree of the run.
+    Tree,
+    /// The frustum visibility check, visible and not.
+    Frustum,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// Run the six trials of the paper's Table II and print the table.
@@ -51,6 +62,30 @@ enum Cmd {
         /// How the actor chooses.
         #[arg(long, value_enum, default_value = "planner")]
         mode: ModeArg,
+        /// Write Table II (Markdown, CSV) and the figures into this folder.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+    /// Draw one figure from scenario runs: heatmap, tree or frustum.
+    Plot {
+        /// Which figure.
+        #[arg(value_enum)]
+        figure: FigureArg,
+        /// Scenario files (heatmap: one row each; tree, frustum: the first).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output file (.svg, .png, or .dot for the tree).
+        #[arg(long)]
+        out: PathBuf,
+        /// The object of the frustum figure.
+        #[arg(long, default_value = "mustard")]
+        object: String,
+        /// Seed (overrides the files').
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Rollouts per decision (overrides the files').
+        #[arg(long)]
+        rollouts: Option<u32>,
     },
     /// Run every scenario over many seeds and print the rates of what the tests check.
     Sweep {
@@ -143,21 +178,85 @@ fn main() -> std::process::ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Cmd::Trials { dir, json, seed, rollouts, mode } => {
-            let opts =
-                RunOptions { chooser: chooser(mode), seed, rollouts, ..RunOptions::default() };
+        Cmd::Trials { dir, json, seed, rollouts, mode, report } => {
+            let opts = RunOptions {
+                chooser: chooser(mode),
+                seed,
+                rollouts,
+                record_rollouts: report.is_some(),
+                ..RunOptions::default()
+            };
             let mut results = Vec::new();
-            for f in scenario_files(&dir)? {
-                let sc = Scenario::load(&f)?;
+            let mut runs = Vec::new();
+            let files = scenario_files(&dir)?;
+            let progress = !json && std::io::stderr().is_terminal();
+            for (k, f) in files.iter().enumerate() {
+                if progress {
+                    eprint!("\r[{}/{}] {:<40}", k + 1, files.len(), f.display());
+                }
+                let sc = Scenario::load(f)?;
                 let run = simrobot::run(&sc, &opts)
                     .with_context(|| format!("running {}", f.display()))?;
-                results.push(run.result);
+                results.push(run.result.clone());
+                if report.is_some() {
+                    runs.push((sc, run));
+                }
+            }
+            if progress {
+                eprint!("\r{:<60}\r", "");
             }
             if json {
                 println!("{}", serde_json::to_string_pretty(&results)?);
             } else {
                 print_table(&results);
             }
+            if let Some(dir) = report {
+                for path in report::write_report(&dir, &runs)? {
+                    if !json {
+                        println!("wrote {}", path.display());
+                    }
+                }
+            }
+        }
+        Cmd::Plot { figure, files, out, object, seed, rollouts } => {
+            let opts =
+                RunOptions { seed, rollouts, record_rollouts: true, ..RunOptions::default() };
+            let mut runs = Vec::new();
+            for f in &files {
+                let sc = Scenario::load(f)?;
+                let run = match figure {
+                    FigureArg::Frustum => None,
+                    _ => Some(
+                        simrobot::run(&sc, &opts)
+                            .with_context(|| format!("running {}", f.display()))?,
+                    ),
+                };
+                runs.push((sc, run));
+            }
+            let (sc, run) = &runs[0];
+            match figure {
+                FigureArg::Heatmap => {
+                    let labelled: Vec<(String, &simrobot::TrialRun)> = runs
+                        .iter()
+                        .filter_map(|(sc, r)| {
+                            r.as_ref().map(|r| (format!("Trial {} ({})", sc.trial, sc.name), r))
+                        })
+                        .collect();
+                    report::heatmap(&labelled)?.write(&out)?;
+                }
+                FigureArg::Tree => {
+                    let t = report::tree(sc, run.as_ref().context("the run is missing")?)?;
+                    if out.extension().is_some_and(|e| e == "dot") {
+                        std::fs::write(&out, t.dot())?;
+                    } else {
+                        t.write(&out)?;
+                    }
+                }
+                FigureArg::Frustum => {
+                    report::frustum(sc, &object)?.write(&out)?;
+                }
+            }
+            println!("wrote {}", out.display());
         }
         Cmd::Sweep { dir, seeds, rollouts, mode, jobs } => {
             println!("{}", sweep::header());
