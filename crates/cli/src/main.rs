@@ -1,6 +1,7 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
 mod live;
+mod logs;
 mod paper;
 mod report;
 mod sweep;
@@ -65,6 +66,12 @@ enum Cmd {
         /// Write Table II (Markdown, CSV) and the figures into this folder.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Write the run's JSON-lines log (schema: crates/runlog/SCHEMA.md); for trials, one file per trial (run.jsonl -> run-1.1.jsonl).
+        #[arg(long, value_name = "FILE")]
+        log: Option<PathBuf>,
+        /// Write the run as an MCAP file (Foxglove etc.); for trials, one file per trial.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
     },
     /// Draw one figure from scenario runs: heatmap, tree or frustum.
     Plot {
@@ -142,6 +149,12 @@ enum Cmd {
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
+        /// Write the run's JSON-lines log (schema: crates/runlog/SCHEMA.md); for trials, one file per trial (run.jsonl -> run-1.1.jsonl).
+        #[arg(long, value_name = "FILE")]
+        log: Option<PathBuf>,
+        /// Write the run as an MCAP file (Foxglove etc.); for trials, one file per trial.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
     },
 }
 
@@ -178,12 +191,13 @@ fn main() -> std::process::ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Cmd::Trials { dir, json, seed, rollouts, mode, report } => {
+        Cmd::Trials { dir, json, seed, rollouts, mode, report, log, mcap } => {
+            let logfiles = logs::LogFiles { log, mcap };
             let opts = RunOptions {
                 chooser: chooser(mode),
                 seed,
                 rollouts,
-                record_rollouts: report.is_some(),
+                record_rollouts: report.is_some() || logfiles.any(),
                 ..RunOptions::default()
             };
             let mut results = Vec::new();
@@ -197,6 +211,10 @@ fn run(cli: Cli) -> Result<()> {
                 let sc = Scenario::load(f)?;
                 let run = simrobot::run(&sc, &opts)
                     .with_context(|| format!("running {}", f.display()))?;
+                logfiles
+                    .for_trial(&sc.trial)
+                    .write(&sc, &opts, &run)
+                    .with_context(|| format!("logging {}", f.display()))?;
                 results.push(run.result.clone());
                 if report.is_some() {
                     runs.push((sc, run));
@@ -307,10 +325,16 @@ fn run(cli: Cli) -> Result<()> {
             dec.save(&out)?;
             println!("saved {} ({} record entries)", out.display(), dec.record.entries.len());
         }
-        Cmd::Run { file, seed, rollouts, mode, json } => {
+        Cmd::Run { file, seed, rollouts, mode, json, log, mcap } => {
             let sc = Scenario::load(&file)?;
-            let opts =
-                RunOptions { chooser: chooser(mode), seed, rollouts, ..RunOptions::default() };
+            let logfiles = logs::LogFiles { log, mcap };
+            let opts = RunOptions {
+                chooser: chooser(mode),
+                seed,
+                rollouts,
+                record_rollouts: logfiles.any(),
+                ..RunOptions::default()
+            };
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
@@ -319,6 +343,7 @@ fn run(cli: Cli) -> Result<()> {
                     view.update(actor, &domain);
                 }
             })?;
+            logfiles.write(&sc, &opts, &run)?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&run.result)?);
                 return Ok(());
