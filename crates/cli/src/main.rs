@@ -7,7 +7,7 @@ mod report;
 mod sweep;
 
 use anyhow::{bail, Context, Result};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use mobipick::Scenario;
 use simrobot::{Chooser, RunOptions, TrialResult};
 use std::io::IsTerminal;
@@ -34,6 +34,44 @@ enum ModeArg {
     Random,
 }
 
+/// How a run is set up, overriding the scenario files.
+#[derive(Args)]
+struct RunArgs {
+    /// Seed (overrides the files').
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Rollouts per decision (overrides the files').
+    #[arg(long)]
+    rollouts: Option<u32>,
+    /// How the actor chooses.
+    #[arg(long, value_enum, default_value = "planner")]
+    mode: ModeArg,
+}
+
+impl RunArgs {
+    fn options(&self, record_rollouts: bool) -> RunOptions {
+        RunOptions {
+            chooser: chooser(self.mode),
+            seed: self.seed,
+            rollouts: self.rollouts,
+            record_rollouts,
+            ..RunOptions::default()
+        }
+    }
+}
+
+/// Where to write a run's logs.
+#[derive(Args)]
+struct LogArgs {
+    /// Write the run's JSON-lines log (schema: crates/runlog/SCHEMA.md); for
+    /// trials, one file per trial (run.jsonl -> run-1.1.jsonl).
+    #[arg(long, value_name = "FILE")]
+    log: Option<PathBuf>,
+    /// Write the run as an MCAP file (Foxglove etc.); for trials, one file per trial.
+    #[arg(long, value_name = "FILE")]
+    mcap: Option<PathBuf>,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum FigureArg {
     /// The rollout heatmap (one row per scenario, one column per planner call).
@@ -54,24 +92,13 @@ enum Cmd {
         /// Print a JSON array instead of the table.
         #[arg(long)]
         json: bool,
-        /// Seed (overrides each file's).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Rollouts per decision (overrides each file's).
-        #[arg(long)]
-        rollouts: Option<u32>,
-        /// How the actor chooses.
-        #[arg(long, value_enum, default_value = "planner")]
-        mode: ModeArg,
+        #[command(flatten)]
+        run: RunArgs,
         /// Write Table II (Markdown, CSV) and the figures into this folder.
         #[arg(long)]
         report: Option<PathBuf>,
-        /// Write the run's JSON-lines log (schema: crates/runlog/SCHEMA.md); for trials, one file per trial (run.jsonl -> run-1.1.jsonl).
-        #[arg(long, value_name = "FILE")]
-        log: Option<PathBuf>,
-        /// Write the run as an MCAP file (Foxglove etc.); for trials, one file per trial.
-        #[arg(long, value_name = "FILE")]
-        mcap: Option<PathBuf>,
+        #[command(flatten)]
+        logs: LogArgs,
     },
     /// Draw one figure from scenario runs: heatmap, tree or frustum.
     Plot {
@@ -137,24 +164,13 @@ enum Cmd {
     Run {
         /// The scenario file.
         file: PathBuf,
-        /// Seed (overrides the file's).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Rollouts per decision (overrides the file's).
-        #[arg(long)]
-        rollouts: Option<u32>,
-        /// How the actor chooses.
-        #[arg(long, value_enum, default_value = "planner")]
-        mode: ModeArg,
+        #[command(flatten)]
+        run: RunArgs,
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
-        /// Write the run's JSON-lines log (schema: crates/runlog/SCHEMA.md); for trials, one file per trial (run.jsonl -> run-1.1.jsonl).
-        #[arg(long, value_name = "FILE")]
-        log: Option<PathBuf>,
-        /// Write the run as an MCAP file (Foxglove etc.); for trials, one file per trial.
-        #[arg(long, value_name = "FILE")]
-        mcap: Option<PathBuf>,
+        #[command(flatten)]
+        logs: LogArgs,
     },
 }
 
@@ -191,15 +207,9 @@ fn main() -> std::process::ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Cmd::Trials { dir, json, seed, rollouts, mode, report, log, mcap } => {
+        Cmd::Trials { dir, json, run, report, logs: LogArgs { log, mcap } } => {
             let logfiles = logs::LogFiles { log, mcap };
-            let opts = RunOptions {
-                chooser: chooser(mode),
-                seed,
-                rollouts,
-                record_rollouts: report.is_some() || logfiles.any(),
-                ..RunOptions::default()
-            };
+            let opts = run.options(report.is_some() || logfiles.any());
             let mut results = Vec::new();
             let mut runs = Vec::new();
             let files = scenario_files(&dir)?;
@@ -325,16 +335,10 @@ fn run(cli: Cli) -> Result<()> {
             dec.save(&out)?;
             println!("saved {} ({} record entries)", out.display(), dec.record.entries.len());
         }
-        Cmd::Run { file, seed, rollouts, mode, json, log, mcap } => {
+        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap } } => {
             let sc = Scenario::load(&file)?;
             let logfiles = logs::LogFiles { log, mcap };
-            let opts = RunOptions {
-                chooser: chooser(mode),
-                seed,
-                rollouts,
-                record_rollouts: logfiles.any(),
-                ..RunOptions::default()
-            };
+            let opts = args.options(logfiles.any());
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
