@@ -105,7 +105,8 @@ enum Cmd {
         /// Which figure.
         #[arg(value_enum)]
         figure: FigureArg,
-        /// Scenario files (heatmap: one row each; tree, frustum: the first).
+        /// Scenario files (heatmap: one row each; tree, frustum: the first),
+        /// or, for the heatmap, JSON-lines logs written with `--log`.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Output file (.svg, .png, or .dot for the tree).
@@ -249,6 +250,14 @@ fn run(cli: Cli) -> Result<()> {
         Cmd::Plot { figure, files, out, object, seed, rollouts } => {
             let opts =
                 RunOptions { seed, rollouts, record_rollouts: true, ..RunOptions::default() };
+            let is_log = |f: &PathBuf| f.extension().is_some_and(|e| e == "jsonl");
+            if matches!(figure, FigureArg::Heatmap) && files.iter().all(is_log) {
+                let rows: Vec<figures::HeatmapRow> =
+                    files.iter().map(|f| report::heatmap_row_from_log(f)).collect::<Result<_>>()?;
+                figures::Heatmap::new(&rows, figures::HeatmapOptions::default())?.write(&out)?;
+                println!("wrote {}", out.display());
+                return Ok(());
+            }
             let mut runs = Vec::new();
             for f in &files {
                 let sc = Scenario::load(f)?;

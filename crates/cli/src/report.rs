@@ -121,3 +121,36 @@ pub fn write_report(dir: &Path, runs: &[(Scenario, TrialRun)]) -> Result<Vec<Pat
     written.extend(figs);
     Ok(written)
 }
+
+/// A heatmap row from a run's JSON-lines log (`--log`): one column per
+/// planner call that recorded rollouts.
+pub fn heatmap_row_from_log(path: &Path) -> Result<HeatmapRow> {
+    let lines = runlog::load_jsonl(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut label = path.display().to_string();
+    let mut calls: Vec<(usize, Vec<upom::RolloutRecord>)> = Vec::new();
+    for line in lines {
+        match line.event {
+            runlog::Event::Run { header, .. } => {
+                label = format!("Trial {} ({})", header.trial, header.name)
+            }
+            runlog::Event::Rollout {
+                decision, worker, choice, signature, utility, end, ..
+            } => {
+                let record =
+                    upom::RolloutRecord { worker, choice, signature: signature.0, utility, end };
+                match calls.last_mut() {
+                    Some((d, rs)) if *d == decision => rs.push(record),
+                    _ => calls.push((decision, vec![record])),
+                }
+            }
+            _ => {}
+        }
+    }
+    if calls.is_empty() {
+        anyhow::bail!(
+            "{} holds no rollouts (was it written with --log from a planner run?)",
+            path.display()
+        );
+    }
+    Ok(HeatmapRow::new(label, calls.into_iter().map(|(_, rs)| rs).collect()))
+}
