@@ -880,3 +880,38 @@ fn a_saved_decision_plans_to_the_same_answer() {
         other => panic!("expected PlanError::Io, got {:?}", other.map(|_| "a decision")),
     }
 }
+
+// ---------------------------------------------------------------------------
+// Tree expansion and the node cap.
+
+#[test]
+fn one_node_expansion_adds_one_node_per_rollout_and_keeps_the_root_statistics() {
+    let d = bench();
+    for seed in 1..=3u64 {
+        let all =
+            run(&d, &Utility::efficiency(), &fresh(Task::Noisy(3)), &recorded(settings(400, seed)));
+        let one_settings =
+            Settings { expansion: upom::Expansion::One, ..recorded(settings(400, seed)) };
+        let one = run(&d, &Utility::efficiency(), &fresh(Task::Noisy(3)), &one_settings);
+        assert!(one.tree_nodes <= 401, "seed {seed}: {} nodes for 400 rollouts", one.tree_nodes);
+        assert!(all.tree_nodes >= one.tree_nodes, "seed {seed}: expanding all paths grows no less");
+        // The root's statistics are still the running means of its rollouts.
+        for (i, c) in one.candidates.iter().enumerate() {
+            let us: Vec<f64> =
+                one.records.iter().filter(|r| r.choice as usize == i).map(|r| r.utility).collect();
+            assert_eq!(c.visits as usize, us.len());
+            let mean = us.iter().sum::<f64>() / us.len().max(1) as f64;
+            assert!(close(c.q, mean, 1e-9), "seed {seed}: candidate {i}");
+        }
+    }
+}
+
+#[test]
+fn a_full_tree_stops_growing_and_rollouts_go_on() {
+    let d = bench();
+    let s = Settings { max_tree_nodes: 50, ..settings(500, 4) };
+    let a = run(&d, &Utility::efficiency(), &fresh(Task::Noisy(3)), &s);
+    assert_eq!(a.rollouts, 500);
+    assert!(a.tree_nodes <= 50, "{} nodes", a.tree_nodes);
+    assert_eq!(a.candidates.iter().map(|c| c.visits).sum::<u32>(), 500);
+}

@@ -169,6 +169,9 @@ pub struct PlannerSpec {
     /// reference lets failures propagate; here a badly chosen camera pose
     /// would then end most rollouts early, so the scenarios retry.
     pub simulate_retries: bool,
+    /// Which nodes a rollout adds to the search tree: `all` (the reference)
+    /// or `one` (classic MCTS: faster, and memory grows by one node per rollout).
+    pub expansion: upom::Expansion,
 }
 
 impl Default for PlannerSpec {
@@ -179,6 +182,7 @@ impl Default for PlannerSpec {
             exploration: 2.0,
             workers: 1,
             simulate_retries: true,
+            expansion: upom::Expansion::All,
         }
     }
 }

@@ -38,17 +38,21 @@ pub struct Figures {
     pub tree_nodes_100k: usize,
     /// How far a 50 ms deadline call overran or underran, percent.
     pub deadline_error_pct: f64,
-    /// Rollouts in the replayed prefix's decision record (entries).
+    /// Entries in the decision's record (the replayed prefix).
     pub record_entries: usize,
+    /// The tree expansion the figures were measured with.
+    pub expansion: upom::Expansion,
 }
 
-fn settings(rollouts: u32, workers: usize) -> Settings {
+/// The scenario's planner settings with this budget.
+pub fn settings_of(sc: &Scenario, rollouts: u32, workers: usize) -> Settings {
     Settings {
         rollouts: Some(rollouts),
         workers,
-        depth: 250,
-        simulate_retries: true,
-        exploration: 15.0,
+        depth: sc.planner.depth,
+        exploration: sc.planner.exploration,
+        simulate_retries: sc.planner.simulate_retries,
+        expansion: sc.planner.expansion,
         ..Settings::default()
     }
 }
@@ -69,27 +73,28 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanErr
     let (d, u) = (sc.domain(), sc.utility());
     let mut calls: Vec<f64> = Vec::new();
     for seed in 0..200 {
-        let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings(100, 1) })?;
+        let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings_of(sc, 100, 1) })?;
         calls.push(t.as_secs_f64() * 1e3);
     }
     calls.sort_by(f64::total_cmp);
     let best_of = |workers: usize| -> Result<f64, PlanError> {
         let mut best = f64::INFINITY;
         for seed in 0..5 {
-            let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings(10_000, workers) })?;
+            let (t, _) =
+                timed(&d, &u, dec, &Settings { seed, ..settings_of(sc, 10_000, workers) })?;
             best = best.min(t.as_secs_f64());
         }
         Ok(best)
     };
     let one = best_of(1)?;
     let two = best_of(2)?;
-    let (_, big) = timed(&d, &u, dec, &settings(100_000, 1))?;
+    let (_, big) = timed(&d, &u, dec, &settings_of(sc, 100_000, 1))?;
     let deadline = 0.05;
     let (t, _) = timed(
         &d,
         &u,
         dec,
-        &Settings { rollouts: None, deadline_s: Some(deadline), ..settings(1, 1) },
+        &Settings { rollouts: None, deadline_s: Some(deadline), ..settings_of(sc, 1, 1) },
     )?;
     Ok(Figures {
         rollouts_per_s: 10_000.0 / one,
@@ -99,5 +104,6 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanErr
         tree_nodes_100k: big.tree_nodes,
         deadline_error_pct: 100.0 * (t.as_secs_f64() - deadline) / deadline,
         record_entries: dec.record.entries.len(),
+        expansion: sc.planner.expansion,
     })
 }

@@ -116,6 +116,7 @@ pub fn run_observed(
             workers: opts.workers.unwrap_or(sc.planner.workers),
             record_rollouts: opts.record_rollouts,
             simulate_retries: sc.planner.simulate_retries,
+            expansion: sc.planner.expansion,
             ..upom::Settings::default()
         }),
         Chooser::First => Mode::First,

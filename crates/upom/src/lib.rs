@@ -23,7 +23,7 @@ mod tree;
 
 pub use decision::Decision;
 pub use plan::{plan, Answer, Candidate, RolloutEnd, RolloutRecord};
-pub use settings::Settings;
+pub use settings::{Expansion, Settings};
 pub use sim::ucb;
 
 use thiserror::Error;

@@ -205,6 +205,7 @@ fn work<D: Domain>(
         settings.simulate_retries,
         utility.time_limit(),
         settings.max_tree_nodes,
+        settings.expansion,
     );
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)

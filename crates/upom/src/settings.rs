@@ -28,6 +28,20 @@ pub struct Settings {
     /// Most search-tree nodes per worker (24 bytes each); past it, rollouts
     /// go on off the tree, choosing as at a fresh node and storing nothing.
     pub max_tree_nodes: u32,
+    /// Which nodes a rollout adds to the tree.
+    pub expansion: Expansion,
+}
+
+/// Which nodes a rollout adds to the search tree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expansion {
+    /// Every node the rollout visits (the reference implementation).
+    #[default]
+    All,
+    /// The first new node only (classic MCTS); below it the rollout goes on
+    /// off the tree, choosing as at a fresh node and storing nothing.
+    One,
 }
 
 impl Default for Settings {
@@ -43,6 +57,7 @@ impl Default for Settings {
             seed: 0,
             record_rollouts: false,
             max_tree_nodes: 4_000_000,
+            expansion: Expansion::All,
         }
     }
 }

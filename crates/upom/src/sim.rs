@@ -1,6 +1,7 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
+use crate::settings::Expansion;
 use crate::tree::{Tree, NONE};
 use opmodel::{AbortKind, Domain, Executed, Instance, Live, MethodInstance, Rng, Seconds};
 
@@ -29,6 +30,8 @@ pub(crate) struct Sim<P> {
     retries: bool,
     limit: Option<Seconds>,
     path: Vec<u32>,
+    expansion: Expansion,
+    expanded: bool,
     keys: Vec<u32>,
     map: Vec<u32>,
     untried: Vec<usize>,
@@ -48,6 +51,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         retries: bool,
         limit: Option<Seconds>,
         max_nodes: u32,
+        expansion: Expansion,
     ) -> Self {
         Sim {
             tree: Tree::new(max_nodes),
@@ -63,6 +67,8 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             retries,
             limit,
             path: Vec::new(),
+            expansion,
+            expanded: false,
             keys: Vec::new(),
             map: Vec::new(),
             untried: Vec::new(),
@@ -79,6 +85,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         self.depth = 0;
         self.signature = SIG_START;
         self.root_pick = None;
+        self.expanded = false;
     }
 
     /// Q and visits of the root's edge for `instance`.
@@ -86,6 +93,15 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         match self.tree.find_instance(0, instance) {
             Some(e) => (self.tree.get(e).q, self.tree.get(e).n),
             None => (0.0, 0),
+        }
+    }
+
+    /// Whether this rollout may add a node: always when expanding every
+    /// node a rollout visits (the reference); once per rollout otherwise.
+    fn may_expand(&mut self) -> bool {
+        match self.expansion {
+            Expansion::All => true,
+            Expansion::One => !std::mem::replace(&mut self.expanded, true),
         }
     }
 
@@ -173,9 +189,12 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         if node == 0 {
             self.root_pick = Some(pick);
         }
-        self.cursor = match self.map.get(pick) {
-            Some(&e) if e != NONE => e,
-            Some(_) => self.tree.add_instance(node, &candidates[pick]).unwrap_or(NONE),
+        self.cursor = match self.map.get(pick).copied() {
+            Some(e) if e != NONE => e,
+            Some(_) if self.may_expand() => {
+                self.tree.add_instance(node, &candidates[pick]).unwrap_or(NONE)
+            }
+            Some(_) => NONE,
             None => NONE,
         };
         if self.cursor != NONE {
@@ -199,7 +218,8 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         if node != NONE {
             self.cursor = match self.tree.find_label(node, s.label) {
                 Some(e) => e,
-                None => self.tree.add_label(node, s.label).unwrap_or(NONE),
+                None if self.may_expand() => self.tree.add_label(node, s.label).unwrap_or(NONE),
+                None => NONE,
             };
         }
         self.signature = mix(self.signature, 0x8000_0000 | s.label.0 as u64);

@@ -75,7 +75,7 @@ const EMPTY: Node = Node { first: NONE, next: NONE, key: 0, n: 0, q: 0.0 };
 /// The arena, with the method instances its keys refer to.
 #[derive(Debug)]
 pub(crate) struct Tree<P> {
-    chunks: Vec<Box<[Node]>>,
+    chunks: Vec<Vec<Node>>,
     len: u32,
     max: u32,
     instances: HashMap<MethodInstance<P>, u32, FxBuild>,
@@ -97,10 +97,11 @@ impl<P: Eq + Hash + Clone> Tree<P> {
     fn push(&mut self, node: Node) -> u32 {
         let id = self.len;
         if id as usize == self.chunks.len() * CHUNK {
-            self.chunks.push(vec![EMPTY; CHUNK].into_boxed_slice());
+            // Reserved, not filled: the pages are touched as nodes arrive.
+            self.chunks.push(Vec::with_capacity(CHUNK));
         }
         self.len += 1;
-        *self.get_mut(id) = node;
+        self.chunks.last_mut().expect("a chunk was just ensured").push(node);
         id
     }
 
