@@ -53,6 +53,13 @@ impl Camera {
     }
 }
 
+/// A half-space `normal . p <= offset` (one face of a frustum, inside below).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct HalfSpace {
+    normal: Vec3,
+    offset: f64,
+}
+
 /// The truncated view pyramid of a camera at a given pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frustum {
@@ -62,6 +69,8 @@ pub struct Frustum {
     tan_half_v: f64,
     near: f64,
     far: f64,
+    /// The six faces in the world, with the same tolerance as [`Frustum::contains`].
+    faces: [HalfSpace; 6],
 }
 
 impl Frustum {
@@ -71,13 +80,27 @@ impl Frustum {
         if !pose.translation().is_finite() || !(0..3).all(|i| pose.axis(i).is_finite()) {
             return Err(GeometryError::NotFinite { what: "camera pose" });
         }
+        let tan_half_h = (camera.hfov_deg.to_radians() / 2.0).tan();
+        let tan_half_v = (camera.vfov_deg.to_radians() / 2.0).tan();
+        let (x, y, z, apex) = (pose.axis(0), pose.axis(1), pose.axis(2), pose.translation());
+        // Each face as `n . (p - apex) <= e`, the point test's inequalities.
+        let face = |normal: Vec3, e: f64| HalfSpace { normal, offset: e + normal.dot(apex) };
+        let faces = [
+            face(-z, EPS - camera.near),
+            face(z, camera.far + EPS),
+            face(x - z.scale(tan_half_h), EPS),
+            face(-x - z.scale(tan_half_h), EPS),
+            face(y - z.scale(tan_half_v), EPS),
+            face(-y - z.scale(tan_half_v), EPS),
+        ];
         Ok(Frustum {
             camera_to_world: pose,
             world_to_camera: pose.inverse(),
-            tan_half_h: (camera.hfov_deg.to_radians() / 2.0).tan(),
-            tan_half_v: (camera.vfov_deg.to_radians() / 2.0).tan(),
+            tan_half_h,
+            tan_half_v,
             near: camera.near,
             far: camera.far,
+            faces,
         })
     }
 
@@ -111,9 +134,18 @@ impl Frustum {
     }
 
     /// True iff all 8 vertices of the box are inside (the frustum is convex,
-    /// so then the whole box is).
+    /// so then the whole box is). Tested face by face with the box's support
+    /// (its farthest vertex along the face normal) instead of vertex by vertex.
     pub fn contains_box(&self, obb: &Obb) -> bool {
-        obb.vertices().iter().all(|&v| self.contains(v))
+        let (s, c) = crate::trig::sin_cos(obb.yaw);
+        let h = obb.size.scale(0.5);
+        self.faces.iter().all(|f| {
+            let n = f.normal;
+            // Box axes (c, s, 0), (-s, c, 0), (0, 0, 1).
+            let reach =
+                h.x * (n.x * c + n.y * s).abs() + h.y * (n.y * c - n.x * s).abs() + h.z * n.z.abs();
+            n.dot(obb.center) + reach <= f.offset
+        })
     }
 
     /// How many of the box's 8 vertices are inside.
@@ -256,6 +288,26 @@ mod tests {
             let out = Obb::new(c, 0.0, sz);
             assert_eq!(f.vertices_inside(&out), 0);
         }
+    }
+
+    #[test]
+    fn box_test_agrees_with_the_vertex_test() {
+        // The support test must say what "all eight vertices inside" says.
+        let mut g = Lcg::new(11);
+        let (mut inside, mut total) = (0, 0);
+        for _ in 0..200 {
+            let f = Frustum::new(g.iso3(), &Camera::default()).unwrap();
+            for _ in 0..50 {
+                let q = Vec3::new(g.range(-1.5, 1.5), g.range(-1.5, 1.5), g.range(-0.5, 3.8));
+                let size = Vec3::new(g.range(0.0, 0.4), g.range(0.0, 0.4), g.range(0.0, 0.4));
+                let b = Obb::new(f.pose().apply(q), g.range(-4.0, 4.0), size);
+                let by_vertex = f.vertices_inside(&b) == 8;
+                assert_eq!(f.contains_box(&b), by_vertex, "{b:?} in {f:?}");
+                inside += usize::from(by_vertex);
+                total += 1;
+            }
+        }
+        assert!(inside > total / 10 && inside < total * 9 / 10, "{inside} of {total}");
     }
 
     #[test]

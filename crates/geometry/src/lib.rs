@@ -30,6 +30,7 @@ mod math;
 mod mount;
 mod obb;
 mod observe;
+mod trig;
 mod ur5;
 
 pub use camera::{Camera, Frustum, DEFAULT_D_MAX};
@@ -41,4 +42,5 @@ pub use observe::{
     ArmPose, ObservationPosture, RobotGeometry, DEFAULT_LIFT, DEFAULT_PAN, LIFT_SET, PAN_SET,
     SCAN_JOINTS_DEG,
 };
+pub use trig::sin_cos;
 pub use ur5::{joints_from_deg, ur5_fk, Joint, JointLimits, Joints, A2, A3, D1, D4, D5, D6};

@@ -27,21 +27,21 @@ impl TableSpec {
     /// Whether a planar point lies on the table top, give or take `margin` metres.
     pub fn contains(&self, x: f64, y: f64, margin: f64) -> bool {
         let (dx, dy) = (x - self.center.x, y - self.center.y);
-        let (s, c) = self.center.theta.sin_cos();
+        let (s, c) = geometry::sin_cos(self.center.theta);
         let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
         lx.abs() <= self.depth / 2.0 + margin && ly.abs() <= self.width / 2.0 + margin
     }
 
     /// A pose facing the table from `standoff` metres in front of its near edge.
     pub fn facing(&self, standoff: f64) -> Pose {
-        let (s, c) = self.center.theta.sin_cos();
+        let (s, c) = geometry::sin_cos(self.center.theta);
         let back = self.depth / 2.0 + standoff;
         Pose::new(self.center.x - c * back, self.center.y - s * back, self.center.theta)
     }
 
     /// A table-frame offset as a world pose.
     pub fn local(&self, lx: f64, ly: f64, yaw: f64) -> Pose {
-        let (s, c) = self.center.theta.sin_cos();
+        let (s, c) = geometry::sin_cos(self.center.theta);
         Pose::new(
             self.center.x + c * lx - s * ly,
             self.center.y + s * lx + c * ly,

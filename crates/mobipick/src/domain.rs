@@ -167,14 +167,16 @@ impl Mobipick {
     /// Whether the planner's frustum check passes: `o`'s estimated box fully
     /// inside the camera frustum at (pan, lift) from the believed base pose.
     pub fn sees(&self, state: &State, o: ObjId, pan: i16, lift: i16) -> bool {
-        match state.obj(o).pose {
+        let b = state.obj(o);
+        match b.pose {
             Some(pose) => self.viewer.box_visible(
                 state.base,
                 pan,
                 lift,
                 pose,
                 self.layout.objects[o.0 as usize].size,
-                self.table_height(pose),
+                // `on` is the table under `pose` whenever it is set (see `place_belief`).
+                b.on.map_or_else(|| self.table_height(pose), |t| self.layout.table(t).height),
             ),
             None => false,
         }

@@ -21,9 +21,11 @@ impl Pose {
         Pose { x, y, theta }
     }
 
-    /// Planar distance to another pose.
+    /// Planar distance to another pose (a plain square root: `hypot`'s
+    /// overflow care costs a tenth of a rollout and poses are metres).
     pub fn distance(&self, other: &Pose) -> f64 {
-        (self.x - other.x).hypot(self.y - other.y)
+        let (dx, dy) = (self.x - other.x, self.y - other.y);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// As the geometry crate's planar pose.

@@ -100,7 +100,7 @@ impl Viewer {
 
 /// `p` in the frame of `base` (planar).
 fn relative(base: Pose, p: Pose) -> Pose {
-    let (s, c) = base.theta.sin_cos();
+    let (s, c) = geometry::sin_cos(base.theta);
     let (dx, dy) = (p.x - base.x, p.y - base.y);
     Pose::new(c * dx + s * dy, -s * dx + c * dy, p.theta - base.theta)
 }

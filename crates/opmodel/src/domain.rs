@@ -169,7 +169,8 @@ impl<D: Domain> Method<D> {
     }
 
     /// The parameter expression: push every value of the unbound arguments,
-    /// in a stable order.
+    /// in a stable order, each once (a value listed twice counts as one
+    /// instance that may be tried once more than its retry count).
     pub fn params(
         mut self,
         params: impl Fn(&D::Task, &D::State, &mut Vec<D::Params>) + Send + Sync + 'static,

@@ -42,8 +42,10 @@
 //! assert_eq!(opmodel::instances(&toy, &Task::Fetch, &0).len(), 1);
 //! ```
 
+mod attempts;
 pub mod context;
 pub mod domain;
+pub mod fxhash;
 pub mod record;
 pub mod refinement;
 pub mod rng;

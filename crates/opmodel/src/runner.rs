@@ -4,6 +4,7 @@
 //! code thus scores a candidate on the rest of the whole root task and
 //! executes it for real.
 
+use crate::attempts::{Attempts, FrameMark, NO_INDEX};
 use crate::context::{Context, Fail, Outcome};
 use crate::domain::{Domain, Instance, Label, MethodId, MethodInstance};
 use crate::record::{CommandRecord, Entry, Record};
@@ -124,7 +125,7 @@ const CALLS_AFTER_ABORT: u64 = 1_000;
 struct Frame<D: Domain> {
     task: D::Task,
     method: Option<MethodId>,
-    attempts_start: usize,
+    attempts: FrameMark,
     last: Option<usize>,
 }
 
@@ -152,7 +153,7 @@ pub struct Runner<'a, D: Domain, L: Live<D>> {
     steps: Cell<u64>,
     budget: Cell<u64>,
     frames: Vec<Frame<D>>,
-    attempts: Vec<(Instance<D>, u32)>,
+    attempts: Attempts<D>,
     cands: Vec<Instance<D>>,
     scratch: Vec<D::Params>,
     params_out: Vec<D::Params>,
@@ -192,7 +193,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             steps: Cell::new(0),
             budget: Cell::new(0),
             frames: Vec::new(),
-            attempts: Vec::new(),
+            attempts: Attempts::new(),
             cands: Vec::new(),
             scratch: Vec::new(),
             params_out: Vec::new(),
@@ -418,11 +419,12 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                 }
             }
         }
-        let attempts_start = self.attempts.len();
-        self.frames.push(Frame { task, method: None, attempts_start, last: None });
+        let attempts = self.attempts.open();
+        self.frames.push(Frame { task, method: None, attempts, last: None });
         let result = self.refine();
-        self.frames.pop();
-        self.attempts.truncate(attempts_start);
+        if let Some(f) = self.frames.pop() {
+            self.attempts.close(&f.attempts);
+        }
         result
     }
 
@@ -430,15 +432,15 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
     fn refine(&mut self) -> Outcome {
         let mut last_fail: Option<Fail> = None;
         loop {
-            let instance = match self.next_instance(last_fail.is_some()) {
-                Ok(Some(i)) => i,
+            let (instance, at) = match self.next_instance(last_fail.is_some()) {
+                Ok(Some(chosen)) => chosen,
                 Ok(None) => return Err(last_fail.unwrap_or(Fail::NoMethod)),
                 Err(f) => return Err(f),
             };
             let Some(method) = self.domain.method(instance.method) else {
                 return Err(self.diverge(format!("choose unknown method #{}", instance.method.0)));
             };
-            self.note_attempt(&instance);
+            self.note_attempt(&instance, at);
             let task =
                 self.frames.last().map(|f| f.task.clone()).expect("refine runs inside a frame");
             let frames = self.frames.len();
@@ -490,32 +492,15 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         }
     }
 
-    fn note_attempt(&mut self, instance: &Instance<D>) {
+    fn note_attempt(&mut self, instance: &Instance<D>, at: usize) {
         let frame = self.frames.last_mut().expect("attempts happen inside a frame");
         frame.method = Some(instance.method);
-        let start = frame.attempts_start;
-        let found = self.attempts[start..].iter().position(|(i, _)| i == instance);
-        let idx = match found {
-            Some(k) => {
-                self.attempts[start + k].1 += 1;
-                start + k
-            }
-            None => {
-                self.attempts.push((instance.clone(), 1));
-                self.attempts.len() - 1
-            }
-        };
-        self.frames.last_mut().expect("checked above").last = Some(idx);
+        frame.last = Some(self.attempts.note(&frame.attempts, instance, at));
     }
 
-    fn exhausted(&self, instance: &Instance<D>, start: usize) -> bool {
-        self.attempts[start..].iter().any(|(i, n)| {
-            i == instance && *n > self.domain.method(i.method).map_or(0, |m| m.retry_count())
-        })
-    }
-
-    /// The next instance to attempt, or `None` when the task fails.
-    fn next_instance(&mut self, after_failure: bool) -> Result<Option<Instance<D>>, Fail> {
+    /// The next instance to attempt and its index among the candidates
+    /// ([`NO_INDEX`] when replayed), or `None` when the task fails.
+    fn next_instance(&mut self, after_failure: bool) -> Result<Option<(Instance<D>, usize)>, Fail> {
         match self.peek() {
             Some(Entry::Choose(i)) => {
                 let task = &self.frames.last().expect("choices happen inside a frame").task;
@@ -523,40 +508,34 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                     return Err(self.diverge(format!("refine {task:?}")));
                 }
                 self.consume();
-                return Ok(Some(i.clone()));
+                return Ok(Some((i.clone(), NO_INDEX)));
             }
             // The record goes on with something else: the task failed here.
             Some(_) => return Ok(None),
             None => {}
         }
         let frame = self.frames.last().expect("choices happen inside a frame");
-        let start = frame.attempts_start;
         let last = frame.last.filter(|_| after_failure);
         self.enumerate();
         // Retry the same instance while its retry count allows and it is
         // still applicable in the current state.
         let again = last.and_then(|l| {
-            let inst = &self.attempts[l].0;
-            (!self.exhausted(inst, start)).then(|| self.cands.iter().position(|c| c == inst))?
+            (!self.attempts.used_up(self.domain, l)).then(|| self.attempts.find(l, &self.cands))?
         });
-        let chosen = match again {
-            Some(k) => self.cands.swap_remove(k),
+        let (chosen, at) = match again {
+            Some(k) => (self.cands.swap_remove(k), k),
             None => {
-                let mut k = 0;
-                while k < self.cands.len() {
-                    if self.exhausted(&self.cands[k], start) {
-                        self.cands.remove(k);
-                    } else {
-                        k += 1;
-                    }
-                }
+                let frame = self.frames.last().expect("inside a frame");
+                self.attempts.drop_spent(self.domain, &frame.attempts, &mut self.cands);
                 if self.cands.is_empty() {
                     return Ok(None);
                 }
                 let state = self.snapshot.unwrap_or(&self.state);
                 let task = &self.frames.last().expect("inside a frame").task;
                 match self.live.choose(task, &self.cands, state) {
-                    Ok(i) if i < self.cands.len() => self.cands.swap_remove(i),
+                    Ok(i) if i < self.cands.len() => {
+                        (self.cands.swap_remove(i), self.attempts.unfiltered_index(i))
+                    }
                     Ok(i) => {
                         return Err(self.diverge(format!(
                             "live driver chose candidate {i} of {}",
@@ -570,7 +549,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         if self.record_tail {
             self.tail.push(Entry::Choose(chosen.clone()));
         }
-        Ok(Some(chosen))
+        Ok(Some((chosen, at)))
     }
 
     /// Fill `cands` with the applicable instances of the innermost task.
@@ -595,8 +574,9 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                         out.clear();
                         m.applicable(task, state, scratch, out);
                         let id = MethodId(i as u16);
+                        // From a slice, not a drain: a counted copy loop.
                         cands.extend(
-                            out.drain(..).map(|params| MethodInstance { method: id, params }),
+                            out.iter().map(|p| MethodInstance { method: id, params: p.clone() }),
                         );
                     }
                 }

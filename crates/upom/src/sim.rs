@@ -105,6 +105,39 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         }
     }
 
+    /// Map each child of `node` to its candidate by the index it was made
+    /// at; `false` (and `map` unusable) when some child's candidate moved.
+    fn match_by_hint(&mut self, node: u32, candidates: &[MethodInstance<P>]) -> bool {
+        let mut c = self.tree.get(node).first;
+        while c != NONE {
+            let child = self.tree.get(c);
+            match self.tree.hinted(child.key, candidates) {
+                Some(i) if self.map[i] == NONE => self.map[i] = c,
+                _ => return false,
+            }
+            c = child.next;
+        }
+        true
+    }
+
+    /// Map each child of `node` to its candidate by interned id (one pass
+    /// over the children, which are scattered in the arena).
+    fn match_by_id(&mut self, node: u32, candidates: &[MethodInstance<P>]) {
+        self.map.iter_mut().for_each(|m| *m = NONE);
+        self.keys.clear();
+        self.keys.extend(candidates.iter().map(|c| self.tree.id_of(c).unwrap_or(NONE)));
+        let mut c = self.tree.get(node).first;
+        while c != NONE {
+            let child = self.tree.get(c);
+            if let Some(id) = Tree::<P>::instance_id(child.key) {
+                if let Some(i) = self.keys.iter().position(|&k| k == id) {
+                    self.map[i] = c;
+                }
+            }
+            c = child.next;
+        }
+    }
+
     fn deeper(&mut self) -> Result<(), AbortKind> {
         self.depth += 1;
         if self.depth > self.max_depth {
@@ -117,7 +150,12 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
 
 /// UCB1 as in the reference: `Q_i + C * sqrt(ln N / n_i)`, Q not normalised.
 pub fn ucb(q: f64, n: u32, total: u64, c: f64) -> f64 {
-    q + c * ((total as f64).ln() / n as f64).sqrt()
+    ucb_ln(q, n, (total as f64).ln(), c)
+}
+
+/// [`ucb`] with `ln N` computed once per choice.
+fn ucb_ln(q: f64, n: u32, ln_total: f64, c: f64) -> f64 {
+    q + c * (ln_total / n as f64).sqrt()
 }
 
 impl<D: Domain> Live<D> for Sim<D::Params> {
@@ -149,18 +187,9 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
             self.untried.extend(0..candidates.len());
             self.map.resize(candidates.len(), NONE);
         } else if node != NONE {
-            // One pass over the children (they are scattered in the arena):
-            // match each child's key against the candidates' keys.
-            self.keys.clear();
-            self.keys.extend(candidates.iter().map(|c| self.tree.key_of(c).unwrap_or(NONE)));
             self.map.resize(candidates.len(), NONE);
-            let mut c = self.tree.get(node).first;
-            while c != NONE {
-                let child = self.tree.get(c);
-                if let Some(i) = self.keys.iter().position(|&k| k == child.key) {
-                    self.map[i] = c;
-                }
-                c = child.next;
+            if !self.match_by_hint(node, candidates) {
+                self.match_by_id(node, candidates);
             }
             for (i, &e) in self.map.iter().enumerate() {
                 let n = if e == NONE { 0 } else { self.tree.get(e).n };
@@ -177,9 +206,10 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
             self.untried[self.rng.below(self.untried.len())]
         } else {
             let mut best = (0, f64::NEG_INFINITY);
+            let ln_total = (total as f64).ln();
             for (i, &e) in self.map.iter().enumerate() {
                 let edge = self.tree.get(e);
-                let v = ucb(edge.q, edge.n, total, self.exploration);
+                let v = ucb_ln(edge.q, edge.n, ln_total, self.exploration);
                 if v > best.1 {
                     best = (i, v);
                 }
@@ -192,7 +222,7 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         self.cursor = match self.map.get(pick).copied() {
             Some(e) if e != NONE => e,
             Some(_) if self.may_expand() => {
-                self.tree.add_instance(node, &candidates[pick]).unwrap_or(NONE)
+                self.tree.add_instance(node, &candidates[pick], pick).unwrap_or(NONE)
             }
             Some(_) => NONE,
             None => NONE,

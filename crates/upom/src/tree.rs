@@ -4,57 +4,25 @@
 //! are created lazily, when a rollout first takes their edge, and stored in
 //! fixed-size chunks so that memory grows smoothly and is easy to bound.
 
+use opmodel::fxhash::FxBuild;
 use opmodel::{Label, MethodInstance};
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hash, Hasher};
-
-/// A small fast hasher for interning instances (FxHash's mixing step).
-#[derive(Default, Clone, Copy)]
-pub(crate) struct FxHasher {
-    hash: u64,
-}
-
-impl FxHasher {
-    fn add(&mut self, x: u64) {
-        self.hash = (self.hash.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
-
-impl Hasher for FxHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut b = [0u8; 8];
-            b[..chunk.len()].copy_from_slice(chunk);
-            self.add(u64::from_le_bytes(b));
-        }
-    }
-    fn write_u8(&mut self, x: u8) {
-        self.add(x as u64);
-    }
-    fn write_u16(&mut self, x: u16) {
-        self.add(x as u64);
-    }
-    fn write_u32(&mut self, x: u32) {
-        self.add(x as u64);
-    }
-    fn write_u64(&mut self, x: u64) {
-        self.add(x);
-    }
-    fn write_usize(&mut self, x: usize) {
-        self.add(x as u64);
-    }
-    fn finish(&self) -> u64 {
-        self.hash
-    }
-}
-
-type FxBuild = BuildHasherDefault<FxHasher>;
+use std::hash::Hash;
 
 /// "No node".
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// Keys with this bit set are outcome labels; others index `instances`.
+/// Keys with this bit set are outcome labels. Others hold an interned
+/// instance id (low `ID_BITS`) and, above it, the index the instance had
+/// among the candidates when its node was made: at the next visit the
+/// candidates are nearly always the same list, so one comparison finds the
+/// child's candidate instead of a hash look-up per candidate.
 const LABEL_BIT: u32 = 1 << 31;
+const ID_BITS: u32 = 20;
+const ID_MASK: u32 = (1 << ID_BITS) - 1;
+/// Distinct instances one tree can intern.
+pub(crate) const MAX_INSTANCES: usize = 1 << ID_BITS;
+const HINT_NONE: u32 = (LABEL_BIT >> ID_BITS) - 1;
 
 const CHUNK_BITS: u32 = 16;
 const CHUNK: usize = 1 << CHUNK_BITS;
@@ -79,6 +47,8 @@ pub(crate) struct Tree<P> {
     len: u32,
     max: u32,
     instances: HashMap<MethodInstance<P>, u32, FxBuild>,
+    /// The interned instances by id.
+    by_id: Vec<MethodInstance<P>>,
 }
 
 impl<P: Eq + Hash + Clone> Tree<P> {
@@ -89,6 +59,7 @@ impl<P: Eq + Hash + Clone> Tree<P> {
             len: 0,
             max: max_nodes.max(1),
             instances: HashMap::default(),
+            by_id: Vec::new(),
         };
         t.push(EMPTY);
         t
@@ -118,6 +89,7 @@ impl<P: Eq + Hash + Clone> Tree<P> {
     pub fn bytes(&self) -> usize {
         self.chunks.len() * CHUNK * std::mem::size_of::<Node>()
             + self.instances.capacity() * (std::mem::size_of::<MethodInstance<P>>() + 4)
+            + self.by_id.capacity() * std::mem::size_of::<MethodInstance<P>>()
     }
 
     /// Number of nodes.
@@ -142,19 +114,31 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         })
     }
 
-    /// The key of an instance, if any node was ever keyed by it.
-    pub fn key_of(&self, instance: &MethodInstance<P>) -> Option<u32> {
+    /// The id of an instance, if any node was ever keyed by it.
+    pub fn id_of(&self, instance: &MethodInstance<P>) -> Option<u32> {
         self.instances.get(instance).copied()
     }
 
-    /// The child of `node` whose edge has `key`.
-    pub fn find_key(&self, node: u32, key: u32) -> Option<u32> {
-        self.children(node).find(|&c| self.get(c).key == key)
+    /// The instance id a node's key holds (`None` for an outcome label).
+    pub fn instance_id(key: u32) -> Option<u32> {
+        (key & LABEL_BIT == 0).then_some(key & ID_MASK)
+    }
+
+    /// The candidate index recorded in `key`, if `candidates` still holds
+    /// the key's instance there.
+    pub fn hinted(&self, key: u32, candidates: &[MethodInstance<P>]) -> Option<usize> {
+        if key & LABEL_BIT != 0 {
+            return None;
+        }
+        let hint = (key >> ID_BITS) as usize;
+        let inst = self.by_id.get((key & ID_MASK) as usize)?;
+        (candidates.get(hint) == Some(inst)).then_some(hint)
     }
 
     /// The child of `node` reached by choosing `instance`, if there is one.
     pub fn find_instance(&self, node: u32, instance: &MethodInstance<P>) -> Option<u32> {
-        self.find_key(node, self.key_of(instance)?)
+        let id = self.id_of(instance)?;
+        self.children(node).find(|&c| Tree::<P>::instance_id(self.get(c).key) == Some(id))
     }
 
     /// The child of `node` reached by sampling `label`, if there is one.
@@ -163,10 +147,19 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         self.children(node).find(|&c| self.get(c).key == key)
     }
 
-    /// The key of an instance, interned on first use.
-    fn instance_key(&mut self, instance: &MethodInstance<P>) -> u32 {
-        let next = self.instances.len() as u32;
-        *self.instances.entry(instance.clone()).or_insert(next)
+    /// The id of an instance, interned on first use (`None` past
+    /// [`MAX_INSTANCES`]).
+    fn intern(&mut self, instance: &MethodInstance<P>) -> Option<u32> {
+        if let Some(&id) = self.instances.get(instance) {
+            return Some(id);
+        }
+        if self.by_id.len() >= MAX_INSTANCES {
+            return None;
+        }
+        let id = self.by_id.len() as u32;
+        self.instances.insert(instance.clone(), id);
+        self.by_id.push(instance.clone());
+        Some(id)
     }
 
     fn add(&mut self, node: u32, key: u32) -> Option<u32> {
@@ -179,13 +172,20 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         Some(id)
     }
 
-    /// Add the child of `node` for `instance` (`None` when the tree is full).
-    pub fn add_instance(&mut self, node: u32, instance: &MethodInstance<P>) -> Option<u32> {
+    /// Add the child of `node` for `instance`, candidate `index` of the
+    /// current choice (`None` when the tree is full).
+    pub fn add_instance(
+        &mut self,
+        node: u32,
+        instance: &MethodInstance<P>,
+        index: usize,
+    ) -> Option<u32> {
         if self.full() {
             return None;
         }
-        let key = self.instance_key(instance);
-        self.add(node, key)
+        let id = self.intern(instance)?;
+        let hint = u32::try_from(index).map_or(HINT_NONE, |i| i.min(HINT_NONE));
+        self.add(node, (hint << ID_BITS) | id)
     }
 
     /// Add the child of `node` for `label` (`None` when the tree is full).
@@ -213,9 +213,14 @@ mod tests {
     #[test]
     fn children_are_found_again_by_key() {
         let mut t: Tree<()> = Tree::new(100);
-        let a = t.add_instance(0, &inst(0)).expect("room");
-        let b = t.add_instance(0, &inst(1)).expect("room");
+        let a = t.add_instance(0, &inst(0), 0).expect("room");
+        let b = t.add_instance(0, &inst(1), 1).expect("room");
         assert_ne!(a, b);
+        let cands = [inst(0), inst(1)];
+        assert_eq!(t.hinted(t.get(a).key, &cands), Some(0));
+        assert_eq!(t.hinted(t.get(b).key, &cands), Some(1));
+        assert_eq!(t.hinted(t.get(b).key, &[inst(1), inst(0)]), None, "moved: no hint");
+        assert_eq!(t.hinted(t.get(b).key, &cands[..1]), None, "gone: no hint");
         assert_eq!(t.find_instance(0, &inst(0)), Some(a));
         assert_eq!(t.find_instance(0, &inst(1)), Some(b));
         assert_eq!(t.find_instance(0, &inst(2)), None);
@@ -228,9 +233,23 @@ mod tests {
     }
 
     #[test]
+    fn interning_stops_at_its_limit_and_the_tree_goes_on_without_it() {
+        let mut t: Tree<u32> = Tree::new(u32::MAX);
+        let at = |p: u32| MethodInstance { method: MethodId(0), params: p };
+        for p in 0..MAX_INSTANCES as u32 {
+            assert!(t.add_instance(0, &at(p), 0).is_some());
+        }
+        assert_eq!(t.add_instance(0, &at(u32::MAX), 0), None, "past the limit");
+        assert!(t.add_instance(0, &at(7), 3).is_some(), "known instances still key nodes");
+        let last = t.children(0).next().expect("just added");
+        assert_eq!(Tree::<u32>::instance_id(t.get(last).key), Some(7));
+        assert!(t.add_label(0, Label::OK).is_some());
+    }
+
+    #[test]
     fn back_up_keeps_the_running_mean() {
         let mut t: Tree<()> = Tree::new(10);
-        let a = t.add_instance(0, &inst(0)).expect("room");
+        let a = t.add_instance(0, &inst(0), 0).expect("room");
         for u in [1.0, 2.0, 6.0] {
             t.back_up(a, u);
         }
@@ -241,10 +260,10 @@ mod tests {
     #[test]
     fn a_full_tree_adds_nothing_and_chunks_grow_smoothly() {
         let mut t: Tree<()> = Tree::new(3);
-        assert!(t.add_instance(0, &inst(0)).is_some());
+        assert!(t.add_instance(0, &inst(0), 0).is_some());
         assert!(t.add_label(0, Label::OK).is_some());
         assert!(t.full());
-        assert_eq!(t.add_instance(0, &inst(1)), None);
+        assert_eq!(t.add_instance(0, &inst(1), 1), None);
         let mut big: Tree<()> = Tree::new(200_000);
         let mut node = 0;
         for _ in 0..(CHUNK + 10) {
