@@ -756,6 +756,16 @@ impl Domain for Delivery {
         &self.methods
     }
 
+    fn task_class(&self, task: &Task) -> Option<u16> {
+        // Every method refines a whole variant.
+        Some(match task {
+            Task::Deliver(_) => 0,
+            Task::GoTo(_) => 1,
+            Task::Pass(_) => 2,
+            Task::Recharge => 3,
+        })
+    }
+
     /// The planner's model of each command: check its preconditions on the
     /// state (a command that cannot run fails at once, costing nothing),
     /// sample an outcome, apply its effects, say what it cost.

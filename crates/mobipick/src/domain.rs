@@ -232,6 +232,24 @@ impl Domain for Mobipick {
         &self.methods
     }
 
+    fn task_class(&self, task: &Task) -> Option<u16> {
+        // The variant: every method here refines whole variants.
+        Some(match task {
+            Task::CollectAllObjs(_) => 0,
+            Task::Explore(_) => 1,
+            Task::CollectObjsFromTable(_) => 2,
+            Task::CollectObj(..) => 3,
+            Task::Perceive(..) => 4,
+            Task::Drive(..) => 5,
+            Task::GetObject(..) => 6,
+            Task::PutObject(..) => 7,
+            Task::MoveObject(..) => 8,
+            Task::InsertObject(..) => 9,
+            Task::EStopEngaged(_) => 10,
+            Task::EStopReleased(_) => 11,
+        })
+    }
+
     fn model(&self, command: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
         let e = &self.estimates;
         if s.estop && command.uses_arm() {

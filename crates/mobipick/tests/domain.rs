@@ -379,6 +379,32 @@ fn method_retry_counts_and_single_instance_tasks() {
     }
 }
 
+#[test]
+fn every_task_class_is_refined_by_the_same_methods() {
+    // The contract of `Domain::task_class`: one class, one set of methods.
+    let (_sc, d, _s) = setup();
+    let (o, tb) = (DRILL, B);
+    let places = [Place::Start, Place::Base(A), Place::Scan(GOAL)];
+    let mut tasks = vec![Task::CollectAllObjs(R), Task::Explore(R), Task::CollectObjsFromTable(R)];
+    for t in [A, B, GOAL] {
+        tasks.extend([Task::CollectObj(R, t), Task::GetObject(R, o, t), Task::PutObject(R, o, t)]);
+        tasks.extend([Task::MoveObject(R, KLT, t, GOAL), Task::InsertObject(R, t, o, KLT)]);
+    }
+    tasks.extend([DRILL, KLT].map(|x| Task::Perceive(R, x)));
+    tasks.extend(places.map(|p| Task::Drive(R, p)));
+    tasks.extend([Task::EStopEngaged(R), Task::EStopReleased(R), Task::CollectObj(R, tb)]);
+    let refiners = |t: &Task| -> Vec<usize> {
+        d.methods().iter().enumerate().filter(|(_, m)| m.refines(t)).map(|(i, _)| i).collect()
+    };
+    let mut seen = std::collections::HashMap::new();
+    for t in &tasks {
+        let class = d.task_class(t).expect("every task has a class");
+        let first = seen.entry(class).or_insert_with(|| (*t, refiners(t)));
+        assert_eq!(first.1, refiners(t), "{t:?} and {:?} share class {class}", first.0);
+    }
+    assert_eq!(seen.len(), 12, "one class per task variant");
+}
+
 // ----------------------------------------------------------- command models
 
 #[test]

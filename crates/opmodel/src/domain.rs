@@ -57,6 +57,16 @@ pub trait Domain: Send + Sync + Sized + 'static {
         crate::Seconds(600.0)
     }
 
+    /// A class of tasks that exactly the same methods refine (the enum
+    /// variant, say), if the domain can name one cheaply: the interpreter
+    /// then asks each method's `refines` once per class instead of at every
+    /// task. Two tasks of one class must be refined by the same methods
+    /// (debug builds check this now and then and report a class that breaks
+    /// it). The default names none: every method is asked every time.
+    fn task_class(&self, _task: &Self::Task) -> Option<u16> {
+        None
+    }
+
     /// The method with this id, if there is one.
     fn method(&self, id: MethodId) -> Option<&Method<Self>> {
         self.methods().get(id.0 as usize)

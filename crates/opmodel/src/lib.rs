@@ -45,6 +45,7 @@
 mod attempts;
 pub mod context;
 pub mod domain;
+mod enumerate;
 pub mod fxhash;
 pub mod record;
 pub mod refinement;

@@ -6,7 +6,8 @@
 
 use crate::attempts::{Attempts, FrameMark, NO_INDEX};
 use crate::context::{Context, Fail, Outcome};
-use crate::domain::{Domain, Instance, Label, MethodId, MethodInstance};
+use crate::domain::{Domain, Instance, Label, MethodId};
+use crate::enumerate::Enumerator;
 use crate::record::{CommandRecord, Entry, Record};
 use crate::time::{Cost, Seconds};
 use crate::utility::{Earned, Utility};
@@ -155,8 +156,7 @@ pub struct Runner<'a, D: Domain, L: Live<D>> {
     frames: Vec<Frame<D>>,
     attempts: Attempts<D>,
     cands: Vec<Instance<D>>,
-    scratch: Vec<D::Params>,
-    params_out: Vec<D::Params>,
+    enumerator: Enumerator<D>,
     tail: Vec<Entry<D>>,
     panics: Vec<DomainPanic>,
 }
@@ -195,8 +195,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             frames: Vec::new(),
             attempts: Attempts::new(),
             cands: Vec::new(),
-            scratch: Vec::new(),
-            params_out: Vec::new(),
+            enumerator: Enumerator::new(),
             tail: Vec::new(),
             panics: Vec::new(),
         }
@@ -554,51 +553,15 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
 
     /// Fill `cands` with the applicable instances of the innermost task.
     fn enumerate(&mut self) {
-        self.cands.clear();
-        let domain = self.domain;
-        let methods = domain.methods();
         let task = &self.frames.last().expect("inside a frame").task;
         let state = self.snapshot.unwrap_or(&self.state);
-        // One unwinding guard for the whole loop (guards stop inlining); a
-        // panicking method is reported and skipped, and the loop goes on.
-        let mut start = 0;
-        while start < methods.len() {
-            let at = Cell::new(start);
-            let (scratch, out, cands) = (&mut self.scratch, &mut self.params_out, &mut self.cands);
-            let kept = Cell::new(cands.len());
-            let r = catch_unwind(AssertUnwindSafe(|| {
-                for (i, m) in methods.iter().enumerate().skip(start) {
-                    at.set(i);
-                    kept.set(cands.len());
-                    if m.refines(task) {
-                        out.clear();
-                        m.applicable(task, state, scratch, out);
-                        let id = MethodId(i as u16);
-                        // From a slice, not a drain: a counted copy loop.
-                        cands.extend(
-                            out.iter().map(|p| MethodInstance { method: id, params: p.clone() }),
-                        );
-                    }
-                }
-            }));
-            match r {
-                Ok(()) => break,
-                Err(p) => {
-                    self.cands.truncate(kept.get());
-                    if self.live_mode {
-                        let message = match p.downcast_ref::<&str>() {
-                            Some(s) => (*s).to_string(),
-                            None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
-                        };
-                        self.panics.push(DomainPanic {
-                            method: format!("{} (task, pre or params)", methods[at.get()].name()),
-                            message,
-                        });
-                    }
-                    start = at.get() + 1;
-                }
+        let (panics, live) = (&mut self.panics, self.live_mode);
+        self.enumerator.fill(self.domain, task, state, &mut self.cands, |c| {
+            // A panic inside the replayed prefix was reported when it first happened.
+            if live {
+                panics.push(DomainPanic { method: c.what, message: c.message });
             }
-        }
+        });
     }
 
     fn command_impl(&mut self, command: D::Command) -> Outcome {

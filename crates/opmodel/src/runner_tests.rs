@@ -1,7 +1,7 @@
 //! Unit tests of the interpreter: replay, retry, aborts, panics, budgets.
 
 use super::*;
-use crate::{Method, Rng, Sampled};
+use crate::{Method, MethodInstance, Rng, Sampled};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
