@@ -85,13 +85,14 @@ impl Frustum {
         let (x, y, z, apex) = (pose.axis(0), pose.axis(1), pose.axis(2), pose.translation());
         // Each face as `n . (p - apex) <= e`, the point test's inequalities.
         let face = |normal: Vec3, e: f64| HalfSpace { normal, offset: e + normal.dot(apex) };
+        // Side faces first: a box out of view is most often out to a side.
         let faces = [
-            face(-z, EPS - camera.near),
-            face(z, camera.far + EPS),
             face(x - z.scale(tan_half_h), EPS),
             face(-x - z.scale(tan_half_h), EPS),
             face(y - z.scale(tan_half_v), EPS),
             face(-y - z.scale(tan_half_v), EPS),
+            face(-z, EPS - camera.near),
+            face(z, camera.far + EPS),
         ];
         Ok(Frustum {
             camera_to_world: pose,

@@ -211,7 +211,11 @@ impl Mobipick {
         let b = state.obj_mut(o);
         b.inside = None;
         if tb == self.layout.target {
-            for x in std::iter::once(o).chain(state.contents(o).collect::<Vec<_>>()) {
+            // The object and whatever is inside it.
+            for x in (0..state.n_objects).map(ObjId) {
+                if x != o && state.obj(x).inside != Some(o) {
+                    continue;
+                }
                 state.obj_mut(x).delivered = true;
                 if let Some(origin) = state.obj(x).origin {
                     state.collected[origin.0 as usize].insert(x);

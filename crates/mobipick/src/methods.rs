@@ -107,8 +107,7 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
         drive(cx, r, Place::Base(tb))?;
     }
     let s = cx.state();
-    let loaded = s.boxes_on(tb).find(|&b| s.contents(b).next().is_some());
-    if let Some(b) = loaded {
+    if let Some(b) = s.loaded_box_on(tb) {
         let target = s.target;
         cx.task(Task::MoveObject(r, b, tb, target))?;
     }
@@ -228,7 +227,7 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
             })
             // Once a box on this table is being filled, the rest goes in too.
             .pre(|t, _p, s: &State| match *t {
-                Task::CollectObj(_, tb) => !s.boxes_on(tb).any(|b| s.contents(b).next().is_some()),
+                Task::CollectObj(_, tb) => s.loaded_box_on(tb).is_none(),
                 _ => false,
             }),
         Method::new(

@@ -182,6 +182,21 @@ impl State {
         self.on_table(tb).filter(move |&o| self.obj(o).class == ObjectClass::Box)
     }
 
+    /// The first box (in id order) on `tb` that holds something: one pass
+    /// over the objects instead of one per box.
+    pub fn loaded_box_on(&self, tb: TableId) -> Option<ObjId> {
+        let is_box_here = |b: ObjId| {
+            b.0 < self.n_objects && {
+                let x = self.obj(b);
+                x.class == ObjectClass::Box
+                    && x.on == Some(tb)
+                    && x.inside.is_none()
+                    && self.holding != Some(b)
+            }
+        };
+        self.object_ids().filter_map(|o| self.obj(o).inside.filter(|&b| is_box_here(b))).min()
+    }
+
     /// Source tables still unvisited with something known to collect.
     pub fn tables_left(&self) -> impl Iterator<Item = TableId> + '_ {
         self.table_ids().filter(move |&tb| {

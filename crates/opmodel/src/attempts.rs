@@ -119,8 +119,10 @@ impl<D: Domain> Attempts<D> {
         if self.removed.is_empty() {
             return;
         }
-        self.removed.sort_unstable();
-        self.removed.dedup();
+        if self.removed.len() > 1 {
+            self.removed.sort_unstable();
+            self.removed.dedup();
+        }
         for &p in self.removed.iter().rev() {
             cands.remove(p);
         }
