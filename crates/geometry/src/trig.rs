@@ -39,8 +39,13 @@ const COS: [f64; 8] = [
     1.0 / 20_922_789_888_000.0,
 ];
 
-fn horner(z: f64, c: &[f64; 8]) -> f64 {
-    c.iter().rev().fold(0.0, |acc, &k| acc * z + k)
+/// `c[0] + c[1] z + ... + c[7] z^7` in Estrin's scheme (a shallow
+/// dependency chain: the products of each level run in parallel).
+fn poly(z: f64, c: &[f64; 8]) -> f64 {
+    let (z2, z4) = (z * z, z * z * (z * z));
+    let a = (c[0] + c[1] * z) + z2 * (c[2] + c[3] * z);
+    let b = (c[4] + c[5] * z) + z2 * (c[6] + c[7] * z);
+    a + z4 * b
 }
 
 /// `(sin x, cos x)`, within a couple of ulps of the exact values.
@@ -53,8 +58,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let k = (x * FRAC_2_PI + ROUNDER) - ROUNDER;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
-    let s = r + r * z * horner(z, &SIN);
-    let c = 1.0 + z * horner(z, &COS);
+    let s = r + r * z * poly(z, &SIN);
+    let c = 1.0 + z * poly(z, &COS);
     // k is at most 2e5 / π in magnitude: the cast is exact.
     match (k as i64) & 3 {
         0 => (s, c),

@@ -1,9 +1,10 @@
 //! Plan the benchmark decision (trial 1.1's first collection decision) once
-//! with N rollouts on one thread: the program to run under a profiler.
+//! with N rollouts on one thread, with the scenario's settings or another
+//! tree expansion: the program to run under a profiler.
 //!
 //! ```sh
 //! cargo build --release -p simrobot --example profile_decision
-//! valgrind --tool=callgrind ./target/release/examples/profile_decision 2000
+//! valgrind --tool=callgrind ./target/release/examples/profile_decision 2000 [one|all]
 //! ```
 
 use mobipick::{Mobipick, Scenario};
@@ -17,7 +18,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     let dec: Decision<Mobipick> = Decision::load(&root.join("benches/data/decision-1.1.json"))?;
     let arg = std::env::args().nth(1).unwrap_or_else(|| "10000".to_string());
     let rollouts: u32 = arg.parse().map_err(|e| format!("rollouts `{arg}`: {e}"))?;
-    let settings = simrobot::bench::settings_of(&sc, rollouts, 1);
+    let mut settings = simrobot::bench::settings_of(&sc, rollouts, 1);
+    match std::env::args().nth(2).as_deref() {
+        None => {}
+        Some("one") => settings.expansion = upom::Expansion::One,
+        Some("all") => settings.expansion = upom::Expansion::All,
+        Some(other) => return Err(format!("expansion `{other}`: say one or all").into()),
+    }
     let t = std::time::Instant::now();
     let answer = upom::plan(&sc.domain(), &sc.utility(), &dec, &settings)?;
     let secs = t.elapsed().as_secs_f64();

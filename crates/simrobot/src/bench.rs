@@ -68,6 +68,9 @@ fn timed(
     Ok((t.elapsed(), a))
 }
 
+/// How many 10,000-rollout calls the throughput figures take the best of.
+const REPEATS: u64 = 12;
+
 /// The short measurements, on `dec` (well under a minute).
 pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanError> {
     let (d, u) = (sc.domain(), sc.utility());
@@ -77,17 +80,16 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanErr
         calls.push(t.as_secs_f64() * 1e3);
     }
     calls.sort_by(f64::total_cmp);
-    let best_of = |workers: usize| -> Result<f64, PlanError> {
-        let mut best = f64::INFINITY;
-        for seed in 0..5 {
+    // Best of several, one and two workers interleaved so that both see the
+    // same moments of a shared host's load.
+    let (mut one, mut two) = (f64::INFINITY, f64::INFINITY);
+    for seed in 0..REPEATS {
+        for (workers, best) in [(1, &mut one), (2, &mut two)] {
             let (t, _) =
                 timed(&d, &u, dec, &Settings { seed, ..settings_of(sc, 10_000, workers) })?;
-            best = best.min(t.as_secs_f64());
+            *best = best.min(t.as_secs_f64());
         }
-        Ok(best)
-    };
-    let one = best_of(1)?;
-    let two = best_of(2)?;
+    }
     let (_, big) = timed(&d, &u, dec, &settings_of(sc, 100_000, 1))?;
     let deadline = 0.05;
     let (t, _) = timed(
