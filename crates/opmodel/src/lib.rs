@@ -47,6 +47,7 @@ pub mod context;
 pub mod domain;
 mod enumerate;
 pub mod fxhash;
+pub mod live;
 pub mod record;
 pub mod refinement;
 pub mod rng;
@@ -58,9 +59,10 @@ pub use context::{Context, Fail, Outcome};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
+pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Live};
 pub use record::{CommandRecord, Entry, Record};
 pub use refinement::{open_tasks, refinement_tree, render_text, AttemptNode, Step, TaskNode};
 pub use rng::Rng;
-pub use runner::{AbortKind, Divergence, DomainPanic, Ended, Executed, Live, Runner};
+pub use runner::Runner;
 pub use time::{Cost, Seconds};
 pub use utility::{Decay, Earned, OnFailure, Utility, UtilityError, UtilityKind};

@@ -6,115 +6,16 @@
 
 use crate::attempts::{Attempts, FrameMark, NO_INDEX};
 use crate::context::{Context, Fail, Outcome};
-use crate::domain::{Domain, Instance, Label, MethodId};
+use crate::domain::{Domain, Instance, MethodId};
 use crate::enumerate::Enumerator;
+pub use crate::live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Live};
 use crate::record::{CommandRecord, Entry, Record};
-use crate::time::{Cost, Seconds};
+use crate::time::Seconds;
 use crate::utility::{Earned, Utility};
-use serde::{Deserialize, Serialize};
 use std::any::Any;
 use std::cell::Cell;
-use std::fmt;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::Arc;
-
-/// Why a run was stopped from outside its bodies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AbortKind {
-    /// The planner's depth limit was reached.
-    Depth,
-    /// Simulated time passed the utility's time limit.
-    TimeLimit,
-    /// The step budget ran out (a body that loops forever).
-    Steps,
-    /// The live driver needs the outside world (the actor: a command was
-    /// dispatched or a decision needs the planner).
-    Stop,
-    /// A body did not do what its record says it did.
-    Diverged,
-}
-
-/// A body that diverged from its record: a domain bug.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Divergence {
-    /// The innermost method running when it happened (`<root>` if none).
-    pub method: String,
-    /// Index of the record entry that was expected.
-    pub entry: usize,
-    /// What the record holds there.
-    pub expected: String,
-    /// What the body did instead.
-    pub got: String,
-}
-
-impl fmt::Display for Divergence {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "method `{}` diverged from its record at entry {}: expected {}, but the body did {}",
-            self.method, self.entry, self.expected, self.got
-        )
-    }
-}
-
-/// A panic in domain code, caught and attributed.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct DomainPanic {
-    /// The method (or `model`, `reward`, ... of a command) that panicked.
-    pub method: String,
-    /// The panic message.
-    pub message: String,
-}
-
-/// A command run by a live driver.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Executed {
-    /// Whether it succeeded.
-    pub ok: bool,
-    /// What it cost.
-    pub cost: Cost,
-    /// Its outcome class.
-    pub label: Label,
-}
-
-/// What happens past the frontier of the record.
-pub trait Live<D: Domain> {
-    /// Whether a failed attempt past the frontier is retried with the next
-    /// instance (the actor), or its failure propagates at once (the
-    /// planner's rollouts, as in the reference).
-    fn retries_failures(&self) -> bool;
-
-    /// Time after which the run stops (the planner's η).
-    fn time_limit(&self) -> Option<Seconds> {
-        None
-    }
-
-    /// Choose one of `candidates` (never empty) for `task` in `state`.
-    fn choose(
-        &mut self,
-        task: &D::Task,
-        candidates: &[Instance<D>],
-        state: &D::State,
-    ) -> Result<usize, AbortKind>;
-
-    /// Run `command` on `state`.
-    fn command(
-        &mut self,
-        domain: &D,
-        command: &D::Command,
-        state: &mut D::State,
-    ) -> Result<Executed, AbortKind>;
-}
-
-/// How a run ended.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Ended {
-    /// The root task returned.
-    Done(Outcome),
-    /// The run was stopped from outside.
-    Aborted(AbortKind),
-}
 
 /// The unwinding payload that stops a body which keeps calling its context
 /// after its step budget is gone.
