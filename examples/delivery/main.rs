@@ -1,7 +1,7 @@
 //! The delivery robot, acting with the planner: `cargo run --example delivery [-- SEED]`.
 //!
-//! The domain (in `domain.rs`) is the robot's know-how plus the expert's
-//! estimates. This program
+//! The domain (in `domain.rs`, with `methods.rs` and `world.rs`) is the
+//! robot's know-how plus the expert's estimates. This program
 //!
 //! 1. builds the default scenario, and asks UPOM for the first decision of
 //!    the `Deliver` task, printing every candidate with its Q and visits;
