@@ -2,6 +2,7 @@
 //! planner's command models (the expert's estimates).
 
 use crate::config::{Estimates, Layout, Perception};
+use crate::memo::Memo;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use crate::view::Viewer;
@@ -123,6 +124,8 @@ pub struct Mobipick {
     pub robot: Robot,
     pub(crate) viewer: Viewer,
     methods: Vec<Method<Mobipick>>,
+    /// Answers of the frustum check, shared by the planner's workers.
+    seen: Memo,
 }
 
 impl Mobipick {
@@ -135,7 +138,8 @@ impl Mobipick {
     ) -> Mobipick {
         let viewer = Viewer::new(&perception);
         let methods = crate::methods::all(&perception);
-        Mobipick { layout, estimates, perception, limit, robot: Robot(1), viewer, methods }
+        let seen = Memo::new();
+        Mobipick { layout, estimates, perception, limit, robot: Robot(1), viewer, methods, seen }
     }
 
     /// The state before anything is perceived.
@@ -168,18 +172,27 @@ impl Mobipick {
     /// inside the camera frustum at (pan, lift) from the believed base pose.
     pub fn sees(&self, state: &State, o: ObjId, pan: i16, lift: i16) -> bool {
         let b = state.obj(o);
-        match b.pose {
-            Some(pose) => self.viewer.box_visible(
-                state.base,
-                pan,
-                lift,
-                pose,
-                self.layout.objects[o.0 as usize].size,
-                // `on` is the table under `pose` whenever it is set (see `place_belief`).
-                b.on.map_or_else(|| self.table_height(pose), |t| self.layout.table(t).height),
-            ),
-            None => false,
-        }
+        let Some(pose) = b.pose else { return false };
+        let size = self.layout.objects[o.0 as usize].size;
+        // `on` is the table under `pose` whenever it is set (see `place_belief`).
+        let height = b.on.map_or_else(|| self.table_height(pose), |t| self.layout.table(t).height);
+        let base = state.base;
+        let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
+        let key = [
+            base.x.to_bits(),
+            base.y.to_bits(),
+            base.theta.to_bits(),
+            pose.x.to_bits(),
+            pose.y.to_bits(),
+            pose.theta.to_bits(),
+            size[0].to_bits(),
+            size[1].to_bits(),
+            size[2].to_bits(),
+            height.to_bits(),
+            view,
+            u64::from(o.0),
+        ];
+        self.seen.get_or(&key, || self.viewer.box_visible(base, pan, lift, pose, size, height))
     }
 
     /// Height of the table under a planar pose (0 on the floor).

@@ -13,6 +13,7 @@
 
 mod config;
 mod domain;
+mod memo;
 mod methods;
 mod scenario;
 mod state;

@@ -927,6 +927,48 @@ fn boxes_fully_partly_and_not_in_the_frustum() {
 }
 
 #[test]
+fn the_remembered_frustum_check_gives_the_computed_answer() {
+    // `sees` keeps its answers; asked again, or after many other checks,
+    // it must say what the geometry says.
+    let (sc, d, s0) = setup();
+    let v = d.viewer();
+    let table = &sc.layout.tables[A.0 as usize];
+    let hit = d.place_pose(Place::Base(A));
+    let mut rng = Rng::seed(3);
+    let views: Vec<(i16, i16)> = sc
+        .perception
+        .pan_set
+        .iter()
+        .flat_map(|&p| sc.perception.lift_set.iter().map(move |&l| (p, l)))
+        .collect();
+    let mut cases = Vec::new();
+    for _ in 0..3000 {
+        let mut s = at(&d, s0.clone(), Place::Base(A));
+        s.base = Pose::new(
+            hit.x + 0.2 * (rng.unit() - 0.5),
+            hit.y + 0.2 * (rng.unit() - 0.5),
+            hit.theta + 0.3 * (rng.unit() - 0.5),
+        );
+        let (lx, ly) = (0.6 * (rng.unit() - 0.5), 0.9 * (rng.unit() - 0.5));
+        d.observe(&mut s, &Observation::Object(RELAY, table.local(lx, ly, rng.unit()), false));
+        let (pan, lift) = views[rng.below(views.len())];
+        cases.push((s, pan, lift));
+    }
+    let mut seen = 0;
+    for round in 0..2 {
+        for (s, pan, lift) in &cases {
+            let b = s.obj(RELAY);
+            let (pose, size) =
+                (b.pose.expect("observed"), sc.layout.objects[RELAY.0 as usize].size);
+            let want = v.box_visible(s.base, *pan, *lift, pose, size, table.height);
+            assert_eq!(d.sees(s, RELAY, *pan, *lift), want, "round {round}: {pose:?} {pan} {lift}");
+            seen += usize::from(want);
+        }
+    }
+    assert!(seen > 200 && seen < 5800, "both answers occur: {seen} of 6000");
+}
+
+#[test]
 fn d_max_is_the_planar_distance_from_the_base() {
     let (sc, d, s0) = setup();
     let s = at(&d, s0, Place::Base(A));

@@ -1,0 +1,99 @@
+//! A memo of the planner's frustum check. Within one planning call the
+//! believed base poses (the places driven to) and object estimates take few
+//! values, so the same check comes back thousands of times; the answer is a
+//! pure function of its inputs, kept here under a 64-bit hash of them.
+//!
+//! The table is lock-free (one atomic word per slot, shared by the planner's
+//! workers) and lossy: a slot holds the latest answer that hashed to it, and
+//! a miss recomputes. Answers never depend on what is cached, so runs stay
+//! deterministic.
+
+use opmodel::fxhash::FxHasher;
+use std::hash::Hasher;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Slots in the table (a power of two): 32 KB.
+const SLOTS: usize = 4096;
+
+/// The inputs of one check, as bit patterns.
+pub(crate) type Key = [u64; 12];
+
+/// The memo table.
+pub(crate) struct Memo {
+    slots: Box<[AtomicU64]>,
+}
+
+impl Memo {
+    /// An empty table.
+    pub fn new() -> Memo {
+        Memo { slots: (0..SLOTS).map(|_| AtomicU64::new(0)).collect() }
+    }
+
+    /// The answer for `key`, from the table or from `compute`.
+    pub fn get_or(&self, key: &Key, compute: impl FnOnce() -> bool) -> bool {
+        // Bit 0 holds the answer; bit 1 is set so that no tag is 0 (empty).
+        let tag = (hash(key) & !1) | 2;
+        let slot = &self.slots[(tag >> 32) as usize & (SLOTS - 1)];
+        let entry = slot.load(Ordering::Relaxed);
+        if entry & !1 == tag {
+            return entry & 1 == 1;
+        }
+        let answer = compute();
+        slot.store(tag | u64::from(answer), Ordering::Relaxed);
+        answer
+    }
+}
+
+/// FxHash over the words, then SplitMix64's finaliser so that keys that
+/// differ in a few low bits spread over the whole word.
+fn hash(key: &Key) -> u64 {
+    let mut h = FxHasher::default();
+    for &w in key {
+        h.write_u64(w);
+    }
+    let mut z = h.finish();
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    #[test]
+    fn answers_come_back_and_a_miss_recomputes() {
+        let m = Memo::new();
+        let calls = Cell::new(0);
+        let f = |k: u64| {
+            let key: Key = [k, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+            m.get_or(&key, || {
+                calls.set(calls.get() + 1);
+                k % 3 == 0
+            })
+        };
+        for k in 0..100 {
+            assert_eq!(f(k), k % 3 == 0);
+        }
+        assert_eq!(calls.get(), 100);
+        for k in 0..100 {
+            assert_eq!(f(k), k % 3 == 0, "cached answers are the computed ones");
+        }
+        assert!(calls.get() < 110, "most come from the table: {}", calls.get());
+        // Far more keys than slots: every answer is still right.
+        for k in 0..(4 * SLOTS as u64) {
+            assert_eq!(f(k), k % 3 == 0);
+        }
+    }
+
+    #[test]
+    fn nearby_keys_spread_over_the_slots() {
+        let mut used = std::collections::HashSet::new();
+        for k in 0..1000u64 {
+            let key: Key = [f64::to_bits(1.0 + k as f64 * 1e-12), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0];
+            used.insert((hash(&key) >> 32) as usize & (SLOTS - 1));
+        }
+        assert!(used.len() > 800, "{} slots for 1000 keys", used.len());
+    }
+}
