@@ -6,7 +6,9 @@
 //! The table is lock-free (one atomic word per slot, shared by the planner's
 //! workers) and lossy: a slot holds the latest answer that hashed to it, and
 //! a miss recomputes. Answers never depend on what is cached, so runs stay
-//! deterministic.
+//! deterministic. A different check whose hash agrees in all 62 tag bits
+//! would get a wrong answer: with the tens of distinct checks a decision
+//! makes (75 at the benchmark decision), the odds are below 1e-15 per call.
 
 use opmodel::fxhash::FxHasher;
 use std::hash::Hasher;
