@@ -139,7 +139,8 @@ impl Frustum {
     /// (its farthest vertex along the face normal) instead of vertex by vertex.
     pub fn contains_box(&self, obb: &Obb) -> bool {
         let (s, c) = crate::trig::sin_cos(obb.yaw);
-        let h = obb.size.scale(0.5);
+        // Half extents; a negative size spans the same box as its absolute value.
+        let h = Vec3::new(obb.size.x.abs(), obb.size.y.abs(), obb.size.z.abs()).scale(0.5);
         self.faces.iter().all(|f| {
             let n = f.normal;
             // Box axes (c, s, 0), (-s, c, 0), (0, 0, 1).
@@ -300,7 +301,7 @@ mod tests {
             let f = Frustum::new(g.iso3(), &Camera::default()).unwrap();
             for _ in 0..50 {
                 let q = Vec3::new(g.range(-1.5, 1.5), g.range(-1.5, 1.5), g.range(-0.5, 3.8));
-                let size = Vec3::new(g.range(0.0, 0.4), g.range(0.0, 0.4), g.range(0.0, 0.4));
+                let size = Vec3::new(g.range(-0.4, 0.4), g.range(-0.4, 0.4), g.range(-0.4, 0.4));
                 let b = Obb::new(f.pose().apply(q), g.range(-4.0, 4.0), size);
                 let by_vertex = f.vertices_inside(&b) == 8;
                 assert_eq!(f.contains_box(&b), by_vertex, "{b:?} in {f:?}");

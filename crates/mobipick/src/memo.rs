@@ -6,9 +6,10 @@
 //! The table is lock-free (one atomic word per slot, shared by the planner's
 //! workers) and lossy: a slot holds the latest answer that hashed to it, and
 //! a miss recomputes. Answers never depend on what is cached, so runs stay
-//! deterministic. A different check whose hash agrees in all 62 tag bits
-//! would get a wrong answer: with the tens of distinct checks a decision
-//! makes (75 at the benchmark decision), the odds are below 1e-15 per call.
+//! deterministic. The slot is chosen by a second hash, so a different check
+//! in the same slot gets a wrong answer only if its 62 tag bits agree too:
+//! odds of 2^-62 per such look-up, below 1e-13 for a whole planning call of
+//! a few hundred thousand checks.
 
 use opmodel::fxhash::FxHasher;
 use std::hash::Hasher;
@@ -34,8 +35,9 @@ impl Memo {
     /// The answer for `key`, from the table or from `compute`.
     pub fn get_or(&self, key: &Key, compute: impl FnOnce() -> bool) -> bool {
         // Bit 0 holds the answer; bit 1 is set so that no tag is 0 (empty).
-        let tag = (hash(key) & !1) | 2;
-        let slot = &self.slots[(tag >> 32) as usize & (SLOTS - 1)];
+        let h = hash(key);
+        let tag = (h & !1) | 2;
+        let slot = &self.slots[(mix(h ^ SLOT_SALT) >> 52) as usize & (SLOTS - 1)];
         let entry = slot.load(Ordering::Relaxed);
         if entry & !1 == tag {
             return entry & 1 == 1;
@@ -46,6 +48,10 @@ impl Memo {
     }
 }
 
+/// Mixed into the hash before choosing a slot, so that the slot index and
+/// the tag are independent bits.
+const SLOT_SALT: u64 = 0x9E37_79B9_7F4A_7C15;
+
 /// FxHash over the words, then SplitMix64's finaliser so that keys that
 /// differ in a few low bits spread over the whole word.
 fn hash(key: &Key) -> u64 {
@@ -53,7 +59,11 @@ fn hash(key: &Key) -> u64 {
     for &w in key {
         h.write_u64(w);
     }
-    let mut z = h.finish();
+    mix(h.finish())
+}
+
+/// SplitMix64's finaliser (a bijection on 64-bit words).
+fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -94,7 +104,7 @@ mod tests {
         let mut used = std::collections::HashSet::new();
         for k in 0..1000u64 {
             let key: Key = [f64::to_bits(1.0 + k as f64 * 1e-12), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0];
-            used.insert((hash(&key) >> 32) as usize & (SLOTS - 1));
+            used.insert((mix(hash(&key) ^ SLOT_SALT) >> 52) as usize & (SLOTS - 1));
         }
         assert!(used.len() > 800, "{} slots for 1000 keys", used.len());
     }
