@@ -225,7 +225,7 @@ impl Mobipick {
         b.inside = None;
         if tb == self.layout.target {
             // The object and whatever is inside it.
-            for x in (0..state.n_objects).map(ObjId) {
+            for x in state.object_ids() {
                 if x != o && state.obj(x).inside != Some(o) {
                     continue;
                 }

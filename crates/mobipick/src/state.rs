@@ -162,10 +162,13 @@ impl State {
 
     /// Objects believed on `tb` (not held, not in a box).
     pub fn on_table(&self, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
-        self.object_ids().filter(move |&o| {
-            let b = self.obj(o);
-            b.on == Some(tb) && b.inside.is_none() && self.holding != Some(o)
-        })
+        self.object_ids().filter(move |&o| self.stands_on(o, tb))
+    }
+
+    /// Whether `o` is believed on `tb` (not held, not in a box).
+    fn stands_on(&self, o: ObjId, tb: TableId) -> bool {
+        let b = self.obj(o);
+        b.on == Some(tb) && b.inside.is_none() && self.holding != Some(o)
     }
 
     /// Tools believed on `tb`, known, not delivered and not in a box: what
@@ -186,13 +189,7 @@ impl State {
     /// over the objects instead of one per box.
     pub fn loaded_box_on(&self, tb: TableId) -> Option<ObjId> {
         let is_box_here = |b: ObjId| {
-            b.0 < self.n_objects && {
-                let x = self.obj(b);
-                x.class == ObjectClass::Box
-                    && x.on == Some(tb)
-                    && x.inside.is_none()
-                    && self.holding != Some(b)
-            }
+            b.0 < self.n_objects && self.obj(b).class == ObjectClass::Box && self.stands_on(b, tb)
         };
         self.object_ids().filter_map(|o| self.obj(o).inside.filter(|&b| is_box_here(b))).min()
     }

@@ -248,6 +248,21 @@ impl<D: Domain> Method<D> {
         }
     }
 
+    /// Append this method's applicable instances (as method `id`) to
+    /// `cands`, with `scratch` and `out` as buffers.
+    pub(crate) fn push_instances(
+        &self,
+        id: MethodId,
+        (task, state): (&D::Task, &D::State),
+        (scratch, out): (&mut Vec<D::Params>, &mut Vec<D::Params>),
+        cands: &mut Vec<Instance<D>>,
+    ) {
+        out.clear();
+        self.applicable(task, state, scratch, out);
+        // From a slice, not a drain: a counted copy loop.
+        cands.extend(out.iter().map(|p| MethodInstance { method: id, params: p.clone() }));
+    }
+
     /// Run the body.
     pub fn run(&self, cx: &mut dyn Context<D>, task: &D::Task, params: &D::Params) -> Outcome {
         (self.body)(cx, task, params)
@@ -271,11 +286,11 @@ pub fn instances<D: Domain>(domain: &D, task: &D::Task, state: &D::State) -> Vec
     let (mut scratch, mut params) = (Vec::new(), Vec::new());
     for (i, m) in domain.methods().iter().enumerate() {
         if m.refines(task) {
-            m.applicable(task, state, &mut scratch, &mut params);
-            out.extend(
-                params
-                    .drain(..)
-                    .map(|params| MethodInstance { method: MethodId(i as u16), params }),
+            m.push_instances(
+                MethodId(i as u16),
+                (task, state),
+                (&mut scratch, &mut params),
+                &mut out,
             );
         }
     }

@@ -2,7 +2,7 @@
 //! with domain panics caught and the refining methods of each task class
 //! remembered (see [`Domain::task_class`]).
 
-use crate::domain::{Domain, Instance, MethodId, MethodInstance};
+use crate::domain::{Domain, Instance, MethodId};
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -181,11 +181,12 @@ fn instances<D: Domain>(
             for (k, &i) in ids.iter().enumerate().skip(start) {
                 at.set(k);
                 kept.set(cands.len());
-                out.clear();
-                methods[i as usize].applicable(task, state, scratch, out);
-                let id = MethodId(i);
-                // From a slice, not a drain: a counted copy loop.
-                cands.extend(out.iter().map(|p| MethodInstance { method: id, params: p.clone() }));
+                methods[i as usize].push_instances(
+                    MethodId(i),
+                    (task, state),
+                    (scratch, out),
+                    cands,
+                );
             }
         }));
         match r {
