@@ -201,7 +201,7 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("rae: {e:#}");
-            std::process::ExitCode::FAILURE
+            std::process::ExitCode::from(rae_cli::exit::exit_code(&e))
         }
     }
 }

@@ -144,6 +144,10 @@ impl<D: Domain> Live<D> for Acting<'_, D> {
     }
 }
 
+/// Where recorded rollouts go as each decision is made (decision index,
+/// its rollouts), so that a run's log can be streamed instead of held.
+pub type RolloutSink<'d> = Box<dyn FnMut(usize, Vec<upom::RolloutRecord>) + 'd>;
+
 /// The refinement acting engine.
 pub struct Actor<'d, D: Domain, P: Platform<D>> {
     domain: &'d D,
@@ -157,6 +161,7 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     rng: Rng,
     next_id: u64,
     report: RunReport<D>,
+    sink: Option<RolloutSink<'d>>,
 }
 
 impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
@@ -187,7 +192,15 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             rng,
             next_id: 0,
             report: RunReport::default(),
+            sink: None,
         })
+    }
+
+    /// Hand each decision's recorded rollouts to `sink` instead of keeping
+    /// them in the report (whose decisions then count them in `recorded`).
+    pub fn with_rollout_sink(mut self, sink: RolloutSink<'d>) -> Self {
+        self.sink = Some(sink);
+        self
     }
 
     /// The task queue, for submitting root tasks while the actor runs.
@@ -509,10 +522,15 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 }
                 self.stacks[i].record.entries.push(Entry::Choose(answer.chosen.clone()));
                 self.log_decision(i, task, &candidates, Some(&stats), answer.chosen_index, by, now);
+                let index = self.report.decisions.len() - 1;
                 let d = self.report.decisions.last_mut().expect("log_decision just pushed one");
                 d.rollouts = answer.rollouts;
                 d.planning_s = answer.wall_s;
-                d.rollout_records = answer.records;
+                d.recorded = answer.records.len() as u32;
+                match &mut self.sink {
+                    Some(sink) => sink(index, answer.records),
+                    None => d.rollout_records = answer.records,
+                }
                 if self.settings.keep_decision_inputs {
                     d.input = Some(decision);
                 }
@@ -556,6 +574,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             rollouts: 0,
             planning_s: 0.0,
             rollout_records: Vec::new(),
+            recorded: 0,
             input: None,
         });
     }

@@ -51,8 +51,12 @@ pub struct DecisionLog<D: Domain> {
     pub rollouts: u32,
     /// Wall time the planner took.
     pub planning_s: f64,
-    /// The planner's rollouts, when the planner settings record them.
+    /// The planner's rollouts, when the planner settings record them and
+    /// no rollout sink took them (see [`crate::Actor::with_rollout_sink`]).
     pub rollout_records: Vec<upom::RolloutRecord>,
+    /// How many rollouts were recorded (kept here or handed to the sink).
+    #[serde(default)]
+    pub recorded: u32,
     /// The planner's input, when the actor keeps them.
     #[serde(default)]
     pub input: Option<upom::Decision<D>>,

@@ -90,3 +90,19 @@ pub enum LogError {
     #[error("writing MCAP: {0}")]
     Mcap(#[source] Box<dyn std::error::Error + Send + Sync>),
 }
+
+impl LogError {
+    /// Whether the error is the input's fault (a malformed or missing log),
+    /// not a failure to write or of the run.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            LogError::Read { .. }
+                | LogError::Parse { .. }
+                | LogError::Empty
+                | LogError::Header { .. }
+                | LogError::Version { .. }
+                | LogError::State { .. }
+        )
+    }
+}

@@ -93,6 +93,7 @@ fn decision(root: usize, at: f64, rollouts: Vec<RolloutRecord>) -> DecisionLog<T
         by: if rollouts.is_empty() { ChoiceBy::Fallback } else { ChoiceBy::Planner },
         rollouts: rollouts.len() as u32,
         planning_s: 0.125,
+        recorded: rollouts.len() as u32,
         rollout_records: rollouts,
         input: None,
     }

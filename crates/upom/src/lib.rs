@@ -63,3 +63,11 @@ pub enum PlanError {
         source: serde_json::Error,
     },
 }
+
+impl PlanError {
+    /// Whether the error is the input's fault (an unreadable, malformed or
+    /// invalid decision file, or settings that make no sense).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, PlanError::Settings(_) | PlanError::Io { .. } | PlanError::Json { .. })
+    }
+}
