@@ -586,6 +586,75 @@ fn a_deadline_alone_is_a_budget() {
     }
 }
 
+/// A clock that moves `step` seconds every time it is read: the planner's
+/// stop rule can then be checked exactly, with no timing.
+struct Ticking {
+    reads: std::sync::atomic::AtomicU64,
+    step: f64,
+}
+
+impl Ticking {
+    fn new(step: f64) -> Self {
+        Ticking { reads: std::sync::atomic::AtomicU64::new(0), step }
+    }
+}
+
+impl upom::Clock for Ticking {
+    fn now_s(&self) -> f64 {
+        self.reads.fetch_add(1, std::sync::atomic::Ordering::Relaxed) as f64 * self.step
+    }
+}
+
+#[test]
+fn the_deadline_stops_the_call_on_its_clock() {
+    let d = bench();
+    let task = fresh(Task::Noisy(3));
+    // One read at the start, one before every rollout after the first: with
+    // a tick of 1 s and a deadline of 10 s, exactly 10 rollouts run.
+    let s = Settings { rollouts: Some(1_000), deadline_s: Some(10.0), ..settings(1_000, 3) };
+    let a = upom::plan_with_clock(&d, &Utility::efficiency(), &task, &s, &Ticking::new(1.0))
+        .expect("plans");
+    assert_eq!(a.rollouts, 10, "the deadline, not the budget, ended the call");
+    assert_eq!(a.candidates.iter().map(|c| c.visits).sum::<u32>(), 10);
+    assert!(a.found_utility, "the best so far is answered");
+    // The budget ends it first when it is smaller.
+    let s = Settings { rollouts: Some(4), ..s };
+    let a = upom::plan_with_clock(&d, &Utility::efficiency(), &task, &s, &Ticking::new(1.0))
+        .expect("plans");
+    assert_eq!(a.rollouts, 4);
+    // A deadline already passed still gets one rollout, and an answer.
+    let s = Settings { rollouts: None, deadline_s: Some(1e-9), ..s };
+    let a = upom::plan_with_clock(&d, &Utility::efficiency(), &task, &s, &Ticking::new(1.0))
+        .expect("plans");
+    assert_eq!(a.rollouts, 1);
+    assert!(a.chosen_index < a.candidates.len());
+    // Two workers: each runs at least one rollout, none past its deadline.
+    let s = Settings { rollouts: None, deadline_s: Some(1e-9), workers: 2, ..s };
+    let a = upom::plan_with_clock(&d, &Utility::efficiency(), &task, &s, &Ticking::new(1.0))
+        .expect("plans");
+    assert_eq!(a.rollouts, 2);
+}
+
+#[test]
+fn workers_rollouts_and_deadlines_have_upper_bounds() {
+    let d = bench();
+    let bad = [
+        Settings { workers: upom::MAX_WORKERS + 1, ..Settings::default() },
+        Settings { workers: usize::MAX, ..Settings::default() },
+        Settings { rollouts: Some(upom::MAX_ROLLOUTS + 1), ..Settings::default() },
+        Settings { deadline_s: Some(upom::MAX_DEADLINE_S * 2.0), ..Settings::default() },
+        Settings { deadline_s: Some(f64::INFINITY), ..Settings::default() },
+    ];
+    for s in bad {
+        match plan(&d, &Utility::efficiency(), &fresh(Task::Pick(3)), &s) {
+            Err(PlanError::Settings(msg)) => assert!(msg.contains(", "), "names its range: {msg}"),
+            other => panic!("{s:?}: expected PlanError::Settings, got {:?}", other.map(|a| a.rollouts)),
+        }
+    }
+    let fine = Settings { workers: upom::MAX_WORKERS, rollouts: Some(upom::MAX_WORKERS as u32), ..Settings::default() };
+    assert!(fine.problem().is_none());
+}
+
 #[test]
 fn settings_that_make_no_sense_are_refused() {
     let d = bench();

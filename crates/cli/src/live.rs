@@ -24,13 +24,13 @@ fn short(task: &mobipick::Task) -> String {
 }
 
 impl LiveView {
-    /// Print what changed.
-    pub fn update(&mut self, actor: &SimActor<'_>, domain: &Mobipick) {
+    /// Print what changed; an error when standard output is closed.
+    pub fn update(&mut self, actor: &SimActor<'_>, domain: &Mobipick) -> anyhow::Result<()> {
         let report = actor.report();
         let world = &actor.platform().world;
         for d in &report.decisions[self.decisions..] {
             let c = &d.candidates[d.chosen];
-            println!(
+            rae_cli::outln!(
                 "{:>9}  decide   {} -> {} (Q {:.2}, {:?}, {} rollouts, {:.1} ms)",
                 d.at,
                 short(&d.task),
@@ -39,24 +39,27 @@ impl LiveView {
                 d.by,
                 d.rollouts,
                 d.planning_s * 1e3
-            );
+            )?;
             if d.candidates.len() <= 6 {
                 for (k, c) in d.candidates.iter().enumerate() {
                     let mark = if k == d.chosen { "*" } else { " " };
-                    println!(
+                    rae_cli::outln!(
                         "{:>9}     {mark} Q {:>7.2}  visits {:>5}  {}",
-                        "", c.q, c.visits, c.instance
-                    );
+                        "",
+                        c.q,
+                        c.visits,
+                        c.instance
+                    )?;
                 }
             }
         }
         self.decisions = report.decisions.len();
         for c in &report.commands[self.dispatched..] {
-            println!("{:>9}  command  {:?}", c.dispatched, c.command);
+            rae_cli::outln!("{:>9}  command  {:?}", c.dispatched, c.command)?;
         }
         self.dispatched = report.commands.len();
         for h in &world.log[self.happenings..] {
-            println!("{:>9}  world    {}", h.at, h.what);
+            rae_cli::outln!("{:>9}  world    {}", h.at, h.what)?;
         }
         self.happenings = world.log.len();
         self.ended.resize(report.commands.len(), false);
@@ -70,24 +73,25 @@ impl LiveView {
                 } else {
                     "FAILED"
                 };
-                println!("{at:>9}  ended    {:?}: {how}", c.command);
+                rae_cli::outln!("{at:>9}  ended    {:?}: {how}", c.command)?;
             }
         }
         let stack: Vec<String> = actor.stack(0).iter().map(short).collect();
         if !stack.is_empty() && stack != self.stack {
-            println!("{:>9}  stack    {}", "", stack.join(" > "));
+            rae_cli::outln!("{:>9}  stack    {}", "", stack.join(" > "))?;
             self.stack = stack;
         }
         let u = actor.utility_so_far(0);
         if (u - self.utility).abs() > 1e-9 {
             let delivered =
                 actor.state().object_ids().filter(|&o| actor.state().obj(o).delivered).count();
-            println!(
+            rae_cli::outln!(
                 "{:>9}  utility  {u:.2} so far ({delivered} object(s) on the target table)",
                 actor.platform().now()
-            );
+            )?;
             self.utility = u;
         }
         let _ = domain.methods();
+        Ok(())
     }
 }

@@ -6,9 +6,11 @@ mod paper;
 mod report;
 mod sweep;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mobipick::Scenario;
+use rae_cli::exit::BadInput;
+use rae_cli::{flags, outln};
 use simrobot::{Chooser, RunOptions, TrialResult};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -40,23 +42,52 @@ struct RunArgs {
     /// Seed (overrides the files').
     #[arg(long)]
     seed: Option<u64>,
-    /// Rollouts per decision (overrides the files').
-    #[arg(long)]
-    rollouts: Option<u32>,
+    #[command(flatten)]
+    planner: PlannerArgs,
     /// How the actor chooses.
     #[arg(long, value_enum, default_value = "planner")]
     mode: ModeArg,
 }
 
 impl RunArgs {
-    fn options(&self, record_rollouts: bool) -> RunOptions {
-        RunOptions {
+    fn options(&self, record_rollouts: bool) -> Result<RunOptions> {
+        Ok(RunOptions {
             chooser: chooser(self.mode),
             seed: self.seed,
-            rollouts: self.rollouts,
             record_rollouts,
+            ..self.planner.options()?
+        })
+    }
+}
+
+/// Planner settings that override the scenario files'.
+#[derive(Args)]
+struct PlannerArgs {
+    /// Rollouts per decision (overrides the files').
+    #[arg(long)]
+    rollouts: Option<u32>,
+    /// Per-decision planning deadline in wall-clock seconds (overrides the
+    /// files'): the planner answers with the best so far when it passes.
+    /// A deadline-bound run is not byte-reproducible.
+    #[arg(long, value_name = "SECONDS")]
+    deadline: Option<f64>,
+    /// Parallel planner workers (overrides the files').
+    #[arg(long)]
+    workers: Option<usize>,
+}
+
+impl PlannerArgs {
+    /// The overrides, checked against their ranges.
+    fn options(&self) -> Result<RunOptions> {
+        flags::check_opt("--rollouts", self.rollouts.map(f64::from))?;
+        flags::check_opt("--deadline", self.deadline)?;
+        flags::check_opt("--workers", self.workers.map(|w| w as f64))?;
+        Ok(RunOptions {
+            rollouts: self.rollouts,
+            deadline_s: self.deadline,
+            workers: self.workers,
             ..RunOptions::default()
-        }
+        })
     }
 }
 
@@ -118,9 +149,8 @@ enum Cmd {
         /// Seed (overrides the files').
         #[arg(long)]
         seed: Option<u64>,
-        /// Rollouts per decision (overrides the files').
-        #[arg(long)]
-        rollouts: Option<u32>,
+        #[command(flatten)]
+        planner: PlannerArgs,
     },
     /// Run every scenario over many seeds and print the rates of what the tests check.
     Sweep {
@@ -130,9 +160,8 @@ enum Cmd {
         /// Seeds 1..=N.
         #[arg(long, default_value_t = 200)]
         seeds: u64,
-        /// Rollouts per decision (overrides each file's).
-        #[arg(long)]
-        rollouts: Option<u32>,
+        #[command(flatten)]
+        planner: PlannerArgs,
         /// How the actor chooses.
         #[arg(long, value_enum, default_value = "planner")]
         mode: ModeArg,
@@ -161,6 +190,21 @@ enum Cmd {
         #[arg(long, default_value = "benches/data/decision-1.1.json")]
         out: PathBuf,
     },
+    /// Check input files without running anything: scenarios (.toml),
+    /// logs (.jsonl), saved decisions (.json, against `--scenario`).
+    Check {
+        /// The files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The scenario a decision file belongs to.
+        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
+        scenario: PathBuf,
+        #[command(flatten)]
+        planner: PlannerArgs,
+    },
+    /// Print the accepted range of every numeric scenario field and flag
+    /// (the table of RELIABILITY.md), as Markdown.
+    Ranges,
     /// Run one scenario and print what the robot does.
     Run {
         /// The scenario file.
@@ -185,20 +229,56 @@ fn chooser(m: ModeArg) -> Chooser {
 
 fn scenario_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("reading scenario folder {}", dir.display()))?
+        .map_err(|e| BadInput(format!("scenario folder {}: {e}", dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
     if files.is_empty() {
-        bail!("no scenario files (*.toml) in {}", dir.display());
+        return Err(BadInput(format!("no scenario files (*.toml) in {}", dir.display())).into());
     }
     Ok(files)
 }
 
+/// What kind of input file a path names, by its extension.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum FileKind {
+    Scenario,
+    Log,
+    Decision,
+}
+
+fn file_kind(path: &Path) -> Result<FileKind> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("toml") => Ok(FileKind::Scenario),
+        Some("jsonl") => Ok(FileKind::Log),
+        Some("json") => Ok(FileKind::Decision),
+        _ => Err(BadInput(format!(
+            "{}: not a scenario (.toml), log (.jsonl) or decision (.json) file",
+            path.display()
+        ))
+        .into()),
+    }
+}
+
+/// Load a scenario and check the planner settings it gives with `opts`.
+fn load_scenario(path: &Path, opts: &RunOptions) -> Result<Scenario> {
+    let sc = Scenario::load(path)?;
+    if let Some(problem) = simrobot::planner_settings(&sc, opts).problem() {
+        return Err(BadInput(format!("{}: {problem}", path.display())).into());
+    }
+    Ok(sc)
+}
+
 fn main() -> std::process::ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    // No panic may end the program with a backtrace and 101: should one
+    // escape (a bug), it is reported as a failure.
+    let outcome = std::panic::catch_unwind(|| run(cli))
+        .unwrap_or_else(|_| Err(anyhow::anyhow!("internal error (a bug): see the message above")));
+    match outcome {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) if rae_cli::output::is_closed(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("rae: {e:#}");
             std::process::ExitCode::from(rae_cli::exit::exit_code(&e))
@@ -210,16 +290,17 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Cmd::Trials { dir, json, run, report, logs: LogArgs { log, mcap } } => {
             let logfiles = logs::LogFiles { log, mcap };
-            let opts = run.options(report.is_some() || logfiles.any());
+            let opts = run.options(report.is_some() || logfiles.any())?;
             let mut results = Vec::new();
             let mut runs = Vec::new();
             let files = scenario_files(&dir)?;
+            let scenarios: Vec<Scenario> =
+                files.iter().map(|f| load_scenario(f, &opts)).collect::<Result<_>>()?;
             let progress = !json && std::io::stderr().is_terminal();
-            for (k, f) in files.iter().enumerate() {
+            for (k, (f, sc)) in files.iter().zip(scenarios).enumerate() {
                 if progress {
                     eprint!("\r[{}/{}] {:<40}", k + 1, files.len(), f.display());
                 }
-                let sc = Scenario::load(f)?;
                 let run = simrobot::run(&sc, &opts)
                     .with_context(|| format!("running {}", f.display()))?;
                 logfiles
@@ -235,32 +316,46 @@ fn run(cli: Cli) -> Result<()> {
                 eprint!("\r{:<60}\r", "");
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&results)?);
+                outln!("{}", serde_json::to_string_pretty(&results)?)?;
             } else {
-                print_table(&results);
+                print_table(&results)?;
             }
             if let Some(dir) = report {
                 for path in report::write_report(&dir, &runs)? {
                     if !json {
-                        println!("wrote {}", path.display());
+                        outln!("wrote {}", path.display())?;
                     }
                 }
             }
         }
-        Cmd::Plot { figure, files, out, object, seed, rollouts } => {
-            let opts =
-                RunOptions { seed, rollouts, record_rollouts: true, ..RunOptions::default() };
-            let is_log = |f: &PathBuf| f.extension().is_some_and(|e| e == "jsonl");
-            if matches!(figure, FigureArg::Heatmap) && files.iter().all(is_log) {
+        Cmd::Plot { figure, files, out, object, seed, planner } => {
+            let opts = RunOptions { seed, record_rollouts: true, ..planner.options()? };
+            let kinds: Vec<FileKind> = files.iter().map(|f| file_kind(f)).collect::<Result<_>>()?;
+            let wanted = match figure {
+                FigureArg::Heatmap if kinds[0] == FileKind::Log => FileKind::Log,
+                _ => FileKind::Scenario,
+            };
+            if let Some(k) = kinds.iter().position(|&k| k != wanted) {
+                return Err(BadInput(format!(
+                    "{}: expected {} like {}, got a {:?} file (a figure is drawn from \
+                     scenarios, or a heatmap from logs, not both)",
+                    files[k].display(),
+                    if wanted == FileKind::Log { "a log (.jsonl)" } else { "a scenario (.toml)" },
+                    files[0].display(),
+                    kinds[k]
+                ))
+                .into());
+            }
+            if wanted == FileKind::Log {
                 let rows: Vec<figures::HeatmapRow> =
                     files.iter().map(|f| report::heatmap_row_from_log(f)).collect::<Result<_>>()?;
                 figures::Heatmap::new(&rows, figures::HeatmapOptions::default())?.write(&out)?;
-                println!("wrote {}", out.display());
+                outln!("wrote {}", out.display())?;
                 return Ok(());
             }
             let mut runs = Vec::new();
             for f in &files {
-                let sc = Scenario::load(f)?;
+                let sc = load_scenario(f, &opts)?;
                 let run = match figure {
                     FigureArg::Frustum => None,
                     _ => Some(
@@ -293,90 +388,123 @@ fn run(cli: Cli) -> Result<()> {
                     report::frustum(sc, &object)?.write(&out)?;
                 }
             }
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display())?;
         }
-        Cmd::Sweep { dir, seeds, rollouts, mode, jobs } => {
-            println!("{}", sweep::header());
-            for f in scenario_files(&dir)? {
-                let sc = Scenario::load(&f)?;
-                let base = RunOptions { chooser: chooser(mode), rollouts, ..RunOptions::default() };
-                let rows = sweep::run(&sc, &base, seeds, jobs.max(1))
+        Cmd::Sweep { dir, seeds, planner, mode, jobs } => {
+            flags::check("--seeds", seeds as f64)?;
+            flags::check("--jobs", jobs as f64)?;
+            let base = RunOptions { chooser: chooser(mode), ..planner.options()? };
+            let files = scenario_files(&dir)?;
+            let scenarios: Vec<Scenario> =
+                files.iter().map(|f| load_scenario(f, &base)).collect::<Result<_>>()?;
+            outln!("{}", sweep::header())?;
+            for (f, sc) in files.iter().zip(&scenarios) {
+                let rows = sweep::run(sc, &base, seeds, jobs)
                     .with_context(|| format!("sweeping {}", f.display()))?;
-                println!("{}", sweep::line(&sc, &rows));
+                outln!("{}", sweep::line(sc, &rows))?;
+            }
+        }
+        Cmd::Ranges => {
+            rae_cli::output::write(format_args!("{}", flags::ranges_markdown()))?;
+        }
+        Cmd::Check { files, scenario, planner } => {
+            let opts = planner.options()?;
+            for f in &files {
+                match file_kind(f)? {
+                    FileKind::Scenario => {
+                        load_scenario(f, &opts)?;
+                    }
+                    FileKind::Log => {
+                        let mut n = 0usize;
+                        for line in runlog::open_jsonl(f)? {
+                            line.with_context(|| f.display().to_string())?;
+                            n += 1;
+                        }
+                        outln!("{}: a valid log of {n} lines", f.display())?;
+                        continue;
+                    }
+                    FileKind::Decision => {
+                        let sc = load_scenario(&scenario, &opts)?;
+                        upom::Decision::load_for(&sc.domain(), f)?;
+                    }
+                }
+                outln!("{}: valid", f.display())?;
             }
         }
         Cmd::Bench { json, decision, scenario } => {
-            let sc = Scenario::load(&scenario)?;
-            let dec = upom::Decision::load(&decision)?;
+            let sc = load_scenario(&scenario, &RunOptions::default())?;
+            let dec = upom::Decision::load_for(&sc.domain(), &decision)?;
             let f = simrobot::bench::quick(&sc, &dec)?;
             if json {
-                println!("{}", serde_json::to_string(&f)?);
+                outln!("{}", serde_json::to_string(&f)?)?;
             } else {
-                println!(
-                    "rollouts per second (1 thread, 10,000 rollouts): {:.0}",
-                    f.rollouts_per_s
-                );
-                println!(
+                outln!("rollouts per second (1 thread, 10,000 rollouts): {:.0}", f.rollouts_per_s)?;
+                outln!(
                     "100-rollout call, median:                        {:.3} ms",
                     f.call_ms_nro100
-                );
-                println!(
+                )?;
+                outln!(
                     "2 workers over 1 at 10,000 rollouts:             {:.2}x",
                     f.parallel_speedup
-                );
-                println!(
+                )?;
+                outln!(
                     "tree after 100,000 rollouts:                     {:.1} MB ({} nodes)",
-                    f.tree_mb_100k, f.tree_nodes_100k
-                );
-                println!(
+                    f.tree_mb_100k,
+                    f.tree_nodes_100k
+                )?;
+                outln!(
                     "50 ms deadline, error:                           {:+.1} %",
                     f.deadline_error_pct
-                );
+                )?;
             }
         }
         Cmd::SaveDecision { scenario, out } => {
-            let sc = Scenario::load(&scenario)?;
+            let sc = load_scenario(&scenario, &RunOptions::default())?;
             let dec = simrobot::bench::first_collection_decision(&sc, sc.seed)
                 .with_context(|| format!("{} made no collection decision", scenario.display()))?;
             if let Some(dir) = out.parent() {
                 std::fs::create_dir_all(dir)?;
             }
             dec.save(&out)?;
-            println!("saved {} ({} record entries)", out.display(), dec.record.entries.len());
+            outln!("saved {} ({} record entries)", out.display(), dec.record.entries.len())?;
         }
         Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap } } => {
-            let sc = Scenario::load(&file)?;
             let logfiles = logs::LogFiles { log, mcap };
-            let opts = args.options(logfiles.any());
+            let opts = args.options(logfiles.any())?;
+            let sc = load_scenario(&file, &opts)?;
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
+            let mut closed = None;
             let run = simrobot::run_observed(&sc, &opts, &mut |actor| {
-                if live {
-                    view.update(actor, &domain);
+                if live && closed.is_none() {
+                    closed = view.update(actor, &domain).err();
                 }
             })?;
             logfiles.write(&sc, &opts, &run)?;
+            if let Some(e) = closed {
+                return Err(e);
+            }
             if json {
-                println!("{}", serde_json::to_string_pretty(&run.result)?);
+                outln!("{}", serde_json::to_string_pretty(&run.result)?)?;
                 return Ok(());
             }
             for root in &run.report.roots {
                 if !root.event {
-                    println!(
+                    outln!(
                         "\n{}",
                         opmodel::render_text(&domain, &opmodel::refinement_tree(&root.record))
-                    );
+                    )?;
                 }
             }
-            print_table(&[run.result]);
+            print_table(&[run.result])?;
         }
     }
     Ok(())
 }
 
-fn print_table(results: &[TrialResult]) {
-    println!(
+fn print_table(results: &[TrialResult]) -> Result<()> {
+    outln!(
         "{:<6} {:<32} {:>9} {:>7} {:>9} {:>8} {:>5}  | paper: {:>7} {:>5} {:>8} {:>7}",
         "trial",
         "description",
@@ -389,7 +517,7 @@ fn print_table(results: &[TrialResult]) {
         "objs",
         "plan (s)",
         "act (s)"
-    );
+    )?;
     for r in results {
         let p = paper::row(&r.trial);
         let (pu, po, pp, pa) = match p {
@@ -401,7 +529,7 @@ fn print_table(results: &[TrialResult]) {
             ),
             None => ("-".into(), "-".into(), "-".into(), "-".into()),
         };
-        println!(
+        outln!(
             "{:<6} {:<32} {:>9.2} {:>7} {:>9.3} {:>8.0} {:>5}  | {:>14} {:>5} {:>8} {:>7}",
             r.trial,
             r.name,
@@ -414,6 +542,7 @@ fn print_table(results: &[TrialResult]) {
             po,
             pp,
             pa
-        );
+        )?;
     }
+    Ok(())
 }

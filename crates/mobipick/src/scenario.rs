@@ -10,19 +10,21 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
+mod ranges;
 mod raw;
+pub use ranges::{pattern_of, range_of, Bound, FieldRange, Kind, FIELD_RANGES};
 use raw::{check_settings, Checker, RawFault, RawScenario};
 
 /// A scenario file could not be used.
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{file}: {source}")]
+    #[error("{file}: {cause}")]
     Io {
         /// The file.
         file: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (shown in the message, so not a `source` to repeat).
+        cause: std::io::Error,
     },
     /// The file is not valid TOML or a field has the wrong type or name.
     #[error("{file}:{line}: {message}")]
@@ -165,8 +167,12 @@ pub struct PlannerSpec {
     pub depth: u32,
     /// UCB exploration constant.
     pub exploration: f64,
-    /// Parallel workers.
+    /// Parallel workers (at most [`upom::MAX_WORKERS`]).
     pub workers: usize,
+    /// Per-decision planning deadline, wall-clock seconds: the planner
+    /// answers with the best candidate so far when it passes, whatever is
+    /// left of `rollouts`. A deadline-bound run is not byte-reproducible.
+    pub deadline_s: Option<f64>,
     /// Whether rollouts retry failed instances as the actor does. The
     /// reference lets failures propagate; here a badly chosen camera pose
     /// would then end most rollouts early, so the scenarios retry.
@@ -183,6 +189,7 @@ impl Default for PlannerSpec {
             depth: 250,
             exploration: 2.0,
             workers: 1,
+            deadline_s: None,
             simulate_retries: true,
             expansion: upom::Expansion::All,
         }
@@ -218,33 +225,74 @@ pub struct Scenario {
     pub planner: PlannerSpec,
 }
 
+/// Whether two table tops overlap (touching edges do not): the separating
+/// axis test on their rectangles.
+fn tops_overlap(a: &TableSpec, b: &TableSpec) -> bool {
+    let corners = |t: &TableSpec| {
+        let (hx, hy) = (t.depth / 2.0, t.width / 2.0);
+        [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)].map(|(x, y)| {
+            let p = t.local(x, y, 0.0);
+            (p.x, p.y)
+        })
+    };
+    let (ca, cb) = (corners(a), corners(b));
+    let axes = [a.center.theta, b.center.theta].into_iter().flat_map(|th| {
+        let (s, c) = geometry::sin_cos(th);
+        [(c, s), (-s, c)]
+    });
+    for (ux, uy) in axes {
+        let project = |cs: &[(f64, f64); 4]| {
+            cs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(x, y)| {
+                let d = x * ux + y * uy;
+                (lo.min(d), hi.max(d))
+            })
+        };
+        let ((alo, ahi), (blo, bhi)) = (project(&ca), project(&cb));
+        // A gap (or mere contact, to a micrometre) along any axis separates them.
+        if ahi <= blo + 1e-6 || bhi <= alo + 1e-6 {
+            return false;
+        }
+    }
+    true
+}
+
 impl Scenario {
     /// Read and check a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|source| ScenarioError::Io { file: file.clone(), source })?;
+            .map_err(|cause| ScenarioError::Io { file: file.clone(), cause })?;
         Scenario::parse(&file, &text)
     }
 
     /// Check a scenario given as text (`file` names it in errors).
     pub fn parse(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+        // Editors on some systems start UTF-8 files with a byte-order mark.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let ck = Checker { file: file.to_string(), text };
-        let raw: RawScenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
-            file: file.to_string(),
-            line: e.span().map_or(0, |s| ck.line(s)),
-            message: e.message().to_string(),
+        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+            let line = e.span().map_or(0, |s| ck.line(s));
+            let message = match ck.field_on_line(line) {
+                Some(field) if !e.message().contains(&format!("`{field}`")) => {
+                    format!("`{field}`: {}", e.message())
+                }
+                _ => e.message().to_string(),
+            };
+            ScenarioError::Parse { file: file.to_string(), line, message }
         })?;
         let trial = raw.trial.get_ref().trim().to_string();
         if trial.is_empty() {
             return ck.invalid("trial", raw.trial.span(), "must name the trial, e.g. \"1.1\"");
         }
         let u = raw.utility.get_ref();
+        for (key, v) in [("c1", u.c1), ("c2", u.c2), ("k", u.k), ("eta", u.eta)] {
+            ck.range_at(&format!("utility.{key}"), v, ck.key_line("utility", key))?;
+        }
         let decay = Decay { c1: u.c1, c2: u.c2, k: u.k, eta: Seconds(u.eta) };
         if let Err(e) = opmodel::Utility::decayed(decay) {
             return ck.invalid("utility", raw.utility.span(), e.to_string());
         }
-        let limit = ck.positive("limit".into(), &raw.limit)?;
+        let limit = ck.range("limit", &raw.limit)?;
 
         if raw.tables.is_empty() || raw.tables.len() > MAX_TABLES {
             return Err(ScenarioError::Invalid {
@@ -268,18 +316,12 @@ impl Scenario {
                     format!("table `{name}` is defined twice"),
                 );
             }
-            for (key, v) in [("x", t.x), ("y", t.y), ("yaw_deg", t.yaw_deg)] {
-                if !v.is_finite() {
-                    return ck.invalid(
-                        format!("tables[{i}].{key}"),
-                        t.name.span(),
-                        format!("must be a finite number, got {v}"),
-                    );
-                }
-            }
-            let depth = ck.positive(format!("tables[{i}].depth"), &t.depth)?;
-            let width = ck.positive(format!("tables[{i}].width"), &t.width)?;
-            let height = ck.positive(format!("tables[{i}].height"), &t.height)?;
+            let x = ck.range(&format!("tables[{i}].x"), &t.x)?;
+            let y = ck.range(&format!("tables[{i}].y"), &t.y)?;
+            let yaw = ck.range_or(&format!("tables[{i}].yaw_deg"), &t.yaw_deg, t.name.span())?;
+            let depth = ck.range(&format!("tables[{i}].depth"), &t.depth)?;
+            let width = ck.range(&format!("tables[{i}].width"), &t.width)?;
+            let height = ck.range_or(&format!("tables[{i}].height"), &t.height, t.name.span())?;
             if t.target {
                 if target.is_some() {
                     return ck.invalid(
@@ -292,11 +334,30 @@ impl Scenario {
             }
             tables.push(TableSpec {
                 name,
-                center: Pose::new(t.x, t.y, t.yaw_deg.to_radians()),
+                center: Pose::new(x, y, yaw.to_radians()),
                 depth,
                 width,
                 height,
             });
+        }
+        for (i, t) in tables.iter().enumerate() {
+            if let Some(j) = tables[..i].iter().position(|o| tops_overlap(o, t)) {
+                return ck.invalid(
+                    format!("tables[{i}]"),
+                    raw.tables[i].name.span(),
+                    format!("table `{}` overlaps table `{}`", t.name, tables[j].name),
+                );
+            }
+            if t.contains(raw.start.x, raw.start.y, 0.0) {
+                return ck.invalid(
+                    format!("tables[{i}]"),
+                    raw.tables[i].name.span(),
+                    format!(
+                        "the start pose ({}, {}) is on table `{}`",
+                        raw.start.x, raw.start.y, t.name
+                    ),
+                );
+            }
         }
         let Some(target) = target else {
             return Err(ScenarioError::Invalid {
@@ -331,13 +392,7 @@ impl Scenario {
             }
             let (reward, rspan) =
                 o.reward.as_ref().map_or((0.0, o.name.span()), |r| (*r.get_ref(), r.span()));
-            if !(reward.is_finite() && reward >= 0.0) {
-                return ck.invalid(
-                    format!("objects[{i}].reward"),
-                    rspan,
-                    format!("must be >= 0, got {reward}"),
-                );
-            }
+            ck.range_at(&format!("objects[{i}].reward"), reward, ck.line(rspan.clone()))?;
             if o.class == ObjectClass::Box && reward != 0.0 {
                 return ck.invalid(
                     format!("objects[{i}].reward"),
@@ -345,18 +400,27 @@ impl Scenario {
                     "a box carries no reward of its own",
                 );
             }
-            let success = ck.probability(format!("objects[{i}].success"), &o.success)?;
-            let grasp = ck.probability(format!("objects[{i}].grasp"), &o.grasp)?;
-            let visibility = ck.probability(format!("objects[{i}].visibility"), &o.visibility)?;
+            let success = ck.range(&format!("objects[{i}].success"), &o.success)?;
+            let grasp = ck.range(&format!("objects[{i}].grasp"), &o.grasp)?;
+            let visibility =
+                ck.range_or(&format!("objects[{i}].visibility"), &o.visibility, o.name.span())?;
+            let angle_sensitivity = ck.range_or(
+                &format!("objects[{i}].angle_sensitivity"),
+                &o.angle_sensitivity,
+                o.name.span(),
+            )?;
+            let best_distance = ck.range_or(
+                &format!("objects[{i}].best_distance"),
+                &o.best_distance,
+                o.name.span(),
+            )?;
+            let yaw_deg =
+                ck.range_or(&format!("objects[{i}].yaw_deg"), &o.yaw_deg, o.name.span())?;
             let size = match &o.size {
                 Some(s) => {
                     let v = *s.get_ref();
-                    if v.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-                        return ck.invalid(
-                            format!("objects[{i}].size"),
-                            s.span(),
-                            "every extent must be positive (metres)",
-                        );
+                    for (k, &x) in v.iter().enumerate() {
+                        ck.range_at(&format!("objects[{i}].size[{k}]"), x, ck.line(s.span()))?;
                     }
                     v
                 }
@@ -383,16 +447,9 @@ impl Scenario {
             };
             let table = &tables[ti];
             let (lx, ly) = (
-                ck.finite(format!("objects[{i}].x"), &o.x)?,
-                ck.finite(format!("objects[{i}].y"), &o.y)?,
+                ck.range(&format!("objects[{i}].x"), &o.x)?,
+                ck.range(&format!("objects[{i}].y"), &o.y)?,
             );
-            if !o.yaw_deg.is_finite() {
-                return ck.invalid(
-                    format!("objects[{i}].yaw_deg"),
-                    o.name.span(),
-                    format!("must be a finite number, got {}", o.yaw_deg),
-                );
-            }
             if lx.abs() > table.depth / 2.0 {
                 return ck.invalid(
                     format!("objects[{i}].x"),
@@ -411,11 +468,11 @@ impl Scenario {
             truths.push(ObjectTruth {
                 table: TableId(ti as u8),
                 // yaw 0 faces the robot's side of the table (the table's -x).
-                pose: table.local(lx, ly, std::f64::consts::PI + o.yaw_deg.to_radians()),
+                pose: table.local(lx, ly, std::f64::consts::PI + yaw_deg.to_radians()),
                 grasp,
                 visibility,
-                angle_sensitivity: o.angle_sensitivity.max(0.0),
-                best_distance: o.best_distance.max(0.1),
+                angle_sensitivity,
+                best_distance,
             });
         }
 
@@ -423,6 +480,11 @@ impl Scenario {
         for (i, f) in raw.faults.iter().enumerate() {
             faults.push(match f.get_ref() {
                 RawFault::Navigation { table, count, after_explore } => {
+                    ck.range_at(
+                        &format!("faults[{i}].count"),
+                        f64::from(*count),
+                        ck.line(f.span()),
+                    )?;
                     let Some(ti) = tables.iter().position(|t| &t.name == table) else {
                         return ck.invalid(
                             format!("faults[{i}].table"),
@@ -437,13 +499,8 @@ impl Scenario {
                     }
                 }
                 RawFault::EStop { at, duration } => {
-                    if !(at.is_finite() && *at >= 0.0 && duration.is_finite() && *duration > 0.0) {
-                        return ck.invalid(
-                            format!("faults[{i}]"),
-                            f.span(),
-                            "an e-stop needs `at` >= 0 and `duration` > 0 seconds",
-                        );
-                    }
+                    ck.range_at(&format!("faults[{i}].at"), *at, ck.line(f.span()))?;
+                    ck.range_at(&format!("faults[{i}].duration"), *duration, ck.line(f.span()))?;
                     Fault::EStop { at: *at, duration: *duration }
                 }
             });

@@ -488,22 +488,22 @@ fn bad_values_name_their_field_and_line() {
         (
             "negative k",
             replace_line(v, "k = 0.002", "k = -0.002"),
-            Want::Invalid("utility", at(line_of(v, "[utility]")), "k must be"),
+            Want::Invalid("utility.k", at(line_of(v, "k = 0.002")), "must be in [0, 10]"),
         ),
         (
             "zero limit",
             replace_line(v, "limit = 600.0", "limit = 0.0"),
-            Want::Invalid("limit", at(line_of(v, "limit =")), "positive"),
+            Want::Invalid("limit", at(line_of(v, "limit =")), "must be in (0,"),
         ),
         (
             "negative limit",
             replace_line(v, "limit = 600.0", "limit = -5.0"),
-            Want::Invalid("limit", at(line_of(v, "limit =")), "positive"),
+            Want::Invalid("limit", at(line_of(v, "limit =")), "must be in (0,"),
         ),
         (
             "infinite limit",
             replace_line(v, "limit = 600.0", "limit = inf"),
-            Want::Invalid("limit", at(line_of(v, "limit =")), "positive"),
+            Want::Invalid("limit", at(line_of(v, "limit =")), "must be in (0,"),
         ),
         (
             "duplicate table name",
@@ -513,22 +513,26 @@ fn bad_values_name_their_field_and_line() {
         (
             "zero depth",
             replace_nth(v, "depth = 0.8", 0, "depth = 0.0"),
-            Want::Invalid("tables[0].depth", at(nth_line(v, "depth = 0.8", 0)), "positive"),
+            Want::Invalid("tables[0].depth", at(nth_line(v, "depth = 0.8", 0)), "must be in (0,"),
         ),
         (
             "negative width",
             replace_nth(v, "width = 1.2", 1, "width = -1.2"),
-            Want::Invalid("tables[1].width", at(nth_line(v, "width = 1.2", 1)), "positive"),
+            Want::Invalid("tables[1].width", at(nth_line(v, "width = 1.2", 1)), "must be in (0,"),
         ),
         (
             "negative height",
             replace_nth(v, "width = 1.2", 0, "width = 1.2\nheight = -0.7"),
-            Want::Invalid("tables[0].height", at(nth_line(v, "width = 1.2", 0) + 1), "positive"),
+            Want::Invalid(
+                "tables[0].height",
+                at(nth_line(v, "width = 1.2", 0) + 1),
+                "must be in (0,",
+            ),
         ),
         (
             "NaN depth",
             replace_nth(v, "depth = 0.8", 1, "depth = nan"),
-            Want::Invalid("tables[1].depth", at(nth_line(v, "depth = 0.8", 1)), "positive"),
+            Want::Invalid("tables[1].depth", at(nth_line(v, "depth = 0.8", 1)), "must be in (0,"),
         ),
         (
             "duplicate object name",
@@ -538,12 +542,12 @@ fn bad_values_name_their_field_and_line() {
         (
             "negative reward",
             replace_line(v, "reward = 10.0", "reward = -1.0"),
-            Want::Invalid("objects[0].reward", at(line_of(v, "reward = 10.0")), ">= 0"),
+            Want::Invalid("objects[0].reward", at(line_of(v, "reward = 10.0")), "must be in [0,"),
         ),
         (
             "NaN reward",
             replace_line(v, "reward = 10.0", "reward = nan"),
-            Want::Invalid("objects[0].reward", at(line_of(v, "reward = 10.0")), ">= 0"),
+            Want::Invalid("objects[0].reward", at(line_of(v, "reward = 10.0")), "must be in [0,"),
         ),
         (
             "a box with a reward",
@@ -583,17 +587,29 @@ fn bad_values_name_their_field_and_line() {
         (
             "zero size extent",
             replace_line(v, "grasp = 0.92", "grasp = 0.92\nsize = [0.1, 0.0, 0.2]"),
-            Want::Invalid("objects[0].size", at(line_of(v, "grasp = 0.92") + 1), "positive"),
+            Want::Invalid(
+                "objects[0].size[1]",
+                at(line_of(v, "grasp = 0.92") + 1),
+                "must be in (0,",
+            ),
         ),
         (
             "negative size extent",
             replace_line(v, "grasp = 0.92", "grasp = 0.92\nsize = [0.1, 0.2, -0.2]"),
-            Want::Invalid("objects[0].size", at(line_of(v, "grasp = 0.92") + 1), "positive"),
+            Want::Invalid(
+                "objects[0].size[2]",
+                at(line_of(v, "grasp = 0.92") + 1),
+                "must be in (0,",
+            ),
         ),
         (
             "NaN size extent",
             replace_line(v, "grasp = 0.92", "grasp = 0.92\nsize = [nan, 0.2, 0.2]"),
-            Want::Invalid("objects[0].size", at(line_of(v, "grasp = 0.92") + 1), "positive"),
+            Want::Invalid(
+                "objects[0].size[0]",
+                at(line_of(v, "grasp = 0.92") + 1),
+                "must be in (0,",
+            ),
         ),
         (
             "object on an unknown table",
@@ -623,12 +639,12 @@ fn bad_values_name_their_field_and_line() {
         (
             "e-stop at a negative time",
             replace_line(v, "at = 10.0", "at = -1.0"),
-            Want::Invalid("faults[1]", block(v, "[[faults]]", 1), "`at` >= 0"),
+            Want::Invalid("faults[1].at", block(v, "[[faults]]", 1), "must be in [0,"),
         ),
         (
             "e-stop of zero duration",
             replace_line(v, "duration = 5.0", "duration = 0.0"),
-            Want::Invalid("faults[1]", block(v, "[[faults]]", 1), "`duration` > 0"),
+            Want::Invalid("faults[1].duration", block(v, "[[faults]]", 1), "must be in (0,"),
         ),
     ];
     run_cases(cases);
@@ -719,19 +735,19 @@ fn perception_and_planner_settings() {
         ("zero fov", "vfov_deg = 49.7", "vfov_deg = 0.0", "perception.vfov_deg", "180"),
         ("near = far", "near = 0.05", "near = 3.5", "perception.far", "near"),
         ("near beyond far", "far = 3.5", "far = 0.01", "perception.far", "near"),
-        ("zero near", "near = 0.05", "near = 0.0", "perception.near", "positive"),
-        ("zero d_max", "d_max = 1.6", "d_max = 0.0", "perception.d_max", "positive"),
-        ("zero rollouts", "rollouts = 50", "rollouts = 0", "planner.rollouts", "at least 1"),
-        ("zero depth", "depth = 100", "depth = 0", "planner.depth", "at least 1"),
+        ("zero near", "near = 0.05", "near = 0.0", "perception.near", "must be in (0,"),
+        ("zero d_max", "d_max = 1.6", "d_max = 0.0", "perception.d_max", "must be in (0,"),
+        ("zero rollouts", "rollouts = 50", "rollouts = 0", "planner.rollouts", "must be in [1,"),
+        ("zero depth", "depth = 100", "depth = 0", "planner.depth", "must be in [1,"),
         (
             "zero workers",
             "depth = 100",
             "depth = 100\nworkers = 0",
             "planner.workers",
-            "at least 1",
+            "must be in [1,",
         ),
-        ("zero speed", "speed = 0.5", "speed = 0.0", "estimates.speed", "positive"),
-        ("negative speed", "speed = 0.5", "speed = -0.5", "estimates.speed", "positive"),
+        ("zero speed", "speed = 0.5", "speed = 0.0", "estimates.speed", "must be in (0,"),
+        ("negative speed", "speed = 0.5", "speed = -0.5", "estimates.speed", "must be in (0,"),
     ] {
         let text = replace_line(v, old, new);
         match Scenario::parse(FILE, &text) {

@@ -3,7 +3,9 @@
 
 use crate::world::SimWorld;
 use mobipick::{Command, Mobipick, ObjectClass, Scenario, Task};
-use rae::{Actor, ActorError, ActorSettings, ChoiceBy, Mode, Platform, RunReport, SimPlatform};
+use rae::{
+    Actor, ActorError, ActorSettings, ChoiceBy, Mode, Platform, RolloutSink, RunReport, SimPlatform,
+};
 use serde::{Deserialize, Serialize};
 
 /// How the actor chooses in a run.
@@ -29,6 +31,9 @@ pub struct RunOptions {
     pub rollouts: Option<u32>,
     /// Planner workers (else the scenario's).
     pub workers: Option<usize>,
+    /// Per-decision planning deadline in seconds (else the scenario's).
+    #[serde(default)]
+    pub deadline_s: Option<f64>,
     /// Keep every rollout in the report.
     pub record_rollouts: bool,
     /// Keep every planner input in the report.
@@ -42,6 +47,7 @@ impl Default for RunOptions {
             seed: None,
             rollouts: None,
             workers: None,
+            deadline_s: None,
             record_rollouts: false,
             keep_decisions: false,
         }
@@ -94,6 +100,21 @@ pub struct TrialRun {
 /// The actor of a simulated run, as an observer sees it between steps.
 pub type SimActor<'d> = Actor<'d, Mobipick, SimPlatform<Mobipick, SimWorld>>;
 
+/// The planner settings of a run: the scenario's, with the options' overrides.
+pub fn planner_settings(sc: &Scenario, opts: &RunOptions) -> upom::Settings {
+    upom::Settings {
+        rollouts: Some(opts.rollouts.unwrap_or(sc.planner.rollouts)),
+        depth: sc.planner.depth,
+        exploration: sc.planner.exploration,
+        workers: opts.workers.unwrap_or(sc.planner.workers),
+        deadline_s: opts.deadline_s.or(sc.planner.deadline_s),
+        record_rollouts: opts.record_rollouts,
+        simulate_retries: sc.planner.simulate_retries,
+        expansion: sc.planner.expansion,
+        ..upom::Settings::default()
+    }
+}
+
 /// Run a scenario once.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
     run_observed(sc, opts, &mut |_| {})
@@ -106,19 +127,34 @@ pub fn run_observed(
     opts: &RunOptions,
     observe: &mut dyn FnMut(&SimActor<'_>),
 ) -> Result<TrialRun, ActorError> {
+    run_with(sc, opts, observe, None)
+}
+
+impl TrialRun {
+    /// Run a scenario once like [`run_observed`], handing each decision's
+    /// recorded rollouts to `sink` (decision index, rollouts) as it is made
+    /// instead of keeping them in the report: a log can then be streamed
+    /// (the report's decisions count them in `recorded`).
+    pub fn streamed(
+        sc: &Scenario,
+        opts: &RunOptions,
+        observe: &mut dyn FnMut(&SimActor<'_>),
+        sink: &mut dyn FnMut(usize, Vec<upom::RolloutRecord>),
+    ) -> Result<TrialRun, ActorError> {
+        run_with(sc, opts, observe, Some(Box::new(move |k, records| sink(k, records))))
+    }
+}
+
+fn run_with(
+    sc: &Scenario,
+    opts: &RunOptions,
+    observe: &mut dyn FnMut(&SimActor<'_>),
+    sink: Option<RolloutSink<'_>>,
+) -> Result<TrialRun, ActorError> {
     let domain = sc.domain();
     let seed = opts.seed.unwrap_or(sc.seed);
     let mode = match opts.chooser {
-        Chooser::Planner => Mode::Plan(upom::Settings {
-            rollouts: Some(opts.rollouts.unwrap_or(sc.planner.rollouts)),
-            depth: sc.planner.depth,
-            exploration: sc.planner.exploration,
-            workers: opts.workers.unwrap_or(sc.planner.workers),
-            record_rollouts: opts.record_rollouts,
-            simulate_retries: sc.planner.simulate_retries,
-            expansion: sc.planner.expansion,
-            ..upom::Settings::default()
-        }),
+        Chooser::Planner => Mode::Plan(planner_settings(sc, opts)),
         Chooser::First => Mode::First,
         Chooser::Random => Mode::Random,
     };
@@ -130,6 +166,9 @@ pub fn run_observed(
     let world = SimWorld::new(sc, seed);
     let state = domain.initial_state();
     let mut actor = Actor::new(&domain, sc.utility(), settings, SimPlatform::new(world), state)?;
+    if let Some(sink) = sink {
+        actor = actor.with_rollout_sink(sink);
+    }
     actor.submit(Task::CollectAllObjs(domain.robot));
     observe(&actor);
     while actor.step()? {

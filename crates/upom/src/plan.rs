@@ -5,7 +5,36 @@ use crate::sim::{First, Sim};
 use crate::{Decision, PlanError, Settings};
 use opmodel::{AbortKind, Domain, DomainPanic, Ended, Instance, Rng, Runner, Utility};
 use serde::{Deserialize, Serialize};
-use std::time::{Duration, Instant};
+use std::time::Instant;
+
+/// The time source of a planner call's deadline and wall time (injected
+/// in tests, so the stop rule can be checked without timing anything).
+pub trait Clock: Sync {
+    /// Seconds since a fixed origin of this clock.
+    fn now_s(&self) -> f64;
+}
+
+/// The wall clock (a monotonic one).
+pub struct WallClock(Instant);
+
+impl WallClock {
+    /// A wall clock whose origin is now.
+    pub fn new() -> Self {
+        WallClock(Instant::now())
+    }
+}
+
+impl Default for WallClock {
+    fn default() -> Self {
+        WallClock::new()
+    }
+}
+
+impl Clock for WallClock {
+    fn now_s(&self) -> f64 {
+        self.0.elapsed().as_secs_f64()
+    }
+}
 
 /// How one rollout ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -93,17 +122,32 @@ struct WorkerOut<P> {
 const MAX_PANICS: usize = 8;
 
 /// Plan one decision: which instance for the task at the record's frontier?
+///
+/// The call stops at its rollout budget or its deadline, whichever comes
+/// first; past the deadline it answers with the best candidate so far, once
+/// each worker has run at least one rollout.
 pub fn plan<D: Domain>(
     domain: &D,
     utility: &Utility,
     decision: &Decision<D>,
     settings: &Settings,
 ) -> Result<Answer<D>, PlanError> {
+    plan_with_clock(domain, utility, decision, settings, &WallClock::new())
+}
+
+/// [`plan`], with the deadline and the wall time read from `clock`.
+pub fn plan_with_clock<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    clock: &dyn Clock,
+) -> Result<Answer<D>, PlanError> {
     if let Some(problem) = settings.problem() {
         return Err(PlanError::Settings(problem));
     }
-    let started = Instant::now();
-    let deadline = settings.deadline_s.map(|s| started + Duration::from_secs_f64(s));
+    let started = clock.now_s();
+    let deadline = settings.deadline_s.map(|s| Deadline { clock, at: started + s });
     // Never more workers than rollouts: an idle worker would see no candidate.
     let workers = match settings.rollouts {
         Some(n) => settings.workers.min(n as usize),
@@ -115,6 +159,7 @@ pub fn plan<D: Domain>(
             base + u32::from((w as u32) < rem)
         })
     };
+    let deadline = deadline.as_ref();
     let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
         vec![work(domain, utility, decision, settings, 0, quota(0), deadline)]
     } else {
@@ -122,13 +167,20 @@ pub fn plan<D: Domain>(
             let handles: Vec<_> = (0..workers)
                 .map(|w| {
                     let q = quota(w);
-                    scope.spawn(move || work(domain, utility, decision, settings, w, q, deadline))
+                    std::thread::Builder::new()
+                        .name(format!("upom-worker-{w}"))
+                        .spawn_scoped(scope, move || {
+                            work(domain, utility, decision, settings, w, q, deadline)
+                        })
                 })
                 .collect();
             handles
                 .into_iter()
-                .map(|h| {
-                    h.join().unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())))
+                .map(|h| match h {
+                    Ok(h) => h
+                        .join()
+                        .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into()))),
+                    Err(e) => Err(PlanError::Worker(format!("cannot start a worker thread: {e}"))),
                 })
                 .collect()
         })
@@ -181,7 +233,7 @@ pub fn plan<D: Domain>(
         found_utility,
         candidates,
         rollouts: m.rollouts,
-        wall_s: started.elapsed().as_secs_f64(),
+        wall_s: clock.now_s() - started,
         tree_nodes: m.nodes,
         tree_bytes: m.bytes,
         records: m.records,
@@ -196,7 +248,7 @@ fn work<D: Domain>(
     settings: &Settings,
     worker: usize,
     quota: Option<u32>,
-    deadline: Option<Instant>,
+    deadline: Option<&Deadline<'_>>,
 ) -> Result<WorkerOut<D::Params>, PlanError> {
     let sim = Sim::new(
         Rng::stream(settings.seed, worker as u64),
@@ -217,7 +269,7 @@ fn work<D: Domain>(
         if quota.is_some_and(|q| done >= q) {
             break;
         }
-        if done > 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+        if done > 0 && deadline.is_some_and(Deadline::passed) {
             break;
         }
         let ended = runner.run();
@@ -261,6 +313,18 @@ fn work<D: Domain>(
         records,
         panics,
     })
+}
+
+/// When a call must stop, on its clock.
+struct Deadline<'c> {
+    clock: &'c dyn Clock,
+    at: f64,
+}
+
+impl Deadline<'_> {
+    fn passed(&self) -> bool {
+        self.clock.now_s() >= self.at
+    }
 }
 
 fn classify(ended: &Ended) -> RolloutEnd {

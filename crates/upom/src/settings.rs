@@ -2,6 +2,18 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Most parallel workers a call may use: each is a thread, and more threads
+/// than cores only share them (this bound keeps a typo from asking for
+/// thousands).
+pub const MAX_WORKERS: usize = 64;
+
+/// Most rollouts a call may be asked for (at about 150,000 rollouts per
+/// second and core, some ten minutes); a longer search wants a deadline.
+pub const MAX_ROLLOUTS: u32 = 100_000_000;
+
+/// Longest per-call deadline, seconds (an hour).
+pub const MAX_DEADLINE_S: f64 = 3600.0;
+
 /// How a planner call searches and when it stops.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -82,12 +94,16 @@ impl Settings {
                 "neither `rollouts` nor `deadline_s` is set: the call would never end".into(),
             );
         }
-        if self.rollouts == Some(0) {
-            return Some("`rollouts` must be at least 1".into());
+        if let Some(n) = self.rollouts {
+            if !(1..=MAX_ROLLOUTS).contains(&n) {
+                return Some(format!("`rollouts` must be in [1, {MAX_ROLLOUTS}], got {n}"));
+            }
         }
         if let Some(d) = self.deadline_s {
-            if !(d.is_finite() && d > 0.0) {
-                return Some(format!("`deadline_s` must be a positive number of seconds, got {d}"));
+            if !(d.is_finite() && d > 0.0 && d <= MAX_DEADLINE_S) {
+                return Some(format!(
+                    "`deadline_s` must be a number of seconds in (0, {MAX_DEADLINE_S}], got {d}"
+                ));
             }
         }
         if !(self.exploration.is_finite() && self.exploration >= 0.0) {
@@ -96,8 +112,14 @@ impl Settings {
         if self.depth == 0 {
             return Some("`depth` must be at least 1".into());
         }
-        if self.workers == 0 {
-            return Some("`workers` must be at least 1".into());
+        if !(1..=MAX_WORKERS).contains(&self.workers) {
+            return Some(format!("`workers` must be in [1, {MAX_WORKERS}], got {}", self.workers));
+        }
+        if self.step_budget == 0 {
+            return Some("`step_budget` must be at least 1".into());
+        }
+        if self.max_tree_nodes == 0 {
+            return Some("`max_tree_nodes` must be at least 1".into());
         }
         None
     }

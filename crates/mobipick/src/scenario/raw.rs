@@ -3,6 +3,7 @@
 //!
 //! [`Scenario`]: super::Scenario
 
+use super::ranges::{pattern_of, range_of};
 use super::{PlannerSpec, ScenarioError, Truth};
 use crate::config::{Estimates, Perception};
 use crate::types::ObjectClass;
@@ -55,10 +56,10 @@ pub(super) struct RawPose {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawTable {
     pub(super) name: Spanned<String>,
-    pub(super) x: f64,
-    pub(super) y: f64,
-    #[serde(default)]
-    pub(super) yaw_deg: f64,
+    pub(super) x: Spanned<f64>,
+    pub(super) y: Spanned<f64>,
+    #[serde(default = "zero")]
+    pub(super) yaw_deg: Spanned<f64>,
     pub(super) depth: Spanned<f64>,
     pub(super) width: Spanned<f64>,
     #[serde(default = "default_height")]
@@ -83,23 +84,27 @@ pub(super) struct RawObject {
     pub(super) x: Spanned<f64>,
     pub(super) y: Spanned<f64>,
     /// Degrees from facing the robot's side of the table.
-    #[serde(default)]
-    pub(super) yaw_deg: f64,
+    #[serde(default = "zero")]
+    pub(super) yaw_deg: Spanned<f64>,
     pub(super) grasp: Spanned<f64>,
     #[serde(default = "one")]
     pub(super) visibility: Spanned<f64>,
-    #[serde(default)]
-    pub(super) angle_sensitivity: f64,
+    #[serde(default = "zero")]
+    pub(super) angle_sensitivity: Spanned<f64>,
     #[serde(default = "best_distance")]
-    pub(super) best_distance: f64,
+    pub(super) best_distance: Spanned<f64>,
+}
+
+fn zero() -> Spanned<f64> {
+    Spanned::new(0..0, 0.0)
 }
 
 fn one() -> Spanned<f64> {
     Spanned::new(0..0, 1.0)
 }
 
-fn best_distance() -> f64 {
-    1.0
+fn best_distance() -> Spanned<f64> {
+    Spanned::new(0..0, 1.0)
 }
 
 #[derive(Deserialize)]
@@ -192,6 +197,30 @@ impl Checker<'_> {
             .map_or(0, |i| i + 1)
     }
 
+    /// The field written on `line` (1-based), as a path: `planner.rollouts`,
+    /// `objects[2].x`; `None` when the line assigns no key.
+    pub(super) fn field_on_line(&self, line: usize) -> Option<String> {
+        let lines: Vec<&str> = self.text.lines().collect();
+        let here = lines.get(line.checked_sub(1)?)?.trim();
+        let key = here.split_once('=')?.0.trim().trim_matches('"');
+        if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+            return None;
+        }
+        for (i, l) in lines[..line - 1].iter().enumerate().rev() {
+            let t = l.trim();
+            if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split_once("]]")).map(|p| p.0) {
+                let name = name.trim();
+                let header = format!("[[{name}]]");
+                let index = lines[..i].iter().filter(|l| l.trim().starts_with(&header)).count();
+                return Some(format!("{name}[{index}].{key}"));
+            }
+            if let Some(name) = t.strip_prefix('[').and_then(|r| r.split_once(']')).map(|p| p.0) {
+                return Some(format!("{}.{key}", name.trim()));
+            }
+        }
+        Some(key.to_string())
+    }
+
     pub(super) fn bad<T>(
         &self,
         section: &str,
@@ -206,35 +235,44 @@ impl Checker<'_> {
         })
     }
 
-    pub(super) fn finite(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
-        let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            self.invalid(field, v.span(), format!("must be a finite number, got {x}"))
+    /// Check `x` against the range listed for `field` in
+    /// [`super::ranges::FIELD_RANGES`], blaming `line`.
+    pub(super) fn range_at(&self, field: &str, x: f64, line: usize) -> Result<f64, ScenarioError> {
+        let invalid = |message: String| ScenarioError::Invalid {
+            file: self.file.clone(),
+            line,
+            field: field.to_string(),
+            message,
+        };
+        let Some(r) = range_of(&pattern_of(field)) else {
+            return Err(invalid("no accepted range is listed for this field (a bug)".into()));
+        };
+        if !r.contains(x) {
+            return Err(invalid(format!("must be in {} {}, got {x}", r.interval(), r.unit)));
         }
+        Ok(x)
     }
 
-    pub(super) fn probability(
+    /// [`Checker::range_at`] on the line of a spanned value.
+    pub(super) fn range(&self, field: &str, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
+        self.range_at(field, *v.get_ref(), self.line(v.span()))
+    }
+
+    /// [`Checker::range_at`] on the line of a spanned value, or of `fallback`
+    /// for a value the file does not write (a default).
+    pub(super) fn range_or(
         &self,
-        field: String,
+        field: &str,
         v: &Spanned<f64>,
+        fallback: std::ops::Range<usize>,
     ) -> Result<f64, ScenarioError> {
-        let x = *v.get_ref();
-        if (0.0..=1.0).contains(&x) {
-            Ok(x)
-        } else {
-            self.invalid(field, v.span(), format!("must be a probability in [0, 1], got {x}"))
-        }
+        let span = if v.span() == (0..0) { fallback } else { v.span() };
+        self.range_at(field, *v.get_ref(), self.line(span))
     }
 
-    pub(super) fn positive(&self, field: String, v: &Spanned<f64>) -> Result<f64, ScenarioError> {
-        let x = *v.get_ref();
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            self.invalid(field, v.span(), format!("must be a positive number, got {x}"))
-        }
+    /// [`Checker::range_at`] for `key` of `[section]`.
+    fn key_range(&self, section: &str, key: &str, x: f64) -> Result<f64, ScenarioError> {
+        self.range_at(&format!("{section}.{key}"), x, self.key_line(section, key))
     }
 }
 
@@ -245,6 +283,10 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
         if set.is_empty() {
             return ck.bad("perception", key, "needs at least one value (degrees)");
         }
+        let line = ck.key_line("perception", key);
+        for (i, &v) in set.iter().enumerate() {
+            ck.range_at(&format!("perception.{key}[{i}]"), f64::from(v), line)?;
+        }
         let mut sorted = set.clone();
         sorted.sort_unstable();
         sorted.dedup();
@@ -252,114 +294,112 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
             return ck.bad("perception", key, "lists a value twice");
         }
     }
-    for (key, v) in [("hfov_deg", p.hfov_deg), ("vfov_deg", p.vfov_deg)] {
-        if !(v > 0.0 && v < 180.0) {
-            return ck.bad("perception", key, format!("must be in (0, 180) degrees, got {v}"));
-        }
+    let line = ck.key_line("perception", "scan_joints_deg");
+    for (i, &v) in p.scan_joints_deg.iter().enumerate() {
+        ck.range_at(&format!("perception.scan_joints_deg[{i}]"), v, line)?;
     }
-    if !(p.near.is_finite() && p.near > 0.0) {
+    let (pan, lift) = p.default_view;
+    if !p.pan_set.contains(&pan) || !p.lift_set.contains(&lift) {
         return ck.bad(
             "perception",
-            "near",
-            format!("must be a positive distance, got {}", p.near),
+            "default_view",
+            format!("({pan}, {lift}) is not a view of `pan_set` x `lift_set`"),
         );
     }
-    if !(p.far.is_finite() && p.far > p.near) {
+    let joints = (p.scan_joints_deg[0], p.scan_joints_deg[1]);
+    if (f64::from(p.scan_view.0), f64::from(p.scan_view.1)) != joints {
+        return ck.bad(
+            "perception",
+            "scan_view",
+            format!(
+                "({}, {}) must name the scan posture's pan and lift, `scan_joints_deg` = \
+                 ({}, {}, ...)",
+                p.scan_view.0, p.scan_view.1, joints.0, joints.1
+            ),
+        );
+    }
+    for (key, v) in [
+        ("hfov_deg", p.hfov_deg),
+        ("vfov_deg", p.vfov_deg),
+        ("near", p.near),
+        ("far", p.far),
+        ("d_max", p.d_max),
+        ("base_standoff", p.base_standoff),
+        ("scan_standoff", p.scan_standoff),
+    ] {
+        ck.key_range("perception", key, v)?;
+    }
+    if p.far <= p.near {
         return ck.bad(
             "perception",
             "far",
-            format!("must be finite and beyond near ({}), got {}", p.near, p.far),
+            format!("must be beyond near ({}), got {}", p.near, p.far),
         );
-    }
-    for (key, v) in
-        [("d_max", p.d_max), ("base_standoff", p.base_standoff), ("scan_standoff", p.scan_standoff)]
-    {
-        if !(v.is_finite() && v > 0.0) {
-            return ck.bad("perception", key, format!("must be a positive distance, got {v}"));
-        }
     }
     let pl = &raw.planner;
     for (key, v) in [
-        ("rollouts", pl.rollouts as u64),
-        ("depth", pl.depth as u64),
-        ("workers", pl.workers as u64),
+        ("rollouts", f64::from(pl.rollouts)),
+        ("depth", f64::from(pl.depth)),
+        ("workers", pl.workers as f64),
+        ("exploration", pl.exploration),
     ] {
-        if v == 0 {
-            return ck.bad("planner", key, "must be at least 1");
-        }
+        ck.key_range("planner", key, v)?;
     }
-    if !(pl.exploration.is_finite() && pl.exploration >= 0.0) {
-        return ck.bad("planner", "exploration", format!("must be >= 0, got {}", pl.exploration));
+    if let Some(d) = pl.deadline_s {
+        ck.key_range("planner", "deadline_s", d)?;
     }
     let e = &raw.estimates;
     let t = &raw.truth;
-    let probabilities = [
-        ("estimates", "nav_success", e.nav_success),
-        ("estimates", "place_success", e.place_success),
-        ("estimates", "loaded_box_grasp", e.loaded_box_grasp),
-        ("estimates", "resume_per_wait", e.resume_per_wait),
-        ("truth", "nav_failure", t.nav_failure),
-        ("truth", "place_success", t.place_success),
-        ("truth", "loaded_box_grasp", t.loaded_box_grasp),
-        ("truth", "duration_jitter", t.duration_jitter),
-    ];
-    for (section, key, v) in probabilities {
-        if !(0.0..=1.0).contains(&v) {
-            return ck.bad(section, key, format!("must be in [0, 1], got {v}"));
-        }
-    }
-    let positive = [
+    let values = [
         ("estimates", "speed", e.speed),
+        ("estimates", "drive_overhead", e.drive_overhead),
+        ("estimates", "nav_success", e.nav_success),
         ("estimates", "arm_time", e.arm_time),
         ("estimates", "perceive_time", e.perceive_time),
         ("estimates", "read_time", e.read_time),
         ("estimates", "grasp_time", e.grasp_time),
         ("estimates", "place_time", e.place_time),
         ("estimates", "store_time", e.store_time),
+        ("estimates", "place_success", e.place_success),
+        ("estimates", "loaded_box_grasp", e.loaded_box_grasp),
+        ("estimates", "resume_per_wait", e.resume_per_wait),
+        ("estimates", "wait_time", f64::from(e.wait_time)),
         ("truth", "speed", t.speed),
+        ("truth", "drive_overhead", t.drive_overhead),
+        ("truth", "nav_failure", t.nav_failure),
+        ("truth", "localization_noise", t.localization_noise),
+        ("truth", "heading_noise", t.heading_noise),
+        ("truth", "scan_noise", t.scan_noise),
+        ("truth", "fine_noise", t.fine_noise),
+        ("truth", "detect_range", t.detect_range),
+        ("truth", "duration_jitter", t.duration_jitter),
         ("truth", "arm_time", t.arm_time),
         ("truth", "perceive_time", t.perceive_time),
         ("truth", "read_time", t.read_time),
         ("truth", "grasp_time", t.grasp_time),
         ("truth", "place_time", t.place_time),
         ("truth", "store_time", t.store_time),
-        ("truth", "detect_range", t.detect_range),
-    ];
-    for (section, key, v) in positive {
-        if !(v.is_finite() && v > 0.0) {
-            return ck.bad(section, key, format!("must be a positive number, got {v}"));
-        }
-    }
-    let non_negative = [
-        ("estimates", "drive_overhead", e.drive_overhead),
-        ("truth", "drive_overhead", t.drive_overhead),
-        ("truth", "localization_noise", t.localization_noise),
-        ("truth", "heading_noise", t.heading_noise),
-        ("truth", "scan_noise", t.scan_noise),
-        ("truth", "fine_noise", t.fine_noise),
+        ("truth", "place_success", t.place_success),
         ("truth", "grasp_error_penalty", t.grasp_error_penalty),
+        ("truth", "loaded_box_grasp", t.loaded_box_grasp),
     ];
-    for (section, key, v) in non_negative {
-        if !(v.is_finite() && v >= 0.0) {
-            return ck.bad(section, key, format!("must be a finite number >= 0, got {v}"));
-        }
+    for (section, key, v) in values {
+        ck.key_range(section, key, v)?;
     }
-    if e.wait_time == 0 {
-        return ck.bad("estimates", "wait_time", "must be at least 1 second");
-    }
+    // `start = { x = .. }` on one line, or a `[start]` section.
+    let start_line = ck
+        .text
+        .lines()
+        .position(|l| {
+            l.trim_start().strip_prefix("start").is_some_and(|r| r.trim_start().starts_with('='))
+        })
+        .map_or(0, |i| i + 1);
     for (key, v) in [("x", raw.start.x), ("y", raw.start.y), ("theta", raw.start.theta)] {
-        if !v.is_finite() {
-            return Err(ScenarioError::Invalid {
-                file: ck.file.clone(),
-                line: ck
-                    .text
-                    .lines()
-                    .position(|l| l.trim_start().starts_with("start"))
-                    .map_or(0, |i| i + 1),
-                field: format!("start.{key}"),
-                message: format!("must be a finite number, got {v}"),
-            });
-        }
+        let line = match ck.key_line("start", key) {
+            0 => start_line,
+            n => n,
+        };
+        ck.range_at(&format!("start.{key}"), v, line)?;
     }
     Ok(())
 }
