@@ -319,3 +319,28 @@ fn every_flag_is_walked_at_both_ends() {
     let _ = std::fs::remove_dir_all(&empty);
     assert!(wrong.is_empty(), "{} case(s) wrong:\n{}", wrong.len(), wrong.join("\n"));
 }
+
+#[test]
+fn names_are_capped() {
+    let base = base();
+    let long = "n".repeat(mobipick::NAME_CAP + 1);
+    let fine = "n".repeat(mobipick::NAME_CAP);
+    for field in ["trial", "name", "tables[].name", "objects[].name"] {
+        let mut t = base.clone();
+        *slot(&mut t, field) = Value::String(long.clone());
+        match parse(&t) {
+            Err(ScenarioError::Invalid { field: f, message, .. }) => {
+                assert_eq!(f, concrete(&base, field), "{message}");
+                assert!(message.contains("at most 256"), "{message}");
+            }
+            other => {
+                panic!("{field} of {} bytes: wanted Invalid, got {:?}", long.len(), other.err())
+            }
+        }
+        if field == "trial" || field == "name" {
+            let mut t = base.clone();
+            *slot(&mut t, field) = Value::String(fine.clone());
+            assert!(parse(&t).is_ok(), "{field} of {} bytes is fine", fine.len());
+        }
+    }
+}

@@ -15,6 +15,10 @@ mod raw;
 pub use ranges::{pattern_of, range_of, Bound, FieldRange, Kind, FIELD_RANGES};
 use raw::{check_settings, Checker, RawFault, RawScenario};
 
+/// Longest name (of the trial, the scenario, a table or an object), bytes:
+/// names end up in logs, figures and terminals.
+pub const NAME_CAP: usize = 256;
+
 /// A scenario file could not be used.
 #[derive(Debug, Error)]
 pub enum ScenarioError {
@@ -280,6 +284,35 @@ impl Scenario {
             };
             ScenarioError::Parse { file: file.to_string(), line, message }
         })?;
+        let mut names: Vec<(String, &toml::Spanned<String>)> =
+            vec![("trial".into(), &raw.trial), ("name".into(), &raw.name)];
+        for (i, t) in raw.tables.iter().enumerate() {
+            names.push((format!("tables[{i}].name"), &t.name));
+        }
+        for (i, o) in raw.objects.iter().enumerate() {
+            names.push((format!("objects[{i}].name"), &o.name));
+            names.push((format!("objects[{i}].table"), &o.table));
+        }
+        // A fault's fields carry no spans of their own (serde buffers a
+        // tagged enum): a long table name there is blamed on the fault.
+        let fault_names = raw.faults.iter().enumerate().filter_map(|(i, f)| match f.get_ref() {
+            RawFault::Navigation { table, .. } => {
+                Some((format!("faults[{i}].table"), toml::Spanned::new(f.span(), table.clone())))
+            }
+            RawFault::EStop { .. } => None,
+        });
+        let fault_names: Vec<_> = fault_names.collect();
+        names.extend(fault_names.iter().map(|(k, v)| (k.clone(), v)));
+        for (field, v) in names {
+            let len = v.get_ref().len();
+            if len > NAME_CAP {
+                return ck.invalid(
+                    field,
+                    v.span(),
+                    format!("is {len} bytes long; names may have at most {NAME_CAP}"),
+                );
+            }
+        }
         let trial = raw.trial.get_ref().trim().to_string();
         if trial.is_empty() {
             return ck.invalid("trial", raw.trial.span(), "must name the trial, e.g. \"1.1\"");
@@ -508,7 +541,7 @@ impl Scenario {
         check_settings(&ck, &raw)?;
         Ok(Scenario {
             trial,
-            name: raw.name,
+            name: raw.name.into_inner(),
             seed: raw.seed,
             layout: Layout {
                 tables,

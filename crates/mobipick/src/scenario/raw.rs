@@ -14,7 +14,7 @@ use toml::Spanned;
 #[serde(deny_unknown_fields)]
 pub(super) struct RawScenario {
     pub(super) trial: Spanned<String>,
-    pub(super) name: String,
+    pub(super) name: Spanned<String>,
     #[serde(default)]
     pub(super) seed: u64,
     pub(super) utility: Spanned<RawUtility>,
