@@ -36,7 +36,8 @@
 //! what the planner finds and an actor taking the first instance misses.
 //!
 //! How to read this domain (the order a newcomer would write it in; this
-//! file holds 2-4 and 6, `world.rs` holds 1 and 7, `methods.rs` holds 5):
+//! file holds 2-4 and 6, `world.rs` holds 1 and 7, `methods.rs` holds 5,
+//! `check.rs` what data from files and the robot may say):
 //!
 //! 1. the world's vocabulary: [`Room`], [`Door`], [`Charger`], [`Package`];
 //! 2. the state variables ([`State`]): where the robot is, its battery,
@@ -52,6 +53,8 @@
 //!    and the depth cut-off heuristic;
 //! 7. the utility ([`utility`]) and the default scenario ([`scenario`]).
 
+#[path = "check.rs"]
+pub mod check;
 #[path = "methods.rs"]
 mod methods;
 #[path = "world.rs"]
@@ -60,7 +63,7 @@ mod world;
 // The building, the utility and the scenario (parts 1 and 7) are part of this API.
 pub use world::*;
 
-use opmodel::{Domain, Label, Method, Rng, Sampled};
+use opmodel::{Domain, Invalid, Label, Method, MethodId, Rng, Sampled};
 use serde::{Deserialize, Serialize};
 
 // ---------------------------------------------------------------------------
@@ -472,6 +475,22 @@ impl Domain for Delivery {
                 }
             }
         }
+    }
+
+    /// Battery in [0, 100] %, a dock in the robot's room, each parcel once
+    /// (one carried at most), rewards in [0, [`check::MAX_PARCEL_REWARD`]].
+    fn check_state(&self, state: &State) -> Result<(), Invalid> {
+        check::state(state)
+    }
+
+    /// A `via` route leads to its task's room; `charge_at` takes a dock.
+    fn check_params(&self, task: &Task, method: MethodId, params: &Params) -> Result<(), Invalid> {
+        check::params(self, task, method, params)
+    }
+
+    /// A battery report in [0, 100] %.
+    fn check_observation(&self, observation: &Observation) -> Result<(), Invalid> {
+        check::observation(observation)
     }
 
     /// A rollout cut off at the depth limit is credited with the

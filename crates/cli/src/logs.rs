@@ -3,9 +3,11 @@
 
 use anyhow::{Context, Result};
 use mobipick::{Mobipick, ObjectClass, Scenario, State};
-use runlog::{RunHeader, StateChannel};
+use runlog::{JsonlFile, LogError, McapWriter, RunHeader, Spill, StateChannel};
 use serde_json::{json, Value};
-use simrobot::{RunOptions, TrialRun};
+use simrobot::{RunOptions, SimActor, TrialRun};
+use std::fs::File;
+use std::io::BufWriter;
 use std::path::PathBuf;
 
 /// Where to write a run's logs (both optional).
@@ -29,11 +31,68 @@ impl LogFiles {
         }
     }
 
-    /// Write the logs of a finished run.
+    /// Run a scenario and write its logs without holding the run's
+    /// rollouts: they go through the actor's rollout sink into a temporary
+    /// spill file, not the report (whose decisions then hold none), and the
+    /// files are written one line at a time. The files are created before
+    /// the run, so that a path that cannot be written fails at once.
+    /// Without logs asked for, a plain observed run.
+    pub fn run(
+        &self,
+        sc: &Scenario,
+        opts: &RunOptions,
+        observe: &mut dyn FnMut(&SimActor<'_>),
+    ) -> Result<TrialRun> {
+        if !self.any() {
+            return Ok(simrobot::run_observed(sc, opts, observe)?);
+        }
+        let channels = channels(sc);
+        let out = self.open(&channels)?;
+        let mut spill = Spill::new().context("logging the run")?;
+        let run = TrialRun::streamed(sc, opts, observe, &mut |k, records| spill.push(k, &records))?;
+        out.write(sc, opts, &run, Some(&mut spill))?;
+        Ok(run)
+    }
+
+    /// Write the logs of a finished run whose report holds its rollouts.
     pub fn write(&self, sc: &Scenario, opts: &RunOptions, run: &TrialRun) -> Result<()> {
         if !self.any() {
             return Ok(());
         }
+        let channels = channels(sc);
+        self.open(&channels)?.write(sc, opts, run, None)
+    }
+
+    /// Create the files asked for.
+    fn open<'c>(&self, channels: &'c [StateChannel<'static, Mobipick>]) -> Result<Outputs<'c>> {
+        let jsonl = self.log.as_deref().map(JsonlFile::create).transpose()?;
+        let mcap = match &self.mcap {
+            Some(path) => {
+                let file = File::create(path)
+                    .map_err(|cause| LogError::File { path: path.clone(), cause })?;
+                Some((path.clone(), McapWriter::new(BufWriter::new(file), channels)?))
+            }
+            None => None,
+        };
+        Ok(Outputs { jsonl, mcap })
+    }
+}
+
+/// The open log files of a run.
+struct Outputs<'c> {
+    jsonl: Option<JsonlFile>,
+    mcap: Option<(PathBuf, McapWriter<'c, 'static, Mobipick, BufWriter<File>>)>,
+}
+
+impl Outputs<'_> {
+    /// Write the logs line by line, rollouts from the report or the spill.
+    fn write(
+        mut self,
+        sc: &Scenario,
+        opts: &RunOptions,
+        run: &TrialRun,
+        spill: Option<&mut Spill>,
+    ) -> Result<()> {
         let header = RunHeader {
             trial: sc.trial.clone(),
             name: sc.name.clone(),
@@ -41,12 +100,30 @@ impl LogFiles {
             domain: "mobipick".into(),
             settings: json!({ "options": opts, "planner": sc.planner }),
         };
-        let lines = runlog::events(&header, &run.report).context("logging the run")?;
-        if let Some(p) = &self.log {
-            runlog::save_jsonl(p, &lines)?;
+        // Whether a failure was the MCAP writer's, so that the message names its file.
+        let mut writing_mcap = false;
+        let streamed = runlog::for_each_line(&header, &run.report, spill, &mut |line| {
+            if let Some(f) = &mut self.jsonl {
+                f.write(&line)?;
+            }
+            if let Some((_, m)) = &mut self.mcap {
+                writing_mcap = true;
+                m.write(&line)?;
+                writing_mcap = false;
+            }
+            Ok(())
+        });
+        let mcap_path = self.mcap.as_ref().map(|(p, _)| p.display().to_string());
+        let mcap_context = || format!("writing {}", mcap_path.as_deref().unwrap_or_default());
+        match streamed {
+            Err(e) if writing_mcap => return Err(anyhow::Error::new(e).context(mcap_context())),
+            other => other.context("logging the run")?,
         }
-        if let Some(p) = &self.mcap {
-            runlog::save_mcap(p, &lines, &channels(sc))?;
+        if let Some(f) = self.jsonl {
+            f.finish()?;
+        }
+        if let Some((_, m)) = self.mcap {
+            m.finish().with_context(mcap_context)?;
         }
         Ok(())
     }

@@ -301,12 +301,18 @@ fn run(cli: Cli) -> Result<()> {
                 if progress {
                     eprint!("\r[{}/{}] {:<40}", k + 1, files.len(), f.display());
                 }
-                let run = simrobot::run(&sc, &opts)
-                    .with_context(|| format!("running {}", f.display()))?;
-                logfiles
-                    .for_trial(&sc.trial)
-                    .write(&sc, &opts, &run)
-                    .with_context(|| format!("logging {}", f.display()))?;
+                let logs = logfiles.for_trial(&sc.trial);
+                let run = if report.is_some() {
+                    // The report's heatmap needs the rollouts in the report.
+                    let run = simrobot::run(&sc, &opts)
+                        .with_context(|| format!("running {}", f.display()))?;
+                    logs.write(&sc, &opts, &run)
+                        .with_context(|| format!("logging {}", f.display()))?;
+                    run
+                } else {
+                    logs.run(&sc, &opts, &mut |_| {})
+                        .with_context(|| format!("running {}", f.display()))?
+                };
                 results.push(run.result.clone());
                 if report.is_some() {
                     runs.push((sc, run));
@@ -347,9 +353,7 @@ fn run(cli: Cli) -> Result<()> {
                 .into());
             }
             if wanted == FileKind::Log {
-                let rows: Vec<figures::HeatmapRow> =
-                    files.iter().map(|f| report::heatmap_row_from_log(f)).collect::<Result<_>>()?;
-                figures::Heatmap::new(&rows, figures::HeatmapOptions::default())?.write(&out)?;
+                report::heatmap_from_logs(&files)?.write(&out)?;
                 outln!("wrote {}", out.display())?;
                 return Ok(());
             }
@@ -476,12 +480,11 @@ fn run(cli: Cli) -> Result<()> {
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
             let mut closed = None;
-            let run = simrobot::run_observed(&sc, &opts, &mut |actor| {
+            let run = logfiles.run(&sc, &opts, &mut |actor| {
                 if live && closed.is_none() {
                     closed = view.update(actor, &domain).err();
                 }
             })?;
-            logfiles.write(&sc, &opts, &run)?;
             if let Some(e) = closed {
                 return Err(e);
             }

@@ -3,8 +3,10 @@
 
 use crate::paper;
 use anyhow::{Context, Result};
+use figures::heatmap::{CallSummary, ClusterBuilder, RowSummary};
 use figures::{FrustumFigure, Heatmap, HeatmapOptions, HeatmapRow, TreeFigure, TreeOptions};
 use mobipick::Scenario;
+use rae_cli::exit::BadInput;
 use simrobot::{TrialResult, TrialRun};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -122,35 +124,62 @@ pub fn write_report(dir: &Path, runs: &[(Scenario, TrialRun)]) -> Result<Vec<Pat
     Ok(written)
 }
 
-/// A heatmap row from a run's JSON-lines log (`--log`): one column per
-/// planner call that recorded rollouts.
-pub fn heatmap_row_from_log(path: &Path) -> Result<HeatmapRow> {
-    let lines = runlog::load_jsonl(path).with_context(|| format!("reading {}", path.display()))?;
+/// The rollout heatmap of runs' JSON-lines logs (`--log`), one row each,
+/// read line by line: each planner call's rollouts are clustered as they
+/// come, so memory grows with the clusters of one call, not with the log.
+pub fn heatmap_from_logs(files: &[PathBuf]) -> Result<Heatmap> {
+    let rows = files.iter().map(|f| heatmap_summary_from_log(f)).collect::<Result<Vec<_>>>()?;
+    Ok(Heatmap::from_summaries(rows, HeatmapOptions::default())?)
+}
+
+/// A log's planner calls, one at a time: `call` gets each decision that
+/// recorded rollouts and then each of its rollouts. Returns the row label.
+fn read_calls(path: &Path, call: &mut dyn FnMut(Option<upom::RolloutRecord>)) -> Result<String> {
     let mut label = path.display().to_string();
-    let mut calls: Vec<(usize, Vec<upom::RolloutRecord>)> = Vec::new();
-    for line in lines {
+    let mut calls = 0usize;
+    for item in runlog::open_jsonl(path)? {
+        let (_, line) = item.with_context(|| path.display().to_string())?;
         match line.event {
             runlog::Event::Run { header, .. } => {
                 label = format!("Trial {} ({})", header.trial, header.name)
             }
-            runlog::Event::Rollout {
-                decision, worker, choice, signature, utility, end, ..
-            } => {
-                let record =
-                    upom::RolloutRecord { worker, choice, signature: signature.0, utility, end };
-                match calls.last_mut() {
-                    Some((d, rs)) if *d == decision => rs.push(record),
-                    _ => calls.push((decision, vec![record])),
-                }
+            runlog::Event::Decision { recorded, .. } if recorded > 0 => {
+                calls += 1;
+                call(None);
+            }
+            // The reader checked that rollouts follow their decision.
+            runlog::Event::Rollout { worker, choice, signature, utility, end, .. } => {
+                call(Some(upom::RolloutRecord {
+                    worker,
+                    choice,
+                    signature: signature.0,
+                    utility,
+                    end,
+                }))
             }
             _ => {}
         }
     }
-    if calls.is_empty() {
-        anyhow::bail!(
+    if calls == 0 {
+        return Err(BadInput(format!(
             "{} holds no rollouts (was it written with --log from a planner run?)",
             path.display()
-        );
+        ))
+        .into());
     }
-    Ok(HeatmapRow::new(label, calls.into_iter().map(|(_, rs)| rs).collect()))
+    Ok(label)
+}
+
+/// A log's heatmap row, clustered as it is read (see [`heatmap_from_logs`]).
+fn heatmap_summary_from_log(path: &Path) -> Result<RowSummary> {
+    let mut calls: Vec<CallSummary> = Vec::new();
+    let mut current: Option<ClusterBuilder> = None;
+    let label = read_calls(path, &mut |r| match r {
+        None => calls.extend(
+            current.replace(ClusterBuilder::default()).map(|b| CallSummary::new(b.finish())),
+        ),
+        Some(r) => current.get_or_insert_with(ClusterBuilder::default).push(&r),
+    })?;
+    calls.extend(current.map(|b| CallSummary::new(b.finish())));
+    Ok(RowSummary::new(label, calls))
 }

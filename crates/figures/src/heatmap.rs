@@ -35,7 +35,8 @@ impl HeatmapRow {
 
     /// The planner calls of a run: every decision the planner was asked
     /// about (it ran rollouts), with the rollouts it recorded (none unless
-    /// the run recorded rollouts).
+    /// the run recorded rollouts and kept them in the report, not in a
+    /// rollout sink).
     pub fn from_report<D: Domain>(label: impl Into<String>, report: &RunReport<D>) -> HeatmapRow {
         let calls = report
             .decisions
@@ -69,6 +70,11 @@ pub struct Cluster {
     pub end: RolloutEnd,
     /// Index of the first of them in the call's records.
     pub first: usize,
+    /// Clusters drawn as this one segment: 1, or more for a bundle of
+    /// clusters too small to see apart (see [`CallSummary::new`]); a
+    /// bundle's worker, signature, choice, end and first are its first
+    /// member's, its count and utilities all its members'.
+    pub members: u32,
 }
 
 impl Cluster {
@@ -82,22 +88,37 @@ impl Cluster {
 /// by (worker, signature). Largest clusters first; equal sizes in the order
 /// their first rollout appears.
 pub fn clusters(records: &[RolloutRecord]) -> Vec<Cluster> {
-    let mut index: HashMap<(u32, u64), usize> = HashMap::new();
-    let mut out: Vec<Cluster> = Vec::new();
-    let mut sums: Vec<f64> = Vec::new();
-    for (i, r) in records.iter().enumerate() {
+    let mut b = ClusterBuilder::default();
+    records.iter().for_each(|r| b.push(r));
+    b.finish()
+}
+
+/// The clusters of one planner call, built one rollout at a time: a call
+/// read from a log need not be held (memory grows with its clusters, not
+/// its rollouts).
+#[derive(Clone, Debug, Default)]
+pub struct ClusterBuilder {
+    index: HashMap<(u32, u64), usize>,
+    out: Vec<Cluster>,
+    sums: Vec<f64>,
+    seen: usize,
+}
+
+impl ClusterBuilder {
+    /// Count the call's next rollout.
+    pub fn push(&mut self, r: &RolloutRecord) {
         let key = (r.worker, r.signature);
-        match index.get(&key) {
+        match self.index.get(&key) {
             Some(&k) => {
-                let c = &mut out[k];
+                let c = &mut self.out[k];
                 c.count += 1;
                 c.min_utility = c.min_utility.min(r.utility);
                 c.max_utility = c.max_utility.max(r.utility);
-                sums[k] += r.utility;
+                self.sums[k] += r.utility;
             }
             None => {
-                index.insert(key, out.len());
-                out.push(Cluster {
+                self.index.insert(key, self.out.len());
+                self.out.push(Cluster {
                     worker: r.worker,
                     signature: r.signature,
                     choice: r.choice,
@@ -106,17 +127,30 @@ pub fn clusters(records: &[RolloutRecord]) -> Vec<Cluster> {
                     min_utility: r.utility,
                     max_utility: r.utility,
                     end: r.end,
-                    first: i,
+                    first: self.seen,
+                    members: 1,
                 });
-                sums.push(r.utility);
+                self.sums.push(r.utility);
             }
         }
+        self.seen += 1;
     }
-    for (c, s) in out.iter_mut().zip(sums) {
-        c.mean_utility = s / f64::from(c.count);
+
+    /// Rollouts counted so far.
+    pub fn rollouts(&self) -> usize {
+        self.seen
     }
-    out.sort_by(|a, b| b.count.cmp(&a.count).then(a.first.cmp(&b.first)));
-    out
+
+    /// The clusters: largest first; equal sizes in the order their first
+    /// rollout appeared.
+    pub fn finish(self) -> Vec<Cluster> {
+        let mut out = self.out;
+        for (c, s) in out.iter_mut().zip(self.sums) {
+            c.mean_utility = s / f64::from(c.count);
+        }
+        out.sort_by(|a, b| b.count.cmp(&a.count).then(a.first.cmp(&b.first)));
+        out
+    }
 }
 
 /// How the heatmap looks.
@@ -146,14 +180,52 @@ impl Default for HeatmapOptions {
     }
 }
 
+/// A call's clusters smaller than its rollouts over this are bundled with
+/// their neighbours in the stack, up to that size: no segment drawn is
+/// smaller than a 4096th of the bar, so a call of 200,000 rollouts that took
+/// as many paths is drawn with a few thousand segments, not one per path.
+pub const BUNDLE_FRACTION: usize = 4096;
+
 /// One planner call, clustered.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CallSummary {
     /// Rollouts recorded.
     pub rollouts: usize,
-    /// Its clusters, in stacking order (bottom first): best mean utility
-    /// first, equal utilities largest first.
+    /// Its clusters (the red dot's height).
+    pub distinct: usize,
+    /// Its segments, in stacking order (bottom first): best mean utility
+    /// first, equal utilities largest first; each a cluster, or a bundle of
+    /// small neighbouring ones (see [`Cluster::members`]).
     pub clusters: Vec<Cluster>,
+}
+
+impl CallSummary {
+    /// A call from its clusters (largest first, as [`clusters`] gives them),
+    /// put in stacking order, the smallest bundled (see [`BUNDLE_FRACTION`]).
+    pub fn new(mut clusters: Vec<Cluster>) -> CallSummary {
+        // Stack by utility, best at the bottom (stable: sizes stay ordered).
+        clusters.sort_by(|a, b| b.mean_utility.total_cmp(&a.mean_utility));
+        let rollouts: usize = clusters.iter().map(|c| c.count as usize).sum();
+        let distinct = clusters.len();
+        let small = u32::try_from(rollouts / BUNDLE_FRACTION).unwrap_or(u32::MAX);
+        let mut segments: Vec<Cluster> = Vec::new();
+        for c in clusters {
+            match segments.last_mut() {
+                Some(b) if c.count < small && b.count < small => {
+                    let n = f64::from(b.count) + f64::from(c.count);
+                    b.mean_utility = (b.mean_utility * f64::from(b.count)
+                        + c.mean_utility * f64::from(c.count))
+                        / n;
+                    b.min_utility = b.min_utility.min(c.min_utility);
+                    b.max_utility = b.max_utility.max(c.max_utility);
+                    b.count += c.count;
+                    b.members += c.members;
+                }
+                _ => segments.push(c),
+            }
+        }
+        CallSummary { rollouts, distinct, clusters: segments }
+    }
 }
 
 /// One row, clustered.
@@ -163,6 +235,14 @@ pub struct RowSummary {
     pub label: String,
     /// Its calls.
     pub calls: Vec<CallSummary>,
+}
+
+impl RowSummary {
+    /// A row of clustered calls (e.g. read from a log with a
+    /// [`ClusterBuilder`] per call).
+    pub fn new(label: impl Into<String>, calls: Vec<CallSummary>) -> RowSummary {
+        RowSummary { label: label.into(), calls }
+    }
 }
 
 /// Rectangles the legend draws (one failure swatch and the success gradient).
@@ -191,6 +271,22 @@ impl Heatmap {
     /// Cluster every call of `rows` and check the input: at least one row, a
     /// finite threshold, finite utilities, sane sizes.
     pub fn new(rows: &[HeatmapRow], opts: HeatmapOptions) -> Result<Heatmap, FigureError> {
+        let rows = rows
+            .iter()
+            .map(|r| {
+                let calls = r.calls.iter().map(|c| CallSummary::new(clusters(c))).collect();
+                RowSummary::new(r.label.clone(), calls)
+            })
+            .collect();
+        Heatmap::from_summaries(rows, opts)
+    }
+
+    /// A heatmap of rows already clustered, checked as [`Heatmap::new`]
+    /// checks its rows.
+    pub fn from_summaries(
+        rows: Vec<RowSummary>,
+        opts: HeatmapOptions,
+    ) -> Result<Heatmap, FigureError> {
         if rows.is_empty() {
             return Err(FigureError::Empty("a heatmap needs at least one row".into()));
         }
@@ -205,34 +301,19 @@ impl Heatmap {
                 opts.width, opts.row_height
             )));
         }
-        for row in rows {
+        for row in &rows {
             for (k, call) in row.calls.iter().enumerate() {
-                if let Some(r) = call.iter().find(|r| !r.utility.is_finite()) {
+                // A non-finite utility makes its cluster's mean non-finite.
+                if let Some(c) = call.clusters.iter().find(|c| !c.mean_utility.is_finite()) {
                     return Err(FigureError::Invalid(format!(
                         "row `{}`, call {}: utility {}",
                         row.label,
                         k + 1,
-                        r.utility
+                        c.mean_utility
                     )));
                 }
             }
         }
-        let rows: Vec<RowSummary> = rows
-            .iter()
-            .map(|r| RowSummary {
-                label: r.label.clone(),
-                calls: r
-                    .calls
-                    .iter()
-                    .map(|c| {
-                        let mut cs = clusters(c);
-                        // Stack by utility, best at the bottom (stable: sizes stay ordered).
-                        cs.sort_by(|a, b| b.mean_utility.total_cmp(&a.mean_utility));
-                        CallSummary { rollouts: c.len(), clusters: cs }
-                    })
-                    .collect(),
-            })
-            .collect();
         let all = || rows.iter().flat_map(|r| &r.calls);
         let max_utility = all()
             .flat_map(|c| &c.clusters)
@@ -366,7 +447,7 @@ impl Heatmap {
             row.calls
                 .iter()
                 .enumerate()
-                .map(move |(j, c)| Circle::new(((j + 1) as f64, c.clusters.len() as f64), r, style))
+                .map(move |(j, c)| Circle::new(((j + 1) as f64, c.distinct as f64), r, style))
         };
         chart.draw_series(dots(5, BLACK.filled()))?;
         chart.draw_series(dots(4, DOT.filled()))?;
@@ -495,6 +576,62 @@ mod tests {
         assert!(cs[0].success(1.0) && !cs[1].success(1.0));
         assert!(!cs[0].success(4.0), "strictly above the threshold");
         assert!(clusters(&[]).is_empty());
+    }
+
+    #[test]
+    fn summaries_built_one_rollout_at_a_time_make_the_same_heatmap() {
+        let calls = vec![
+            vec![rec(0, 7, 0.0), rec(0, 9, 3.0), rec(1, 7, 2.0), rec(0, 9, 5.0)],
+            vec![rec(0, 1, 1.5)],
+        ];
+        let whole = Heatmap::new(&[HeatmapRow::new("r", calls.clone())], HeatmapOptions::default())
+            .unwrap();
+        let streamed: Vec<CallSummary> = calls
+            .iter()
+            .map(|c| {
+                let mut b = ClusterBuilder::default();
+                c.iter().for_each(|r| b.push(r));
+                assert_eq!(b.rollouts(), c.len());
+                CallSummary::new(b.finish())
+            })
+            .collect();
+        let h = Heatmap::from_summaries(
+            vec![RowSummary::new("r", streamed)],
+            HeatmapOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(h.rows(), whole.rows());
+        assert_eq!(h.rows()[0].calls[0].rollouts, 4);
+        // A non-finite utility is refused there too.
+        let mut b = ClusterBuilder::default();
+        b.push(&rec(0, 1, 2.0));
+        b.push(&rec(0, 1, f64::INFINITY));
+        let row = RowSummary::new("x", vec![CallSummary::new(b.finish())]);
+        assert!(matches!(
+            Heatmap::from_summaries(vec![row], HeatmapOptions::default()),
+            Err(FigureError::Invalid(_))
+        ));
+    }
+
+    #[test]
+    fn clusters_too_small_to_see_are_bundled_with_their_neighbours() {
+        // 8192 rollouts: one cluster of 4096 and 4096 single paths.
+        let mut call: Vec<RolloutRecord> = (0..4096).map(|_| rec(0, 1, 50.0)).collect();
+        call.extend((0..4096u32).map(|k| rec(0, 100 + u64::from(k), f64::from(k) / 100.0)));
+        let s = CallSummary::new(clusters(&call));
+        assert_eq!((s.rollouts, s.distinct), (8192, 4097));
+        // Singles are under 8192 / 4096 = 2 rollouts: bundled in pairs.
+        assert_eq!(s.clusters.len(), 1 + 2048, "{}", s.clusters.len());
+        assert_eq!((s.clusters[0].count, s.clusters[0].members), (4096, 1));
+        assert!(s.clusters[1..].iter().all(|c| c.count == 2 && c.members == 2));
+        assert_eq!(s.clusters.iter().map(|c| c.count as usize).sum::<usize>(), 8192);
+        // A bundle's utilities are its members'.
+        let b = &s.clusters[1];
+        assert_eq!((b.max_utility, b.min_utility), (40.95, 40.94));
+        assert!((b.mean_utility - 40.945).abs() < 1e-9);
+        // Small calls are drawn cluster by cluster.
+        let s = CallSummary::new(clusters(&call[4000..4200]));
+        assert_eq!(s.clusters.len(), s.distinct);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use crate::memo::Memo;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use crate::view::Viewer;
-use opmodel::{Decay, Domain, Label, Method, Rng, Sampled, Seconds, Utility};
+use opmodel::{Decay, Domain, Invalid, Label, Method, MethodId, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
 
 /// The ten tasks of the paper's Table I, plus the e-stop events.
@@ -439,6 +439,26 @@ impl Domain for Mobipick {
                 0.5 * spec.reward * spec.success
             })
             .sum()
+    }
+
+    fn check_state(&self, state: &State) -> Result<(), Invalid> {
+        crate::check::state(self, state)
+    }
+
+    fn check_task(&self, task: &Task) -> Result<(), Invalid> {
+        crate::check::task(self, task)
+    }
+
+    fn check_command(&self, command: &Command) -> Result<(), Invalid> {
+        crate::check::command(self, command)
+    }
+
+    fn check_params(&self, task: &Task, method: MethodId, params: &Params) -> Result<(), Invalid> {
+        crate::check::params(self, task, method, params)
+    }
+
+    fn check_observation(&self, observation: &Observation) -> Result<(), Invalid> {
+        crate::check::observation(self, observation)
     }
 
     fn timeout(&self, command: &Command) -> Seconds {

@@ -5,12 +5,16 @@
 //! manipulator (section III, Table I and the two listings). It holds the
 //! state variables, the ten tasks and eight commands (plus the e-stop events
 //! and a wait), the refinement methods, the planner's command models built
-//! from the expert's estimates, and scenario files with their validation.
+//! from the expert's estimates, scenario files with their validation, and
+//! the checks of decisions, logs and robot reports against the layout (the
+//! `check_*` hooks of `opmodel::Domain`: ids in range, poses within
+//! [`LAB_BOUND_M`], views in the perception sets, consistent facts).
 //!
 //! It must not know about the actor, the planner's internals or the
 //! simulated world's truth beyond reading it from scenario files: the
 //! simulator and the command line live in crates that depend on this one.
 
+mod check;
 mod config;
 mod domain;
 mod memo;
@@ -20,9 +24,16 @@ mod state;
 mod types;
 mod view;
 
+pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
 pub use config::{Estimates, Layout, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
-pub use scenario::{Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Truth};
+pub use scenario::{Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Truth, NAME_CAP};
+
+/// The accepted range of every numeric field of a scenario file (the table
+/// `RELIABILITY.md` prints) and the rules between fields.
+pub mod ranges {
+    pub use crate::scenario::{pattern_of, range_of, Bound, FieldRange, Kind, FIELD_RANGES};
+}
 pub use state::{Belief, Pose, State};
 pub use types::{
     ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId, MAX_OBJECTS, MAX_TABLES,

@@ -2,10 +2,17 @@
 //! that the planner's state copies are a plain memory copy.
 
 use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, TableId, MAX_OBJECTS, MAX_TABLES};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// An `Option` field read from a file must be written out (`null` when
+/// absent): with this, a field left out is an error, not a silent `None`.
+fn required<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Option<T>, D::Error> {
+    Option::deserialize(d)
+}
 
 /// A planar pose (x, y in metres, theta in radians), the paper's P_B and P_O.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pose {
     /// x (m).
     pub x: f64,
@@ -36,18 +43,23 @@ impl Pose {
 
 /// What the robot believes about one object.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Belief {
     /// C_O: the object's class.
     pub class: ObjectClass,
     /// Estimated pose (P_O); `None` until perceived.
+    #[serde(deserialize_with = "required")]
     pub pose: Option<Pose>,
     /// Whether the estimate was refined by fine perception (read_current_pose).
     pub fine: bool,
     /// on(o, tb), derived from the estimated pose.
+    #[serde(deserialize_with = "required")]
     pub on: Option<TableId>,
     /// in(o, box).
+    #[serde(deserialize_with = "required")]
     pub inside: Option<ObjId>,
     /// The table it was first seen on (for collected(tb)).
+    #[serde(deserialize_with = "required")]
     pub origin: Option<TableId>,
     /// Whether it stands on the target table.
     pub delivered: bool,
@@ -70,10 +82,12 @@ impl Belief {
 
 /// The state variables.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct State {
     /// P_B: the robot's believed base pose.
     pub base: Pose,
     /// The named place the base was last sent to and reached.
+    #[serde(deserialize_with = "required")]
     pub at: Option<Place>,
     /// Beliefs about objects (first `n_objects` used).
     pub objects: [Belief; MAX_OBJECTS],
@@ -84,6 +98,7 @@ pub struct State {
     /// Number of tables in the scenario.
     pub n_tables: u8,
     /// What the gripper holds.
+    #[serde(deserialize_with = "required")]
     pub holding: Option<ObjId>,
     /// not_visited(tb), one bit per table.
     pub not_visited: u8,

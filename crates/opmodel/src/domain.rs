@@ -1,6 +1,7 @@
 //! What a domain is: typed tasks, commands, state, parameters, and its
 //! refinement methods in the paper's four parts (task, pre, body, params).
 
+use crate::check::Invalid;
 use crate::context::{Context, Outcome};
 use crate::rng::Rng;
 use crate::time::Cost;
@@ -70,6 +71,46 @@ pub trait Domain: Send + Sync + Sized + 'static {
     /// The method with this id, if there is one.
     fn method(&self, id: MethodId) -> Option<&Method<Self>> {
         self.methods().get(id.0 as usize)
+    }
+
+    // Checks of data from outside. Whatever reads domain data from outside
+    // the program (a decision file, a log, a robot bridge's middleware
+    // messages) runs them before any of it reaches a body, a model or
+    // `observe`, so that domain code may index by id without fear. Each names the wrong field
+    // as a JSON path into the value's serde form (`objects[7].on`,
+    // `CollectObj[1]`); the defaults accept everything. See [`crate::check`].
+
+    /// Whether `state` can be a state of this domain: ids in range, numbers
+    /// finite and within bounds, facts that agree with each other.
+    fn check_state(&self, _state: &Self::State) -> Result<(), Invalid> {
+        Ok(())
+    }
+
+    /// Whether `task` can be a task of this domain (its arguments in range).
+    fn check_task(&self, _task: &Self::Task) -> Result<(), Invalid> {
+        Ok(())
+    }
+
+    /// Whether `command` can be a command of this domain.
+    fn check_command(&self, _command: &Self::Command) -> Result<(), Invalid> {
+        Ok(())
+    }
+
+    /// Whether `params` can be the parameters of an instance of `method`
+    /// for `task` (the method exists and refines the task: see
+    /// [`crate::check_instance`], which calls this).
+    fn check_params(
+        &self,
+        _task: &Self::Task,
+        _method: MethodId,
+        _params: &Self::Params,
+    ) -> Result<(), Invalid> {
+        Ok(())
+    }
+
+    /// Whether a robot can have reported `observation`.
+    fn check_observation(&self, _observation: &Self::Observation) -> Result<(), Invalid> {
+        Ok(())
     }
 }
 

@@ -43,6 +43,7 @@
 //! ```
 
 mod attempts;
+pub mod check;
 pub mod context;
 pub mod domain;
 mod enumerate;
@@ -55,6 +56,7 @@ pub mod runner;
 pub mod time;
 pub mod utility;
 
+pub use check::{check_instance, check_record, Invalid};
 pub use context::{Context, Fail, Outcome};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,

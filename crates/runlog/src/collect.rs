@@ -1,30 +1,54 @@
-//! From a run report to the ordered events of its log.
+//! From a run report to the ordered lines of its log, one line at a time.
 //!
-//! Each root contributes one chain of events in causal order: its start,
+//! Each root contributes one chain of steps in causal order: its start,
 //! then for each of its commands the decisions made before it (each with
 //! its rollouts), its dispatch, its end and the state the root resumed
 //! with, then any last decisions and its end. A root waits for one command
 //! at a time, so a decision at time `t` comes after exactly the root's
-//! commands dispatched before `t`. The chains are then merged by time.
+//! commands dispatched before `t`. The chains (small: indices into the
+//! report) are merged by time as the lines are made; each line is encoded
+//! only when its turn comes, and a decision's rollouts are read from the
+//! report or from a [`Spill`] right after it, so no more than one line is
+//! held at a time.
 
-use crate::event::{Candidate, Event, LogLine, RunHeader, Signature};
-use crate::{LogError, SCHEMA_VERSION};
-use opmodel::{CommandRecord, Domain};
+use crate::event::{Candidate, Event, LogLine, RunHeader, Signature, Wall};
+use crate::{limits, LogError, Spill, SCHEMA_VERSION};
+use opmodel::{Domain, Entry};
 use rae::RunReport;
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use upom::RolloutRecord;
 
 /// The library and version written into every header.
 pub const PRODUCER: &str = concat!("runlog ", env!("CARGO_PKG_VERSION"));
 
-/// How events at the same time from different roots are ordered: what
+/// What a step of a root's chain stands for (indices into the report).
+#[derive(Clone, Copy, Debug)]
+enum Item {
+    /// Root `i` started.
+    Start(usize),
+    /// Decision `k` (its rollouts follow it).
+    Decision(usize),
+    /// Command `k` (index into the report's commands) went out.
+    Dispatch(usize),
+    /// Command `k` ended.
+    Ended(usize),
+    /// The state after the root's `slot`-th command (report command `k`,
+    /// entry `entry` of the root's record).
+    Observed { root: usize, slot: usize, k: usize, entry: usize },
+    /// Root `i` ended.
+    RootEnd(usize),
+}
+
+/// How steps at the same time from different roots are ordered: what
 /// arrived from the platform first (command ends, events), then newly
 /// submitted roots, then what the actor did in reaction; ties by root index.
-fn class(e: &Event) -> u8 {
-    match e {
-        Event::CommandEnded { .. } | Event::EventRoot { .. } => 0,
-        Event::RootSubmitted { .. } => 1,
+fn class<D: Domain>(report: &RunReport<D>, item: Item) -> u8 {
+    match item {
+        Item::Ended(_) => 0,
+        Item::Start(i) if report.roots[i].event => 0,
+        Item::Start(_) => 1,
         _ => 2,
     }
 }
@@ -33,21 +57,124 @@ fn encode(
     what: impl FnOnce() -> String,
     v: &impl Serialize,
 ) -> Result<serde_json::Value, LogError> {
-    serde_json::to_value(v).map_err(|source| LogError::Encode { what: what(), source })
+    serde_json::to_value(v).map_err(|cause| LogError::Encode { what: what(), cause })
 }
 
-/// The events of a run's log, in order, `seq` numbered from 0: the `run`
-/// header, every root's events merged by simulated time, the problems, and
-/// the `run_ended` trailer.
-///
-/// Only roots that ended carry their commands' states (the report keeps a
-/// root's full record once it has ended).
+/// A time of the report as a log time: a finite number of seconds, not
+/// before 0 (the schema's rule for `t`).
+fn time(what: impl FnOnce() -> String, t: f64) -> Result<f64, LogError> {
+    if t.is_finite() && t >= 0.0 {
+        Ok(t)
+    } else {
+        Err(LogError::Report(format!("{} at {t} s: not a time of the run", what())))
+    }
+}
+
+/// The lines of a run's log, in order, `seq` numbered from 0: the `run`
+/// header, every root's lines merged by simulated time, the problems, and
+/// the `run_ended` trailer. Collects [`for_each_line`] (rollouts from the
+/// report); for a long run, stream instead.
 pub fn events<D: Domain>(
     header: &RunHeader,
     report: &RunReport<D>,
 ) -> Result<Vec<LogLine>, LogError> {
+    let mut out = Vec::new();
+    for_each_line(header, report, None, &mut |l| {
+        out.push(l);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Make the lines of a run's log one at a time, in order, and hand each to
+/// `out` (see [`events`] for what they are). A decision's rollouts come
+/// from the report (`DecisionLog::rollout_records`) or, when the run gave
+/// them to a rollout sink, from `spill`; the decision's `recorded` count
+/// must match what is found. Texts over their cap are truncated (see
+/// `SCHEMA.md`, "Limits"); a header value over its cap is an error.
+///
+/// Only roots that ended carry their commands' states (the report keeps a
+/// root's full record once it has ended).
+pub fn for_each_line<D: Domain>(
+    header: &RunHeader,
+    report: &RunReport<D>,
+    mut spill: Option<&mut Spill>,
+    out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+) -> Result<(), LogError> {
+    if let Some(s) = &spill {
+        s.check()?;
+    }
+    let chains = chains(report)?;
+    let mut seq = 0u64;
+    let mut emit = |t: f64, mut event: Event| -> Result<(), LogError> {
+        limits::enforce(&mut event)?;
+        out(LogLine { seq, t, event })?;
+        seq += 1;
+        Ok(())
+    };
+    emit(
+        0.0,
+        Event::Run {
+            schema_version: SCHEMA_VERSION,
+            producer: PRODUCER.to_string(),
+            header: header.clone(),
+        },
+    )?;
+    let mut last = 0.0;
+    let mut total_rollouts = 0;
+    for (t, item) in Merge::new(report, chains) {
+        last = t;
+        let Item::Decision(k) = item else {
+            emit(t, event(report, item)?)?;
+            continue;
+        };
+        let d = &report.decisions[k];
+        let held = &d.rollout_records;
+        let found = if held.is_empty() {
+            spill.as_ref().and_then(|s| s.count(k)).unwrap_or(0)
+        } else {
+            held.len()
+        };
+        // Reports made before rollout sinks existed may leave `recorded` at 0.
+        let expected = if d.recorded == 0 { held.len() } else { d.recorded as usize };
+        if found != expected {
+            return Err(LogError::Report(format!(
+                "decision {k} recorded {expected} rollouts but {found} were handed to the log"
+            )));
+        }
+        emit(t, decision(k, d, found)?)?;
+        let mut index = 0;
+        let mut rollout = |r: RolloutRecord| {
+            index += 1;
+            emit(t, rollout_event(k, index - 1, &r))
+        };
+        match spill.as_deref_mut() {
+            Some(s) if held.is_empty() => s.for_each(k, &mut rollout)?,
+            _ => held.iter().try_for_each(|r| rollout(r.clone()))?,
+        }
+        total_rollouts += found;
+    }
+    for p in &report.problems {
+        emit(last, Event::Problem { problem: p.clone() })?;
+    }
+    let finished_at = time(|| "the run finished".into(), report.finished_at().0)?;
+    emit(
+        last,
+        Event::RunEnded {
+            roots: report.roots.len(),
+            commands: report.commands.len(),
+            decisions: report.decisions.len(),
+            rollouts: total_rollouts,
+            problems: report.problems.len(),
+            utility: report.utility(),
+            finished_at,
+        },
+    )
+}
+
+/// Every root's steps in causal order, times checked and never decreasing.
+fn chains<D: Domain>(report: &RunReport<D>) -> Result<Vec<Vec<(f64, Item)>>, LogError> {
     let n_roots = report.roots.len();
-    let mut chains: Vec<Vec<(f64, Event)>> = vec![Vec::new(); n_roots];
     let mut commands: Vec<Vec<usize>> = vec![Vec::new(); n_roots];
     for (k, c) in report.commands.iter().enumerate() {
         let list = commands.get_mut(c.root).ok_or_else(|| {
@@ -70,149 +197,130 @@ pub fn events<D: Domain>(
             })?
             .push(k);
     }
-    let mut total_rollouts = 0;
+    let mut chains = Vec::with_capacity(n_roots);
     for (i, root) in report.roots.iter().enumerate() {
-        let chain = &mut chains[i];
-        let task = encode(|| format!("the task of root {i}"), &root.record.root)?;
-        let state = encode(|| format!("the start state of root {i}"), &*root.record.start)?;
-        let label = format!("{:?}", root.record.root);
-        chain.push((
-            root.started.0,
-            if root.event {
-                Event::EventRoot { root: i, task, label, state }
-            } else {
-                Event::RootSubmitted { root: i, task, label, state }
-            },
-        ));
-        let records: Vec<&CommandRecord<D>> = root.record.commands().collect();
+        let mut chain = Vec::new();
+        chain.push((time(|| format!("root {i} started"), root.started.0)?, Item::Start(i)));
+        // Where each command's record is among the root's entries.
+        let records: Vec<usize> = (root.record.entries.iter().enumerate())
+            .filter_map(|(e, entry)| matches!(entry, Entry::Command(_)).then_some(e))
+            .collect();
         let mut pending = decisions[i].iter().copied().peekable();
         let cmds = &commands[i];
         for slot in 0..=cmds.len() {
             // Decisions before this command's dispatch (all the rest after the last).
             while let Some(&k) = pending.peek() {
-                let d = &report.decisions[k];
-                if slot < cmds.len() && d.at.0 > report.commands[cmds[slot]].dispatched.0 {
+                let at = time(|| format!("decision {k}"), report.decisions[k].at.0)?;
+                if slot < cmds.len() && at > report.commands[cmds[slot]].dispatched.0 {
                     break;
                 }
                 pending.next();
-                chain.push((d.at.0, decision(k, d)?));
-                for (index, r) in d.rollout_records.iter().enumerate() {
-                    chain.push((
-                        d.at.0,
-                        Event::Rollout {
-                            decision: k,
-                            index,
-                            worker: r.worker,
-                            choice: r.choice,
-                            signature: Signature(r.signature),
-                            utility: r.utility,
-                            end: r.end,
-                        },
-                    ));
-                }
-                total_rollouts += d.rollout_records.len();
+                chain.push((at, Item::Decision(k)));
             }
-            let Some(&ck) = cmds.get(slot) else { break };
-            let c = &report.commands[ck];
+            let Some(&k) = cmds.get(slot) else { break };
+            let c = &report.commands[k];
+            let id = c.id.0;
             chain.push((
-                c.dispatched.0,
-                Event::CommandDispatched {
-                    id: c.id.0,
-                    root: i,
-                    command: encode(|| format!("command {}", c.id.0), &c.command)?,
-                    label: format!("{:?}", c.command),
-                },
+                time(|| format!("command {id} went out"), c.dispatched.0)?,
+                Item::Dispatch(k),
             ));
             let Some(ended) = c.ended else { continue };
-            chain.push((
-                ended.0,
-                Event::CommandEnded {
-                    id: c.id.0,
-                    root: i,
-                    ok: c.ok.unwrap_or(false),
-                    timed_out: c.timed_out,
-                    dispatched: c.dispatched.0,
-                },
-            ));
-            if let Some(r) = records.get(slot) {
-                let linked = r.command == c.command;
-                chain.push((
-                    (root.started + r.time_after).0,
-                    Event::Observation {
-                        root: i,
-                        id: linked.then_some(c.id.0),
-                        index: slot,
-                        ok: r.ok,
-                        reward: r.reward,
-                        state: encode(
-                            || format!("the state after command {}", c.id.0),
-                            &*r.state_after,
-                        )?,
-                    },
-                ));
+            chain.push((time(|| format!("command {id} ended"), ended.0)?, Item::Ended(k)));
+            if let Some(&entry) = records.get(slot) {
+                let Entry::Command(r) = &root.record.entries[entry] else {
+                    unreachable!("entry {entry} was found to be a command")
+                };
+                let after = (root.started + r.time_after).0;
+                let t = time(|| format!("the state after command {id}"), after)?;
+                chain.push((t, Item::Observed { root: i, slot, k, entry }));
             }
         }
-        if let (Some(ended), Some(outcome)) = (root.ended, &root.outcome) {
-            chain.push((
-                ended.0,
-                Event::RootEnded {
-                    root: i,
-                    event: root.event,
-                    ok: outcome.is_ok(),
-                    failure: outcome.clone().err(),
-                    utility: root.utility,
-                    reward: root.reward,
-                },
-            ));
+        if let (Some(ended), Some(_)) = (root.ended, &root.outcome) {
+            chain.push((time(|| format!("root {i} ended"), ended.0)?, Item::RootEnd(i)));
         }
         // Time never runs backwards along a chain (a state's time is the
         // root's start plus an offset, which may round below the command's end).
-        let mut latest = f64::NEG_INFINITY;
+        let mut latest = 0.0f64;
         for (t, _) in chain.iter_mut() {
-            if t.is_nan() || *t < latest {
-                *t = latest;
-            }
-            latest = *t;
+            latest = latest.max(*t);
+            *t = latest;
         }
+        chains.push(chain);
     }
-
-    let merged = merge(chains);
-    let first = merged.first().map_or(0.0, |(t, _)| t.min(0.0));
-    let last = merged.last().map_or(0.0, |(t, _)| *t).max(first);
-    let mut out = Vec::with_capacity(merged.len() + report.problems.len() + 2);
-    let mut push = |t: f64, event: Event| {
-        out.push(LogLine { seq: out.len() as u64, t, event });
-    };
-    push(
-        first,
-        Event::Run {
-            schema_version: SCHEMA_VERSION,
-            producer: PRODUCER.to_string(),
-            header: header.clone(),
-        },
-    );
-    for (t, e) in merged {
-        push(t, e);
-    }
-    for p in &report.problems {
-        push(last, Event::Problem { problem: p.clone() });
-    }
-    push(
-        last,
-        Event::RunEnded {
-            roots: n_roots,
-            commands: report.commands.len(),
-            decisions: report.decisions.len(),
-            rollouts: total_rollouts,
-            problems: report.problems.len(),
-            utility: report.utility(),
-            finished_at: report.finished_at().0,
-        },
-    );
-    Ok(out)
+    Ok(chains)
 }
 
-fn decision<D: Domain>(k: usize, d: &rae::DecisionLog<D>) -> Result<Event, LogError> {
+/// The line of a step other than a decision.
+fn event<D: Domain>(report: &RunReport<D>, item: Item) -> Result<Event, LogError> {
+    Ok(match item {
+        Item::Start(i) => {
+            let root = &report.roots[i];
+            let task = encode(|| format!("the task of root {i}"), &root.record.root)?;
+            let state = encode(|| format!("the start state of root {i}"), &*root.record.start)?;
+            let label = format!("{:?}", root.record.root);
+            if root.event {
+                Event::EventRoot { root: i, task, label, state }
+            } else {
+                Event::RootSubmitted { root: i, task, label, state }
+            }
+        }
+        Item::Dispatch(k) => {
+            let c = &report.commands[k];
+            Event::CommandDispatched {
+                id: c.id.0,
+                root: c.root,
+                command: encode(|| format!("command {}", c.id.0), &c.command)?,
+                label: format!("{:?}", c.command),
+            }
+        }
+        Item::Ended(k) => {
+            let c = &report.commands[k];
+            Event::CommandEnded {
+                id: c.id.0,
+                root: c.root,
+                ok: c.ok.unwrap_or(false),
+                timed_out: c.timed_out,
+                dispatched: c.dispatched.0,
+            }
+        }
+        Item::Observed { root, slot, k, entry } => {
+            let c = &report.commands[k];
+            let Entry::Command(r) = &report.roots[root].record.entries[entry] else {
+                unreachable!("entry {entry} was found to be a command")
+            };
+            Event::Observation {
+                root,
+                id: (r.command == c.command).then_some(c.id.0),
+                index: slot,
+                ok: r.ok,
+                reward: r.reward,
+                state: encode(|| format!("the state after command {}", c.id.0), &*r.state_after)?,
+            }
+        }
+        Item::RootEnd(i) => {
+            let root = &report.roots[i];
+            let outcome = root
+                .outcome
+                .as_ref()
+                .ok_or_else(|| LogError::Report(format!("root {i} ended without an outcome")))?;
+            Event::RootEnded {
+                root: i,
+                event: root.event,
+                ok: outcome.is_ok(),
+                failure: outcome.clone().err(),
+                utility: root.utility,
+                reward: root.reward,
+            }
+        }
+        Item::Decision(k) => unreachable!("decision {k} is made by `decision`"),
+    })
+}
+
+fn decision<D: Domain>(
+    k: usize,
+    d: &rae::DecisionLog<D>,
+    recorded: usize,
+) -> Result<Event, LogError> {
     Ok(Event::Decision {
         decision: k,
         root: d.root,
@@ -225,13 +333,25 @@ fn decision<D: Domain>(k: usize, d: &rae::DecisionLog<D>) -> Result<Event, LogEr
             .collect(),
         chosen: d.chosen,
         by: d.by,
-        planning_s: d.planning_s,
         rollouts: d.rollouts,
-        recorded: d.rollout_records.len(),
+        recorded,
+        wall: Some(Wall { planning_s: d.planning_s }),
     })
 }
 
-/// A chain's next event, as the merge compares them.
+fn rollout_event(decision: usize, index: usize, r: &RolloutRecord) -> Event {
+    Event::Rollout {
+        decision,
+        index,
+        worker: r.worker,
+        choice: r.choice,
+        signature: Signature(r.signature),
+        utility: r.utility,
+        end: r.end,
+    }
+}
+
+/// A chain's next step, as the merge compares them.
 struct Head {
     t: f64,
     class: u8,
@@ -258,29 +378,43 @@ impl Ord for Head {
     }
 }
 
-/// Merge time-ordered chains into one time-ordered list, keeping each
+/// Time-ordered chains merged into one time-ordered sequence, keeping each
 /// chain's own order.
-fn merge(chains: Vec<Vec<(f64, Event)>>) -> Vec<(f64, Event)> {
-    let total = chains.iter().map(Vec::len).sum();
-    let mut iters: Vec<_> = chains.into_iter().map(|c| c.into_iter().peekable()).collect();
-    let mut heap = BinaryHeap::new();
-    let head = |root: usize, (t, e): &(f64, Event)| Head { t: *t, class: class(e), root };
-    for (root, it) in iters.iter_mut().enumerate() {
-        if let Some(first) = it.peek() {
-            heap.push(head(root, first));
+struct Merge<'r, D: Domain> {
+    report: &'r RunReport<D>,
+    chains: Vec<std::iter::Peekable<std::vec::IntoIter<(f64, Item)>>>,
+    heap: BinaryHeap<Head>,
+}
+
+impl<'r, D: Domain> Merge<'r, D> {
+    fn new(report: &'r RunReport<D>, chains: Vec<Vec<(f64, Item)>>) -> Self {
+        let mut m = Merge {
+            report,
+            chains: chains.into_iter().map(|c| c.into_iter().peekable()).collect(),
+            heap: BinaryHeap::new(),
+        };
+        for root in 0..m.chains.len() {
+            m.push_head(root);
+        }
+        m
+    }
+
+    fn push_head(&mut self, root: usize) {
+        if let Some(&(t, item)) = self.chains[root].peek() {
+            self.heap.push(Head { t, class: class(self.report, item), root });
         }
     }
-    let mut out = Vec::with_capacity(total);
-    while let Some(Head { root, .. }) = heap.pop() {
-        let it = &mut iters[root];
-        if let Some(item) = it.next() {
-            out.push(item);
-        }
-        if let Some(next) = it.peek() {
-            heap.push(head(root, next));
-        }
+}
+
+impl<D: Domain> Iterator for Merge<'_, D> {
+    type Item = (f64, Item);
+
+    fn next(&mut self) -> Option<(f64, Item)> {
+        let Head { root, .. } = self.heap.pop()?;
+        let step = self.chains[root].next();
+        self.push_head(root);
+        step
     }
-    out
 }
 
 #[cfg(test)]
@@ -409,11 +543,68 @@ mod tests {
     }
 
     #[test]
-    fn non_finite_times_do_not_break_the_order() {
+    fn times_that_are_not_times_are_an_error() {
         let mut r = report();
         r.decisions[0].at = opmodel::Seconds(f64::NAN);
+        let e = events(&header(), &r).unwrap_err();
+        assert!(matches!(e, LogError::Report(_)) && e.to_string().contains("decision 0"), "{e}");
+        let mut r = report();
         r.roots[1].started = opmodel::Seconds(f64::NEG_INFINITY);
+        let e = events(&header(), &r).unwrap_err();
+        assert!(e.to_string().contains("root 1 started"), "{e}");
+        let mut r = report();
+        r.commands[1].dispatched = opmodel::Seconds(-1.0);
+        assert!(matches!(events(&header(), &r), Err(LogError::Report(_))));
+    }
+
+    /// The lines made with the rollouts in a spill are those made with the
+    /// rollouts in the report.
+    #[test]
+    fn rollouts_from_a_spill_make_the_same_log() {
+        let held = events(&header(), &report()).unwrap();
+        let mut r = report();
+        let mut spill = Spill::new().unwrap();
+        for (k, d) in r.decisions.iter_mut().enumerate() {
+            spill.push(k, &std::mem::take(&mut d.rollout_records));
+        }
+        let mut streamed = Vec::new();
+        for_each_line(&header(), &r, Some(&mut spill), &mut |l| {
+            streamed.push(l);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(streamed, held);
+        // Without the spill the rollouts are missing: an error, not a short log.
+        let e = events(&header(), &r).unwrap_err();
+        assert!(e.to_string().contains("decision 0 recorded 2 rollouts but 0"), "{e}");
+    }
+
+    #[test]
+    fn long_labels_are_truncated_and_long_header_names_refused() {
+        let mut r = report();
+        r.decisions[0].candidates[0].instance = "i".repeat(5000);
         let lines = events(&header(), &r).unwrap();
-        assert!(lines.windows(2).all(|w| w[0].t <= w[1].t));
+        let Event::Decision { candidates, .. } = &lines[2].event else { panic!("{:?}", lines[2]) };
+        assert!(candidates[0].instance.len() <= crate::LABEL_CAP);
+        assert!(candidates[0].instance.ends_with('…'));
+        let mut h = header();
+        h.trial = "t".repeat(crate::NAME_CAP + 1);
+        let e = events(&h, &report()).unwrap_err();
+        assert!(matches!(e, LogError::HeaderName { field: "header.trial", .. }), "{e}");
+    }
+
+    #[test]
+    fn the_writer_stops_at_the_first_error_of_its_output() {
+        let mut n = 0;
+        let e = for_each_line(&header(), &report(), None, &mut |_| {
+            n += 1;
+            if n == 3 {
+                Err(LogError::Write(std::io::Error::other("disk full")))
+            } else {
+                Ok(())
+            }
+        })
+        .unwrap_err();
+        assert!(matches!(e, LogError::Write(_)) && n == 3, "{e}");
     }
 }

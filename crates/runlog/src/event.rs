@@ -39,6 +39,28 @@ pub struct LogLine {
     pub event: Event,
 }
 
+impl LogLine {
+    /// The line's deterministic part: the same line without its wall-clock
+    /// figures (the `wall` field set). Two runs with the same seed and
+    /// settings (and no planning deadline) give logs whose lines have equal
+    /// deterministic parts.
+    pub fn deterministic(mut self) -> LogLine {
+        if let Event::Decision { wall, .. } = &mut self.event {
+            *wall = None;
+        }
+        self
+    }
+}
+
+/// The wall-clock figures of a decision: they differ from run to run, so
+/// they stand apart from the line's deterministic part.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    /// Planner wall time, s (0 when not planned).
+    #[serde(with = "num")]
+    pub planning_s: f64,
+}
+
 /// A candidate at a decision, as logged.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Candidate {
@@ -144,13 +166,14 @@ pub enum Event {
         chosen: usize,
         /// How it was chosen.
         by: ChoiceBy,
-        /// Planner wall time, s (0 when not planned).
-        #[serde(with = "num")]
-        planning_s: f64,
-        /// Rollouts the planner ran.
+        /// Rollouts the planner ran (0 when not planned).
         rollouts: u32,
         /// Rollouts recorded: the `rollout` lines that follow this one.
         recorded: usize,
+        /// Wall-clock figures: not part of the line's deterministic part
+        /// (always written; absent after [`LogLine::deterministic`]).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        wall: Option<Wall>,
     },
     /// One rollout of the planner call behind a decision.
     Rollout {
@@ -418,7 +441,7 @@ mod tests {
     /// One event of every type, in [`EVENT_TYPES`] order.
     fn samples() -> Vec<Event> {
         vec![
-            Event::Run { schema_version: 1, producer: "p".into(), header: RunHeader::default() },
+            Event::Run { schema_version: 2, producer: "p".into(), header: RunHeader::default() },
             Event::RootSubmitted { root: 0, task: json!(1), label: "1".into(), state: json!(0) },
             Event::EventRoot { root: 0, task: json!(1), label: "1".into(), state: json!(0) },
             Event::Decision {
@@ -429,9 +452,9 @@ mod tests {
                 candidates: vec![Candidate { instance: "m".into(), q: 0.0, visits: 0 }],
                 chosen: 0,
                 by: ChoiceBy::First,
-                planning_s: 0.0,
                 rollouts: 0,
                 recorded: 0,
+                wall: Some(Wall { planning_s: 0.5 }),
             },
             Event::Rollout {
                 decision: 0,
@@ -482,6 +505,24 @@ mod tests {
             let v = serde_json::to_value(line(0.0, e.clone())).unwrap();
             assert_eq!(v["type"], kind);
             assert_eq!(serde_json::from_value::<LogLine>(v).unwrap().event, *e);
+        }
+    }
+
+    #[test]
+    fn the_deterministic_part_drops_only_the_wall_figures() {
+        for e in samples() {
+            let l = line(1.5, e);
+            let text = serde_json::to_string(&l).unwrap();
+            let det = serde_json::to_string(&l.clone().deterministic()).unwrap();
+            if matches!(l.event, Event::Decision { .. }) {
+                assert!(text.ends_with(r#","wall":{"planning_s":0.5}}"#), "{text}");
+                assert_eq!(det, text.replace(r#","wall":{"planning_s":0.5}"#, ""));
+                // Without its wall figures the line still reads back.
+                let back: LogLine = serde_json::from_str(&det).unwrap();
+                assert_eq!(back, l.deterministic());
+            } else {
+                assert_eq!(det, text);
+            }
         }
     }
 

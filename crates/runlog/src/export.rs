@@ -106,54 +106,68 @@ fn mcap_err(e: mcap::McapError) -> LogError {
     LogError::Mcap(Box::new(e))
 }
 
-/// Write `lines` (a log, in order) as an MCAP file to `out`: uncompressed
-/// chunks, JSON messages on channels with `jsonschema` schemas, log time =
+/// Writes a log as an MCAP file one line at a time: uncompressed chunks,
+/// JSON messages on channels with `jsonschema` schemas, log time =
 /// simulated time. The header's fields also go into a metadata record
-/// named `run`. Returns the message counts.
-pub fn write_mcap<D: Domain, W: Write + Seek>(
-    out: W,
-    lines: &[LogLine],
-    extra: &[StateChannel<'_, D>],
-) -> Result<McapSummary, LogError> {
-    for (k, c) in extra.iter().enumerate() {
-        let taken = BUILTIN_TOPICS.contains(&c.topic.as_str())
-            || extra[..k].iter().any(|o| o.topic == c.topic);
-        if taken || c.topic.is_empty() {
-            let what = if taken { "the topic is taken" } else { "the topic is empty" };
-            return Err(LogError::Channel { topic: c.topic.clone(), what: what.into() });
+/// named `run`. Only the current chunk is held in memory.
+pub struct McapWriter<'c, 'a, D: Domain, W: Write + Seek> {
+    w: mcap::Writer<W>,
+    extra: &'c [StateChannel<'a, D>],
+    /// (topic, channel id, last sequence number); empty until the first line.
+    channels: Vec<(String, u16, u32)>,
+    buf: Vec<u8>,
+}
+
+impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
+    /// A writer to `out`, with the built-in channels and `extra`.
+    pub fn new(out: W, extra: &'c [StateChannel<'a, D>]) -> Result<Self, LogError> {
+        for (k, c) in extra.iter().enumerate() {
+            let taken = BUILTIN_TOPICS.contains(&c.topic.as_str())
+                || extra[..k].iter().any(|o| o.topic == c.topic);
+            if taken || c.topic.is_empty() {
+                let what = if taken { "the topic is taken" } else { "the topic is empty" };
+                return Err(LogError::Channel { topic: c.topic.clone(), what: what.into() });
+            }
         }
-    }
-    let options = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .library(format!("{PRODUCER} ({})", mcap::LIBRARY_IDENTIFIER));
-    let mut w = options.create(out).map_err(mcap_err)?;
-    if let Some(LogLine { event: Event::Run { schema_version, producer, header }, .. }) =
-        lines.first()
-    {
-        let mut m = BTreeMap::new();
-        m.insert("schema_version".to_string(), schema_version.to_string());
-        m.insert("producer".to_string(), producer.clone());
-        m.insert("trial".to_string(), header.trial.clone());
-        m.insert("name".to_string(), header.name.clone());
-        m.insert("seed".to_string(), header.seed.to_string());
-        m.insert("domain".to_string(), header.domain.clone());
-        m.insert("settings".to_string(), header.settings.to_string());
-        w.write_metadata(&Metadata { name: "run".into(), metadata: m }).map_err(mcap_err)?;
+        let options = mcap::WriteOptions::new()
+            .compression(None)
+            .profile("")
+            .library(format!("{PRODUCER} ({})", mcap::LIBRARY_IDENTIFIER));
+        let w = options.create(out).map_err(mcap_err)?;
+        Ok(McapWriter { w, extra, channels: Vec::new(), buf: Vec::with_capacity(512) })
     }
 
-    let mut channels = Vec::new(); // (topic, id, next sequence, count)
-    for topic in BUILTIN_TOPICS {
-        let schema = builtin_schema(topic);
-        let id = add(&mut w, topic, &format!("runlog{}", topic.replace('/', ".")), &schema)?;
-        channels.push((topic.to_string(), id, 0u32));
+    /// The metadata (from the header, if the log opens with one) and the
+    /// channels, before the first message.
+    fn start(&mut self, first: Option<&LogLine>) -> Result<(), LogError> {
+        if let Some(Event::Run { schema_version, producer, header }) = first.map(|l| &l.event) {
+            let mut m = BTreeMap::new();
+            m.insert("schema_version".to_string(), schema_version.to_string());
+            m.insert("producer".to_string(), producer.clone());
+            m.insert("trial".to_string(), header.trial.clone());
+            m.insert("name".to_string(), header.name.clone());
+            m.insert("seed".to_string(), header.seed.to_string());
+            m.insert("domain".to_string(), header.domain.clone());
+            m.insert("settings".to_string(), header.settings.to_string());
+            self.w
+                .write_metadata(&Metadata { name: "run".into(), metadata: m })
+                .map_err(mcap_err)?;
+        }
+        for topic in BUILTIN_TOPICS {
+            let schema = builtin_schema(topic);
+            let id =
+                add(&mut self.w, topic, &format!("runlog{}", topic.replace('/', ".")), &schema)?;
+            self.channels.push((topic.to_string(), id, 0u32));
+        }
+        for c in self.extra {
+            let id = add(&mut self.w, &c.topic, &c.schema_name, &c.schema)?;
+            self.channels.push((c.topic.clone(), id, 0u32));
+        }
+        Ok(())
     }
-    for c in extra {
-        let id = add(&mut w, &c.topic, &c.schema_name, &c.schema)?;
-        channels.push((c.topic.clone(), id, 0u32));
-    }
-    let mut send = |w: &mut mcap::Writer<W>, k: usize, t: f64, data: &[u8]| {
-        let (_, channel_id, seq) = &mut channels[k];
+
+    fn send(&mut self, k: usize, t: f64) -> Result<(), LogError> {
+        let (_, channel_id, seq) = &mut self.channels[k];
         *seq += 1;
         let time = log_time(t);
         let header = MessageHeader {
@@ -162,35 +176,66 @@ pub fn write_mcap<D: Domain, W: Write + Seek>(
             log_time: time,
             publish_time: time,
         };
-        w.write_to_known_channel(&header, data).map_err(mcap_err)
-    };
-    let mut buf = Vec::with_capacity(512);
-    for l in lines {
+        self.w.write_to_known_channel(&header, &self.buf).map_err(mcap_err)
+    }
+
+    /// Write one line (lines in log order), and the extra channels' messages
+    /// from the state it carries.
+    pub fn write(&mut self, l: &LogLine) -> Result<(), LogError> {
+        if self.channels.is_empty() {
+            self.start(Some(l))?;
+        }
         let k = BUILTIN_TOPICS.iter().position(|&t| t == topic(&l.event)).unwrap_or(0);
-        buf.clear();
-        serde_json::to_writer(&mut buf, l)
-            .map_err(|source| LogError::Encode { what: format!("log line {}", l.seq), source })?;
-        send(&mut w, k, l.t, &buf)?;
-        let Some(state) = l.event.state().filter(|_| !extra.is_empty()) else { continue };
-        let state = D::State::deserialize(state)
-            .map_err(|source| LogError::State { seq: l.seq, source })?;
-        for (j, c) in extra.iter().enumerate() {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, l)
+            .map_err(|cause| LogError::Encode { what: format!("log line {}", l.seq), cause })?;
+        self.send(k, l.t)?;
+        let Some(state) = l.event.state().filter(|_| !self.extra.is_empty()) else {
+            return Ok(());
+        };
+        let state =
+            D::State::deserialize(state).map_err(|cause| LogError::State { seq: l.seq, cause })?;
+        for (j, c) in self.extra.iter().enumerate() {
             if let Some(v) = c.extract(&state) {
-                buf.clear();
-                serde_json::to_writer(&mut buf, &v).map_err(|source| LogError::Encode {
+                self.buf.clear();
+                serde_json::to_writer(&mut self.buf, &v).map_err(|cause| LogError::Encode {
                     what: format!("the {} message of log line {}", c.topic, l.seq),
-                    source,
+                    cause,
                 })?;
-                send(&mut w, BUILTIN_TOPICS.len() + j, l.t, &buf)?;
+                self.send(BUILTIN_TOPICS.len() + j, l.t)?;
             }
         }
+        Ok(())
     }
-    w.finish().map_err(mcap_err)?;
-    let mut out = w.into_inner();
-    out.flush().map_err(LogError::Write)?;
-    Ok(McapSummary {
-        messages: channels.into_iter().map(|(topic, _, n)| (topic, u64::from(n))).collect(),
-    })
+
+    /// Finish the file (summary, indexes) and return the message counts.
+    pub fn finish(mut self) -> Result<McapSummary, LogError> {
+        if self.channels.is_empty() {
+            self.start(None)?; // an empty log still gets its channels
+        }
+        self.w.finish().map_err(mcap_err)?;
+        let mut out = self.w.into_inner();
+        out.flush().map_err(LogError::Write)?;
+        Ok(McapSummary {
+            messages: self
+                .channels
+                .into_iter()
+                .map(|(topic, _, n)| (topic, u64::from(n)))
+                .collect(),
+        })
+    }
+}
+
+/// Write `lines` (a log, in order) as an MCAP file to `out` (see
+/// [`McapWriter`]). Returns the message counts.
+pub fn write_mcap<D: Domain, W: Write + Seek>(
+    out: W,
+    lines: &[LogLine],
+    extra: &[StateChannel<'_, D>],
+) -> Result<McapSummary, LogError> {
+    let mut w = McapWriter::new(out, extra)?;
+    lines.iter().try_for_each(|l| w.write(l))?;
+    w.finish()
 }
 
 /// Write `lines` as an MCAP file at `path` (see [`write_mcap`]).
@@ -199,10 +244,10 @@ pub fn save_mcap<D: Domain>(
     lines: &[LogLine],
     extra: &[StateChannel<'_, D>],
 ) -> Result<McapSummary, LogError> {
-    let file = |source| LogError::File { path: path.to_path_buf(), source };
+    let file = |cause| LogError::File { path: path.to_path_buf(), cause };
     let f = File::create(path).map_err(file)?;
     write_mcap(BufWriter::new(f), lines, extra).map_err(|e| match e {
-        LogError::Write(source) => file(source),
+        LogError::Write(cause) => file(cause),
         e => e,
     })
 }
@@ -214,7 +259,7 @@ fn add<W: Write + Seek>(
     schema: &Value,
 ) -> Result<u16, LogError> {
     let data = serde_json::to_vec(schema)
-        .map_err(|source| LogError::Encode { what: format!("the schema of {topic}"), source })?;
+        .map_err(|cause| LogError::Encode { what: format!("the schema of {topic}"), cause })?;
     let schema_id = w.add_schema(schema_name, "jsonschema", &data).map_err(mcap_err)?;
     w.add_channel(schema_id, topic, "json", &BTreeMap::new()).map_err(mcap_err)
 }

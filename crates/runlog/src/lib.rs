@@ -14,6 +14,15 @@
 //! * an MCAP export of the same lines, with JSON-schema channels, plus extra
 //!   channels a caller derives from the domain's state through closures.
 //!
+//! Both are written and read as streams: [`for_each_line`] makes the lines
+//! one at a time (a run's rollouts can wait in a [`Spill`], a temporary
+//! file fed by the actor's rollout sink, instead of the report), the
+//! writers ([`JsonlFile`], [`McapWriter`]) take one line at a time, and
+//! [`LineReader`] reads one at a time, checking the schema's rules (line
+//! order, counts, the trailer, caps on names: `SCHEMA.md`, "Rules").
+//! [`LogLine::deterministic`] drops a line's wall-clock figures, so that
+//! logs of the same seed compare equal.
+//!
 //! It must not know about any concrete domain, robot, simulator, viewer or
 //! command line: it is generic over [`opmodel::Domain`] and needs only that
 //! the domain's data serialise with serde. Domain-specific channels (a
@@ -33,31 +42,42 @@
 //! # Ok(()) }
 //! ```
 
+mod check;
 mod collect;
 mod error;
 mod event;
 mod export;
 mod jsonl;
+mod limits;
+mod spill;
 #[cfg(test)]
 mod toy;
 
-pub use collect::{events, PRODUCER};
+pub use collect::{events, for_each_line, PRODUCER};
 pub use error::LogError;
-pub use event::{Candidate, Event, LogLine, RunHeader, Signature, EVENT_TYPES};
+pub use event::{Candidate, Event, LogLine, RunHeader, Signature, Wall, EVENT_TYPES};
 pub use export::{
-    builtin_schema, log_time, save_mcap, topic, write_mcap, McapSummary, StateChannel,
+    builtin_schema, log_time, save_mcap, topic, write_mcap, McapSummary, McapWriter, StateChannel,
     BUILTIN_TOPICS, TOPIC_COMMANDS, TOPIC_DECISIONS, TOPIC_ROLLOUTS, TOPIC_ROOTS, TOPIC_RUN,
     TOPIC_STATE,
 };
-pub use jsonl::{load_jsonl, read_jsonl, save_jsonl, write_jsonl, LineReader};
+pub use jsonl::{
+    load_jsonl, open_jsonl, read_jsonl, save_jsonl, write_jsonl, JsonlFile, JsonlWriter, LineReader,
+};
+pub use limits::{LABEL_CAP, MAX_LINE_BYTES, MESSAGE_CAP, NAME_CAP};
+pub use spill::Spill;
 
 use std::path::{Path, PathBuf};
 
-/// The version of the log schema this crate writes and reads. It changes
-/// when a line type is added, or a line's meaning changes, or a field is
-/// removed, renamed or retyped; fields may be added without a change
-/// (readers ignore fields they do not know).
-pub const SCHEMA_VERSION: u32 = 1;
+/// The version of the log schema this crate writes. It changes when a line
+/// type is added, or a line's meaning changes, or a field is removed,
+/// renamed or retyped; fields may be added without a change (readers
+/// ignore fields they do not know).
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// The schema versions this crate reads (version 1 kept the planner's wall
+/// time in the decision line; such logs are refused, see `SCHEMA.md`).
+pub const ACCEPTED_VERSIONS: [u32; 1] = [SCHEMA_VERSION];
 
 /// The file for one of several runs written under one name: the tag goes
 /// before the extension (`logs/run.jsonl` and `1.1` give

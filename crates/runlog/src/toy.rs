@@ -77,6 +77,7 @@ fn command(id: u64, root: usize, c: ToyCommand, dispatched: f64, ended: f64) -> 
         ended: Some(Seconds(ended)),
         ok: Some(true),
         timed_out: false,
+        refused: None,
     }
 }
 

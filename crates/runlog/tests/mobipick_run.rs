@@ -105,6 +105,37 @@ fn the_log_of_a_real_run_round_trips() {
     assert_eq!(*utility, r.utility());
 }
 
+/// A run whose rollouts go through the actor's rollout sink into a spill
+/// (as `rae run --log` does) logs the same lines as one that keeps them in
+/// its report, but for the wall-clock figures.
+#[test]
+fn a_streamed_run_logs_what_a_held_one_does() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/3.1-arm-failed.toml");
+    let sc = Scenario::load(&path).expect("the scenario loads");
+    let opts =
+        simrobot::RunOptions { record_rollouts: true, rollouts: Some(200), ..Default::default() };
+    let header = RunHeader { trial: sc.trial.clone(), seed: sc.seed, ..Default::default() };
+    let held = simrobot::run(&sc, &opts).expect("the trial runs");
+    let held = runlog::events(&header, &held.report).expect("the report logs");
+    let mut spill = runlog::Spill::new().expect("a spill");
+    let streamed =
+        simrobot::TrialRun::streamed(&sc, &opts, &mut |_| {}, &mut |k, rs| spill.push(k, &rs))
+            .expect("the trial runs");
+    assert!(streamed.report.decisions.iter().all(|d| d.rollout_records.is_empty()));
+    assert!(streamed.report.decisions.iter().any(|d| d.recorded > 0));
+    let mut lines = Vec::new();
+    runlog::for_each_line(&header, &streamed.report, Some(&mut spill), &mut |l| {
+        lines.push(l);
+        Ok(())
+    })
+    .expect("the streamed run logs");
+    assert_eq!(lines.len(), held.len());
+    assert!(count(&lines, "rollout") > 0);
+    for (a, b) in lines.into_iter().zip(held) {
+        assert_eq!(a.deterministic(), b.deterministic());
+    }
+}
+
 /// Trial 3.1: the e-stop is engaged and released while the arm works; the
 /// two events run as roots of their own, interleaved with the main root.
 #[test]

@@ -19,7 +19,7 @@ fn root() -> PathBuf {
 fn inputs() -> (Scenario, Mobipick, opmodel::Utility, Decision<Mobipick>) {
     let sc = Scenario::load(&root().join("scenarios/1.1-box-used.toml"))
         .expect("the 1.1 scenario loads");
-    let dec = Decision::load(&root().join("benches/data/decision-1.1.json"))
+    let dec = Decision::load_for(&sc.domain(), &root().join("benches/data/decision-1.1.json"))
         .expect("the saved decision loads");
     let (d, u) = (sc.domain(), sc.utility());
     (sc, d, u, dec)

@@ -15,7 +15,8 @@ use upom::Decision;
 fn main() -> Result<(), Box<dyn Error>> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let sc = Scenario::load(&root.join("scenarios/1.1-box-used.toml"))?;
-    let dec: Decision<Mobipick> = Decision::load(&root.join("benches/data/decision-1.1.json"))?;
+    let dec: Decision<Mobipick> =
+        Decision::load_for(&sc.domain(), &root.join("benches/data/decision-1.1.json"))?;
     let arg = std::env::args().nth(1).unwrap_or_else(|| "10000".to_string());
     let rollouts: u32 = arg.parse().map_err(|e| format!("rollouts `{arg}`: {e}"))?;
     let mut settings = simrobot::bench::settings_of(&sc, rollouts, 1);

@@ -141,7 +141,7 @@ impl TrialRun {
         observe: &mut dyn FnMut(&SimActor<'_>),
         sink: &mut dyn FnMut(usize, Vec<upom::RolloutRecord>),
     ) -> Result<TrialRun, ActorError> {
-        run_with(sc, opts, observe, Some(Box::new(move |k, records| sink(k, records))))
+        run_with(sc, opts, observe, Some(Box::new(sink)))
     }
 }
 

@@ -14,7 +14,8 @@ fn root() -> PathBuf {
 fn the_benchmark_decision_is_trial_1_1s_first_collection_decision() {
     let sc = Scenario::load(&root().join("scenarios/1.1-box-used.toml")).expect("scenario loads");
     let saved: Decision<Mobipick> =
-        Decision::load(&root().join("benches/data/decision-1.1.json")).expect("decision loads");
+        Decision::load_for(&sc.domain(), &root().join("benches/data/decision-1.1.json"))
+            .expect("the saved decision loads and validates");
     let fresh = simrobot::bench::first_collection_decision(&sc, sc.seed).expect("the run decides");
     assert_eq!(
         serde_json::to_string(&saved).expect("serialises"),

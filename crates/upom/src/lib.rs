@@ -13,6 +13,13 @@
 //! command nodes); a depth limit from the decision point with a per-task
 //! heuristic at the cut-off.
 //!
+//! A decision read from a file goes through [`Decision::load_for`] (or
+//! [`Decision::parse_for`]): it is parsed (errors give line, column and JSON
+//! path) and checked against the domain it will be planned with
+//! ([`Decision::validate`]: the domain's `check_*` hooks on every task,
+//! instance, command and state, finite times, and a replay of the record),
+//! so that no id out of range or impossible value reaches a body.
+//!
 //! It must not know about the actor, robots, queues or any concrete domain.
 
 mod decision;
@@ -21,9 +28,11 @@ mod settings;
 mod sim;
 mod tree;
 
-pub use decision::Decision;
-pub use plan::{plan, Answer, Candidate, RolloutEnd, RolloutRecord};
-pub use settings::{Expansion, Settings};
+pub use decision::{Decision, MAX_DECISION_BYTES};
+pub use plan::{
+    plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
+};
+pub use settings::{Expansion, Settings, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS};
 pub use sim::ucb;
 
 use thiserror::Error;
@@ -47,27 +56,81 @@ pub enum PlanError {
     #[error("planner worker: {0}")]
     Worker(String),
     /// A decision file could not be read or written.
-    #[error("decision file {path}: {source}")]
+    #[error("decision file {path}: {cause}")]
     Io {
         /// The file.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (not a `source`: the message holds it already).
+        cause: std::io::Error,
     },
-    /// A decision file is not valid JSON for this domain.
-    #[error("decision file {path}: {source}")]
+    /// A decision could not be written as JSON.
+    #[error("decision file {path}: {cause}")]
     Json {
         /// The file.
         path: String,
         /// The cause.
-        source: serde_json::Error,
+        cause: serde_json::Error,
     },
+    /// A decision file is not the JSON of a decision (or not UTF-8 text).
+    #[error("decision file {}: {}{message}", at(file, *line, *column), near(field))]
+    Parse {
+        /// The file.
+        file: String,
+        /// Line of the problem (1-based; 0 if unknown).
+        line: usize,
+        /// Column of the problem (1-based; 0 if unknown).
+        column: usize,
+        /// The JSON path of the value around it (empty: the whole text).
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A decision does not fit the domain it is planned with (an id out of
+    /// range, a number that cannot be meant, facts that contradict each other).
+    #[error("{}: `{field}`: {message}", match file { Some(f) => format!("decision file {}", at(f, *line, *column)), None => "decision".to_string() })]
+    Invalid {
+        /// The file, if the decision came from one.
+        file: Option<String>,
+        /// Line of the field's value in the file (1-based; 0 if unknown).
+        line: usize,
+        /// Column of the field's value (1-based; 0 if unknown).
+        column: usize,
+        /// The field, as a JSON path into the decision (`state.objects[7].on`).
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+}
+
+/// `file:line:column`, as far as known.
+fn at(file: &str, line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => file.to_string(),
+        (l, 0) => format!("{file}:{l}"),
+        (l, c) => format!("{file}:{l}:{c}"),
+    }
+}
+
+/// "at `field`: " before a parse error's message, when the place has a path.
+fn near(field: &str) -> String {
+    if field.is_empty() {
+        String::new()
+    } else {
+        format!("at `{field}`: ")
+    }
 }
 
 impl PlanError {
     /// Whether the error is the input's fault (an unreadable, malformed or
-    /// invalid decision file, or settings that make no sense).
+    /// invalid decision file or decision, or settings that make no sense).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, PlanError::Settings(_) | PlanError::Io { .. } | PlanError::Json { .. })
+        matches!(
+            self,
+            PlanError::Settings(_)
+                | PlanError::Io { .. }
+                | PlanError::Json { .. }
+                | PlanError::Parse { .. }
+                | PlanError::Invalid { .. }
+        )
     }
 }
