@@ -278,14 +278,7 @@ fn two_root_tasks_interleave_on_the_simulated_clock() {
 #[test]
 fn tasks_submitted_through_the_queue_from_another_thread_run() {
     let domain = jobs_domain();
-    let mut actor = Actor::new(
-        &domain,
-        Utility::efficiency(),
-        settings(Mode::First, 0),
-        SimPlatform::new(jobs_world()),
-        State::default(),
-    )
-    .expect("valid settings");
+    let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(jobs_world()));
     let queue = actor.queue();
     let sent = std::thread::spawn(move || (queue.submit(Task::Job(1)), queue.submit(Task::Job(2))))
         .join()
@@ -387,14 +380,7 @@ fn a_command_that_never_answers_times_out_in_simulated_time() {
     ])
     .with_timeout(Op(1), 5.0);
     let world = ScriptWorld::new().never(Op(1)).duration(Op(2), 2.0);
-    let mut actor = Actor::new(
-        &domain,
-        Utility::efficiency(),
-        settings(Mode::First, 0),
-        SimPlatform::new(world),
-        State::default(),
-    )
-    .expect("valid settings");
+    let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(world));
     actor.submit(Task::Go);
     actor.run_until_idle().expect("simulated run");
     assert_eq!(actor.platform().running(), 0, "the timed-out command was cancelled");
@@ -830,14 +816,7 @@ fn the_actor_runs_against_a_robot_thread_over_channels() {
         got
     });
 
-    let mut actor = Actor::new(
-        &domain,
-        Utility::efficiency(),
-        settings(Mode::First, 0),
-        platform,
-        State::default(),
-    )
-    .expect("valid settings");
+    let mut actor = actor_on(&domain, Mode::First, platform);
     actor.submit(Task::Go);
     actor.run_until_idle().expect("the robot answers every command");
     let state = actor.state().clone();
@@ -854,4 +833,201 @@ fn the_actor_runs_against_a_robot_thread_over_channels() {
     assert_eq!(state.blocked, vec![1]);
     assert_eq!(state.seen, vec![1]);
     assert!(report.problems.is_empty(), "problems {:?}", report.problems);
+}
+
+// --------------------------------------------------------------- faults ----
+
+#[test]
+fn a_command_without_deadline_is_waited_for_while_other_roots_time_out_and_go_on() {
+    let domain = TestDomain::new(vec![
+        ops_method("slow", Task::Job(1), &[11]),
+        ops_method("stall", Task::Job(2), &[21]),
+        ops_method("backup", Task::Job(2), &[22]),
+    ])
+    .with_timeout(Op(11), f64::INFINITY)
+    .with_timeout(Op(21), 5.0);
+    let world = ScriptWorld::new().duration(Op(11), 100.0).never(Op(21));
+    let run = run_first(&domain, world, &[Task::Job(1), Task::Job(2)]);
+    let r = &run.report;
+    assert_eq!(commands(r), vec![Op(11), Op(21), Op(22)]);
+    assert_eq!(command_oks(r), vec![Some(true), Some(false), Some(true)]);
+    assert!(!r.commands[0].timed_out && r.commands[1].timed_out);
+    assert_eq!(r.commands[0].ended, Some(Seconds(100.0)));
+    assert_eq!(r.roots[0].outcome, Some(Ok(())));
+    assert_eq!(r.roots[1].outcome, Some(Ok(())));
+    assert_eq!(r.finished_at(), Seconds(100.0));
+    assert!(r.problems.is_empty(), "problems {:?}", r.problems);
+}
+
+#[test]
+fn a_command_without_deadline_that_nothing_can_answer_ends_its_root_with_a_problem() {
+    let domain = TestDomain::new(vec![
+        ops_method("stall", Task::Go, &[1]),
+        ops_method("backup", Task::Go, &[2]),
+    ])
+    .with_timeout(Op(1), f64::INFINITY);
+    let run = run_first(&domain, ScriptWorld::new().never(Op(1)), &[Task::Go]);
+    let r = &run.report;
+    assert_eq!(commands(r), vec![Op(1)]);
+    assert_eq!(command_oks(r), vec![None], "it never answered");
+    assert!(matches!(r.roots[0].outcome, Some(Err(_))), "{:?}", r.roots[0].outcome);
+    assert_eq!(r.problems, vec![Problem::Stalled { root: 0, command: "Op(1)".into() }]);
+}
+
+#[test]
+fn over_channels_a_command_without_deadline_is_waited_for() {
+    let domain = TestDomain::new(vec![ops_method("one", Task::Go, &[1])])
+        .with_default_timeout(f64::INFINITY);
+    let (platform, link) = ChannelPlatform::<TestDomain>::new();
+    let robot = std::thread::spawn(move || {
+        let (id, _) = link.commands.recv().expect("one command");
+        std::thread::sleep(std::time::Duration::from_millis(30));
+        let _ = link.status.send(Status::Done { id, ok: true, observations: vec![] });
+    });
+    let report = run_on(&domain, Mode::First, platform, &[Task::Go]);
+    robot.join().expect("robot thread");
+    assert_eq!(report.roots[0].outcome, Some(Ok(())));
+    assert_eq!(command_oks(&report), vec![Some(true)]);
+}
+
+fn refusal_domain() -> TestDomain {
+    TestDomain::new(vec![
+        drive_method("drive", Task::Go, &[1, 2]),
+        ops_method("job", Task::Job(1), &[11, 12]),
+    ])
+}
+
+#[test]
+fn a_refused_command_fails_and_retry_takes_the_next_instance_while_other_roots_go_on() {
+    for late in [false, true] {
+        let mut platform = Faulty::new(ScriptWorld::new());
+        if late {
+            platform.refuse_late.push(Drive(1));
+        } else {
+            platform.refuse.push(Drive(1));
+        }
+        let report = run_on(&refusal_domain(), Mode::First, platform, &[Task::Go, Task::Job(1)]);
+        // Refused at dispatch, the root tries its next route at once; refused
+        // later, job 1 has dispatched its first command meanwhile.
+        let (why, order) = if late {
+            ("busy", [Drive(1), Op(11), Drive(2), Op(12)])
+        } else {
+            ("arm not ready", [Drive(1), Drive(2), Op(11), Op(12)])
+        };
+        assert_eq!(commands(&report), order, "late {late}");
+        let refused: Vec<_> = report.commands.iter().map(|c| c.refused.as_deref()).collect();
+        assert_eq!(refused, vec![Some(why), None, None, None]);
+        assert!(report.commands[1..].iter().all(|c| c.ok == Some(true)));
+        assert_eq!(report.commands[0].ok, Some(false));
+        assert_eq!(report.commands[0].ended, Some(Seconds(0.0)));
+        assert!(!report.commands[0].timed_out);
+        assert_eq!(report.roots[0].outcome, Some(Ok(())));
+        assert_eq!(report.roots[1].outcome, Some(Ok(())));
+        assert_eq!(routes(&report.roots[0].record.entries), vec![1, 2]);
+        assert_eq!(
+            report.problems,
+            vec![Problem::Refused { root: 0, command: "Drive(1)".into(), why: why.into() }]
+        );
+    }
+}
+
+#[test]
+fn a_lost_link_ends_the_run_and_every_root_keeps_what_it_did_and_says_why() {
+    let domain = TestDomain::new(vec![
+        ops_method("long", Task::Job(1), &[11]),
+        ops_method("pair", Task::Job(2), &[21, 22]),
+        ops_method("short", Task::Job(3), &[31]),
+    ]);
+    let world = ScriptWorld::new().duration(Op(11), 5.0).duration(Op(31), 0.5);
+    for cut in [Cut::AtDispatch(Op(22)), Cut::AfterEnded(2)] {
+        let mut platform = Faulty::new(world.clone());
+        platform.cut = cut;
+        let mut actor = actor_on(&domain, Mode::First, platform);
+        for job in 1..=3 {
+            actor.submit(Task::Job(job));
+        }
+        let err = actor.run_until_idle().err();
+        assert!(
+            matches!(err, Some(ActorError::Platform(PlatformError::Disconnected(_)))),
+            "{cut:?}: {err:?}"
+        );
+        assert!(actor.queue().submit(Task::Job(3)), "the actor still takes tasks");
+        assert!(actor.step().is_err(), "{cut:?}: the link stays down");
+        let r = actor.into_report();
+        assert_eq!(r.roots.len(), 4);
+        assert!(r.roots.iter().all(|root| root.outcome.is_some()), "{cut:?}");
+        assert!(matches!(r.roots[3].outcome, Some(Err(_))), "{cut:?}");
+        assert_eq!(r.roots[2].outcome, Some(Ok(())), "done before the cut: {cut:?}");
+        assert!(matches!(r.roots[0].outcome, Some(Err(_))), "{cut:?}");
+        assert!(matches!(r.roots[1].outcome, Some(Err(_))), "{cut:?}");
+        let kept: Vec<_> = r.roots[1].record.commands().map(|c| (c.command, c.ok)).collect();
+        assert_eq!(kept, vec![(Op(21), true)], "{cut:?}");
+        assert_eq!(commands(&r)[..3], [Op(11), Op(21), Op(31)], "{cut:?}");
+        assert_eq!(r.commands[0].ok, None, "{cut:?}: it never answered");
+        let lost = r.problems.iter().filter(|p| matches!(p, Problem::Disconnected { .. }));
+        assert!(lost.count() >= 1, "{cut:?}: {:?}", r.problems);
+    }
+}
+
+#[test]
+fn a_nan_timeout_fails_its_command_at_once_with_a_problem() {
+    let domain = TestDomain::new(vec![
+        ops_method("odd", Task::Go, &[1]),
+        ops_method("backup", Task::Go, &[2]),
+    ])
+    .with_timeout(Op(1), f64::NAN);
+    let run = run_first(&domain, ScriptWorld::new(), &[Task::Go]);
+    let r = &run.report;
+    assert_eq!(commands(r), vec![Op(1), Op(2)]);
+    assert_eq!(command_oks(r), vec![Some(false), Some(true)]);
+    assert_eq!(run.world.started, vec![(Op(2), 0.0)], "Op(1) never went to the robot");
+    assert_eq!(r.roots[0].outcome, Some(Ok(())));
+    assert_eq!(r.problems.len(), 1, "{:?}", r.problems);
+    assert!(
+        matches!(&r.problems[0], Problem::InvalidTimeout { root: 0, command, .. } if command == "Op(1)"),
+        "{:?}",
+        r.problems
+    );
+}
+
+#[test]
+fn a_panicking_timeout_fails_its_command_at_once_with_a_problem() {
+    let domain = TestDomain::new(vec![
+        ops_method("odd", Task::Go, &[1]),
+        ops_method("backup", Task::Go, &[2]),
+    ])
+    .with_panicking_timeout(Op(1));
+    let run = run_first(&domain, ScriptWorld::new(), &[Task::Go]);
+    let r = &run.report;
+    assert_eq!(command_oks(r), vec![Some(false), Some(true)]);
+    assert_eq!(run.world.started, vec![(Op(2), 0.0)], "Op(1) never went to the robot");
+    assert_eq!(r.roots[0].outcome, Some(Ok(())));
+    assert!(r.commands[0].refused.as_deref().is_some_and(|why| why.contains("no timeout for")));
+    assert_eq!(
+        r.problems,
+        vec![Problem::Panic {
+            root: 0,
+            method: "timeout of Op(1)".into(),
+            message: "no timeout for Op(1)".into()
+        }]
+    );
+}
+
+#[test]
+fn a_negative_timeout_counts_as_zero() {
+    for timeout in [-5.0, f64::NEG_INFINITY] {
+        let domain = TestDomain::new(vec![
+            ops_method("hasty", Task::Go, &[1]),
+            ops_method("backup", Task::Go, &[2]),
+        ])
+        .with_timeout(Op(1), timeout);
+        let run = run_first(&domain, ScriptWorld::new(), &[Task::Go]);
+        let r = &run.report;
+        assert!(r.commands[0].timed_out, "{timeout}");
+        assert_eq!(r.commands[0].ended, Some(Seconds(0.0)));
+        assert_eq!(command_oks(r), vec![Some(false), Some(true)]);
+        assert_eq!(r.roots[0].outcome, Some(Ok(())));
+        assert_eq!(r.finished_at(), Seconds(1.0));
+        assert!(r.problems.is_empty(), "{:?}", r.problems);
+    }
 }

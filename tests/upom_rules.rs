@@ -648,10 +648,16 @@ fn workers_rollouts_and_deadlines_have_upper_bounds() {
     for s in bad {
         match plan(&d, &Utility::efficiency(), &fresh(Task::Pick(3)), &s) {
             Err(PlanError::Settings(msg)) => assert!(msg.contains(", "), "names its range: {msg}"),
-            other => panic!("{s:?}: expected PlanError::Settings, got {:?}", other.map(|a| a.rollouts)),
+            other => {
+                panic!("{s:?}: expected PlanError::Settings, got {:?}", other.map(|a| a.rollouts))
+            }
         }
     }
-    let fine = Settings { workers: upom::MAX_WORKERS, rollouts: Some(upom::MAX_WORKERS as u32), ..Settings::default() };
+    let fine = Settings {
+        workers: upom::MAX_WORKERS,
+        rollouts: Some(upom::MAX_WORKERS as u32),
+        ..Settings::default()
+    };
     assert!(fine.problem().is_none());
 }
 

@@ -72,6 +72,8 @@ pub struct TestDomain {
     pub methods: Vec<Method<TestDomain>>,
     model: Model,
     timeouts: Vec<(Cmd, f64)>,
+    /// A command whose timeout panics (a domain bug).
+    timeout_panics: Option<Cmd>,
     default_timeout: f64,
     rewards: Vec<(Cmd, f64)>,
 }
@@ -83,6 +85,7 @@ impl TestDomain {
             methods,
             model: Box::new(|_, _, _| Sampled::success(1.0)),
             timeouts: Vec::new(),
+            timeout_panics: None,
             default_timeout: 600.0,
             rewards: Vec::new(),
         }
@@ -100,6 +103,12 @@ impl TestDomain {
     /// The actor's timeout for one command.
     pub fn with_timeout(mut self, command: Cmd, seconds: f64) -> Self {
         self.timeouts.push((command, seconds));
+        self
+    }
+
+    /// Asking for `command`'s timeout panics.
+    pub fn with_panicking_timeout(mut self, command: Cmd) -> Self {
+        self.timeout_panics = Some(command);
         self
     }
 
@@ -150,6 +159,7 @@ impl Domain for TestDomain {
     }
 
     fn timeout(&self, command: &Cmd) -> Seconds {
+        assert!(self.timeout_panics != Some(*command), "no timeout for {command:?}");
         Seconds(lookup(&self.timeouts, command).unwrap_or(self.default_timeout))
     }
 }
@@ -344,6 +354,23 @@ pub fn run_first(domain: &TestDomain, world: ScriptWorld, roots: &[Task]) -> Run
     )
 }
 
+/// An actor in `mode` (seed 0) on `platform`, with the efficiency utility,
+/// from a default state.
+pub fn actor_on<P: Platform<TestDomain>>(
+    domain: &TestDomain,
+    mode: Mode,
+    platform: P,
+) -> Actor<'_, TestDomain, P> {
+    Actor::new(
+        domain,
+        opmodel::Utility::efficiency(),
+        settings(mode, 0),
+        platform,
+        State::default(),
+    )
+    .expect("valid actor settings")
+}
+
 /// Run a platform to the end.
 pub fn run_on<P: Platform<TestDomain>>(
     domain: &TestDomain,
@@ -351,14 +378,7 @@ pub fn run_on<P: Platform<TestDomain>>(
     platform: P,
     roots: &[Task],
 ) -> RunReport<TestDomain> {
-    let mut actor = Actor::new(
-        domain,
-        opmodel::Utility::efficiency(),
-        settings(mode, 0),
-        platform,
-        State::default(),
-    )
-    .expect("valid actor settings");
+    let mut actor = actor_on(domain, mode, platform);
     for &r in roots {
         actor.submit(r);
     }
@@ -410,4 +430,95 @@ pub fn chosen_methods(domain: &TestDomain, entries: &[Entry<TestDomain>]) -> Vec
         .iter()
         .map(|i| domain.methods[i.method.0 as usize].name().to_string())
         .collect()
+}
+
+/// When a [`Faulty`] platform's link goes down.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cut {
+    /// Never.
+    Never,
+    /// When the actor dispatches this command.
+    AtDispatch(Cmd),
+    /// When the actor next waits once this many commands have ended.
+    AfterEnded(usize),
+}
+
+/// A simulated platform with faults: it refuses some commands outright at
+/// dispatch, refuses others later (from `wait`, as a robot that first took
+/// the command), and can lose its link.
+pub struct Faulty {
+    /// The simulated robot behind the faults.
+    pub sim: Sim,
+    /// Commands refused at dispatch (each once).
+    pub refuse: Vec<Cmd>,
+    /// Commands taken, then refused at the next wait (each once).
+    pub refuse_late: Vec<Cmd>,
+    /// When the link goes down (for good).
+    pub cut: Cut,
+    late: Vec<(rae::CommandId, Cmd)>,
+    ended: usize,
+    down: bool,
+}
+
+impl Faulty {
+    /// No faults yet over `world`.
+    pub fn new(world: ScriptWorld) -> Self {
+        Faulty {
+            sim: SimPlatform::new(world),
+            refuse: Vec::new(),
+            refuse_late: Vec::new(),
+            cut: Cut::Never,
+            late: Vec::new(),
+            ended: 0,
+            down: false,
+        }
+    }
+}
+
+fn take(list: &mut Vec<Cmd>, command: &Cmd) -> bool {
+    let found = list.iter().position(|c| c == command);
+    found.map(|k| list.remove(k)).is_some()
+}
+
+impl Platform<TestDomain> for Faulty {
+    fn now(&self) -> Seconds {
+        self.sim.now()
+    }
+
+    fn dispatch(&mut self, id: rae::CommandId, command: &Cmd) -> Result<(), rae::PlatformError> {
+        self.down |= self.cut == Cut::AtDispatch(*command);
+        if self.down {
+            return Err(rae::PlatformError::Disconnected("cable pulled".into()));
+        }
+        if take(&mut self.refuse, command) {
+            return Err(rae::PlatformError::Refused { id: id.0, why: "arm not ready".into() });
+        }
+        if take(&mut self.refuse_late, command) {
+            self.late.push((id, *command));
+            return Ok(());
+        }
+        self.sim.dispatch(id, command)
+    }
+
+    fn cancel(&mut self, id: rae::CommandId) {
+        self.sim.cancel(id)
+    }
+
+    fn wait(
+        &mut self,
+        until: Seconds,
+    ) -> Result<Option<rae::Status<TestDomain>>, rae::PlatformError> {
+        self.down |= self.cut == Cut::AfterEnded(self.ended);
+        if self.down {
+            return Err(rae::PlatformError::Disconnected("cable pulled".into()));
+        }
+        if let Some((id, _)) = self.late.pop() {
+            return Err(rae::PlatformError::Refused { id: id.0, why: "busy".into() });
+        }
+        let status = self.sim.wait(until)?;
+        if matches!(status, Some(rae::Status::Done { .. })) {
+            self.ended += 1;
+        }
+        Ok(status)
+    }
 }

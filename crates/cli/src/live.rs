@@ -66,7 +66,9 @@ impl LiveView {
         for (i, c) in report.commands.iter().enumerate() {
             if let (false, Some(at), Some(ok)) = (self.ended[i], c.ended, c.ok) {
                 self.ended[i] = true;
-                let how = if c.timed_out {
+                let how = if c.refused.is_some() {
+                    "REFUSED"
+                } else if c.timed_out {
                     "TIMED OUT"
                 } else if ok {
                     "ok"

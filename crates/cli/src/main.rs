@@ -460,6 +460,10 @@ fn run(cli: Cli) -> Result<()> {
                     "50 ms deadline, error:                           {:+.1} %",
                     f.deadline_error_pct
                 )?;
+                outln!(
+                    "trial 1.1 with 361 x 3 camera views, one run:    {:.2} s",
+                    f.large_views_run_s
+                )?;
             }
         }
         Cmd::SaveDecision { scenario, out } => {

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 /// Everything one root task has done so far.
 #[derive(Serialize, Deserialize)]
-#[serde(bound = "")]
+#[serde(bound = "", deny_unknown_fields)]
 pub struct Record<D: Domain> {
     /// The root task.
     pub root: D::Task,
@@ -38,7 +38,7 @@ pub enum Entry<D: Domain> {
 
 /// A command that ran: its outcome and the state and time the body resumed with.
 #[derive(Serialize, Deserialize)]
-#[serde(bound = "")]
+#[serde(bound = "", deny_unknown_fields)]
 pub struct CommandRecord<D: Domain> {
     /// The command.
     pub command: D::Command,

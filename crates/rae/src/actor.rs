@@ -15,6 +15,8 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
 use thiserror::Error;
 
+mod faults;
+
 /// How the actor chooses between several applicable instances.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -269,8 +271,22 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     }
 
     /// One round: take queued tasks, advance every runnable stack, then wait
-    /// for one status (or timeout). Returns false when there is nothing to do.
+    /// for one status (or timeout; without any finite deadline, for as long
+    /// as it takes). Returns false when nothing is runnable or waiting.
+    ///
+    /// A lost robot link ends every open root task (failed, with a
+    /// [`Problem::Disconnected`]) and is returned as the error.
     pub fn step(&mut self) -> Result<bool, ActorError> {
+        match self.round() {
+            Err(e) => {
+                self.abandon(&e);
+                Err(ActorError::Platform(e))
+            }
+            Ok(more) => Ok(more),
+        }
+    }
+
+    fn round(&mut self) -> Result<bool, PlatformError> {
         while let Ok(task) = self.tasks.try_recv() {
             self.start_root(task, false);
         }
@@ -279,24 +295,30 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 self.advance(i)?;
             }
         }
-        let deadline = self
-            .stacks
-            .iter()
-            .filter_map(|s| match s.state {
-                StackState::Waiting { deadline, .. } => Some(deadline),
-                _ => None,
-            })
-            .fold(Seconds::NEVER, Seconds::min);
-        if !deadline.0.is_finite() {
+        let mut waiting = false;
+        let mut deadline = Seconds::NEVER;
+        for s in &self.stacks {
+            if let StackState::Waiting { deadline: d, .. } = s.state {
+                waiting = true;
+                deadline = deadline.min(d);
+            }
+        }
+        if !waiting {
             return Ok(self.stacks.iter().any(|s| matches!(s.state, StackState::Runnable)));
         }
-        match self.platform.wait(deadline)? {
-            Some(Status::Done { id, ok, observations }) => self.completed(id, ok, &observations),
-            Some(Status::Event { event, observations }) => {
+        match self.platform.wait(deadline) {
+            Ok(Some(Status::Done { id, ok, observations })) => {
+                self.completed(id, ok, &observations)
+            }
+            Ok(Some(Status::Event { event, observations })) => {
                 self.adopt(&observations);
                 self.start_root(event, true);
             }
-            None => self.time_out(),
+            Ok(None) if deadline.0.is_finite() => self.time_out(),
+            // Waited without a deadline and the platform says nothing can come.
+            Ok(None) => self.stalled(),
+            Err(PlatformError::Refused { id, why }) => self.refused_late(CommandId(id), why),
+            Err(e) => return Err(e),
         }
         Ok(true)
     }
@@ -319,6 +341,24 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     fn adopt(&mut self, observations: &[D::Observation]) {
         for o in observations {
             let (domain, state) = (self.domain, &mut self.state);
+            // What a robot reports is input too: checked before it can
+            // reach the belief (and through it every body).
+            match catch_unwind(AssertUnwindSafe(|| domain.check_observation(o))) {
+                Ok(Ok(())) => {}
+                Ok(Err(invalid)) => {
+                    self.report.problems.push(Problem::InvalidObservation {
+                        observation: format!("{o:?}"),
+                        why: invalid.to_string(),
+                    });
+                    continue;
+                }
+                Err(_) => {
+                    self.report
+                        .problems
+                        .push(Problem::ObservePanic { observation: format!("{o:?}") });
+                    continue;
+                }
+            }
             if catch_unwind(AssertUnwindSafe(|| domain.observe(state, o))).is_err() {
                 self.report.problems.push(Problem::ObservePanic { observation: format!("{o:?}") });
             }
@@ -377,7 +417,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     }
 
     /// Re-run stack `i`'s root task up to its next command or decision.
-    fn advance(&mut self, i: usize) -> Result<(), ActorError> {
+    fn advance(&mut self, i: usize) -> Result<(), PlatformError> {
         self.resumes_now(i);
         loop {
             let now = self.platform.now();
@@ -434,7 +474,10 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             }
             match (ended, request) {
                 (Ended::Aborted(AbortKind::Stop), Some(Request::Dispatch(command))) => {
-                    return self.dispatch(i, command, now);
+                    if self.dispatch(i, command, now)? {
+                        return Ok(());
+                    }
+                    // It failed at once: the body goes on from that failure.
                 }
                 (Ended::Aborted(AbortKind::Stop), Some(Request::Decide { task, candidates })) => {
                     self.decide(i, task, candidates, now);
@@ -477,11 +520,31 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         }
     }
 
-    fn dispatch(&mut self, i: usize, command: D::Command, now: Seconds) -> Result<(), ActorError> {
+    /// Send stack `i`'s command to the robot; whether the stack now waits
+    /// for it (false: it failed at once, refused or without a valid timeout).
+    fn dispatch(
+        &mut self,
+        i: usize,
+        command: D::Command,
+        now: Seconds,
+    ) -> Result<bool, PlatformError> {
         self.next_id += 1;
         let id = CommandId(self.next_id);
-        let timeout = self.domain.timeout(&command);
-        self.platform.dispatch(id, &command)?;
+        let (deadline, refused) = match self.timeout_of(i, &command) {
+            Err(why) => (now, Some(why)),
+            Ok(timeout) => match self.platform.dispatch(id, &command) {
+                Ok(()) => (now + timeout, None),
+                Err(PlatformError::Refused { why, .. }) => {
+                    self.report.problems.push(Problem::Refused {
+                        root: i,
+                        command: format!("{command:?}"),
+                        why: why.clone(),
+                    });
+                    (now, Some(why))
+                }
+                Err(e) => return Err(e),
+            },
+        };
         self.report.commands.push(CommandLog {
             id,
             root: i,
@@ -490,11 +553,17 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             ended: None,
             ok: None,
             timed_out: false,
+            refused: None,
         });
         let log = self.report.commands.len() - 1;
-        self.stacks[i].state =
-            StackState::Waiting { id, dispatched: now, deadline: now + timeout, log };
-        Ok(())
+        self.stacks[i].state = StackState::Waiting { id, dispatched: now, deadline, log };
+        match refused {
+            None => Ok(true),
+            Some(why) => {
+                self.fail_at_once(i, why);
+                Ok(false)
+            }
+        }
     }
 
     /// Ask the planner for the choice at stack `i`'s frontier and record it.

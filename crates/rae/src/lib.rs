@@ -8,7 +8,10 @@
 //! instances it consults UPOM (or, as baselines, takes the first or a random
 //! one); on failure it retries (Retry with per-method retry counts, as in the
 //! reference), propagating failure when no instance is left, rolling nothing
-//! back. Every command has a timeout.
+//! back. Every command has a timeout (infinite: the actor waits as long
+//! as it takes); a command the robot refuses fails like any other, and a
+//! lost robot link ends the run with every open root task failed and the
+//! reason in the report.
 //!
 //! How it runs bodies: a stack's root task is re-run from its record after
 //! every command completion and decision (the same replay the planner uses),

@@ -49,10 +49,11 @@ impl<D: Domain> std::fmt::Debug for Status<D> {
 /// The platform could not do what the actor asked.
 #[derive(Debug, Error)]
 pub enum PlatformError {
-    /// The link to the robot is gone.
+    /// The link to the robot is gone: the run ends.
     #[error("the robot link is closed: {0}")]
     Disconnected(String),
-    /// The robot refused a command outright.
+    /// The robot refused a command outright: the actor books it as that
+    /// command's failure and goes on.
     #[error("the robot refused command #{id}: {why}")]
     Refused {
         /// Which command.
@@ -71,7 +72,11 @@ pub trait Platform<D: Domain> {
     fn dispatch(&mut self, id: CommandId, command: &D::Command) -> Result<(), PlatformError>;
     /// The actor gave up waiting for a command (timeout); stop it if possible.
     fn cancel(&mut self, _id: CommandId) {}
-    /// Wait for the next status until `until`; `Ok(None)` when none came by then.
+    /// Wait for the next status until `until`; `Ok(None)` when none came by
+    /// then. With `until` = [`Seconds::NEVER`] (no deadline) it blocks until
+    /// a status comes; `Ok(None)` then means that none ever will. A robot
+    /// that refuses a command it took may say so here
+    /// ([`PlatformError::Refused`]): that command fails, the run goes on.
     fn wait(&mut self, until: Seconds) -> Result<Option<Status<D>>, PlatformError>;
 }
 

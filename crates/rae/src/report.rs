@@ -80,6 +80,10 @@ pub struct CommandLog<D: Domain> {
     pub ok: Option<bool>,
     /// Whether the actor stopped waiting for it.
     pub timed_out: bool,
+    /// Why it failed at once without running, if it did: the robot refused
+    /// it, or the domain gave it no valid timeout.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refused: Option<String>,
 }
 
 /// One root task (or event) and how it went.
@@ -134,6 +138,14 @@ pub enum Problem {
         /// Why.
         message: String,
     },
+    /// The platform reported an observation the domain refuses (an id out
+    /// of range, a NaN pose, ...); it was skipped, the belief unchanged.
+    InvalidObservation {
+        /// The observation.
+        observation: String,
+        /// The field and what is wrong with it.
+        why: String,
+    },
     /// Adopting an observation panicked; it was skipped.
     ObservePanic {
         /// The observation.
@@ -143,6 +155,38 @@ pub enum Problem {
     UnknownStatus {
         /// The id.
         id: u64,
+    },
+    /// The robot refused a command; it failed at once.
+    Refused {
+        /// Which root task.
+        root: usize,
+        /// The command.
+        command: String,
+        /// The robot's reason.
+        why: String,
+    },
+    /// The domain's timeout for a command was not a number; the command
+    /// failed at once without being dispatched.
+    InvalidTimeout {
+        /// Which root task.
+        root: usize,
+        /// The command.
+        command: String,
+        /// What was wrong.
+        why: String,
+    },
+    /// A command without a deadline waits and nothing can ever answer it
+    /// (the platform said so); its root task failed.
+    Stalled {
+        /// Which root task.
+        root: usize,
+        /// The command.
+        command: String,
+    },
+    /// The link to the robot was lost; every root task still open failed.
+    Disconnected {
+        /// The platform's message.
+        message: String,
     },
 }
 

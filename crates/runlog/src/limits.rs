@@ -127,6 +127,10 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
             | Problem::Planner { message, .. }
             | Problem::Disconnected { message } => one(Field::Message, message)?,
             Problem::ObservePanic { observation } => one(Field::Observation, observation)?,
+            Problem::InvalidObservation { observation, why } => {
+                one(Field::Observation, observation)?;
+                one(Field::ProblemWhy, why)?;
+            }
             Problem::Refused { command, why, .. }
             | Problem::InvalidTimeout { command, why, .. } => {
                 one(Field::ProblemCommand, command)?;

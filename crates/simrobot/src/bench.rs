@@ -7,6 +7,17 @@ use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 use upom::{Decision, PlanError, Settings};
 
+/// Why a benchmark could not be measured.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The planner refused the benchmark decision.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// The large-view run could not be made.
+    #[error("the run with 361 x 3 views: {0}")]
+    Run(#[from] rae::ActorError),
+}
+
 /// The planner input at a run's first `collect_objs_from_table` decision
 /// (the first collection decision), replaying everything done before it.
 pub fn first_collection_decision(sc: &Scenario, seed: u64) -> Option<Decision<Mobipick>> {
@@ -42,6 +53,22 @@ pub struct Figures {
     pub record_entries: usize,
     /// The tree expansion the figures were measured with.
     pub expansion: upom::Expansion,
+    /// Wall time of one planner run of the scenario (its own rollouts and
+    /// seed) with [`large_view_scenario`]'s 361 x 3 camera views, s.
+    #[serde(default)]
+    pub large_views_run_s: f64,
+}
+
+/// Pan values of [`large_view_scenario`]: every degree, all the way round.
+pub const LARGE_PAN_SET: std::ops::RangeInclusive<i16> = -180..=180;
+
+/// `sc` with a large camera view set: 361 pan values ([`LARGE_PAN_SET`])
+/// times the three default lift values, 1,083 views per perception.
+pub fn large_view_scenario(sc: &Scenario) -> Scenario {
+    let mut large = sc.clone();
+    large.perception.pan_set = LARGE_PAN_SET.collect();
+    large.perception.lift_set = vec![-95, -85, -75];
+    large
 }
 
 /// The scenario's planner settings with this budget.
@@ -72,7 +99,7 @@ fn timed(
 const REPEATS: u64 = 12;
 
 /// The short measurements, on `dec` (well under a minute).
-pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanError> {
+pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, BenchError> {
     let (d, u) = (sc.domain(), sc.utility());
     let mut calls: Vec<f64> = Vec::new();
     for seed in 0..200 {
@@ -91,6 +118,10 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanErr
         }
     }
     let (_, big) = timed(&d, &u, dec, &settings_of(sc, 100_000, 1))?;
+    let large = large_view_scenario(sc);
+    let t = Instant::now();
+    crate::run(&large, &crate::RunOptions::default())?;
+    let large_views_run_s = t.elapsed().as_secs_f64();
     let deadline = 0.05;
     let (t, _) = timed(
         &d,
@@ -107,5 +138,6 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, PlanErr
         deadline_error_pct: 100.0 * (t.as_secs_f64() - deadline) / deadline,
         record_entries: dec.record.entries.len(),
         expansion: sc.planner.expansion,
+        large_views_run_s,
     })
 }

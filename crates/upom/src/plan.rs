@@ -303,7 +303,7 @@ fn work<D: Domain>(
     if root.is_empty() {
         return Err(PlanError::NoCandidates);
     }
-    let stats = root.iter().map(|i| sim.root_stats(i)).collect();
+    let stats = sim.root_stats(&root);
     Ok(WorkerOut {
         root,
         stats,

@@ -32,6 +32,9 @@ pub(crate) struct Sim<P> {
     path: Vec<u32>,
     expansion: Expansion,
     expanded: bool,
+    /// The candidate index of each interned instance id at this choice
+    /// (`NONE` for the others), filled and emptied by `match_by_id`.
+    slot: Vec<u32>,
     keys: Vec<u32>,
     map: Vec<u32>,
     untried: Vec<usize>,
@@ -69,6 +72,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             path: Vec::new(),
             expansion,
             expanded: false,
+            slot: Vec::new(),
             keys: Vec::new(),
             map: Vec::new(),
             untried: Vec::new(),
@@ -88,12 +92,21 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         self.expanded = false;
     }
 
-    /// Q and visits of the root's edge for `instance`.
-    pub fn root_stats(&self, instance: &MethodInstance<P>) -> (f64, u32) {
-        match self.tree.find_instance(0, instance) {
-            Some(e) => (self.tree.get(e).q, self.tree.get(e).n),
-            None => (0.0, 0),
+    /// Q and visits of the root's edge for each of `candidates`, in one
+    /// pass over the root's children (linear in the candidates).
+    pub fn root_stats(&self, candidates: &[MethodInstance<P>]) -> Vec<(f64, u32)> {
+        let mut by_id: std::collections::HashMap<u32, (f64, u32), opmodel::fxhash::FxBuild> =
+            std::collections::HashMap::default();
+        for c in self.tree.children(0) {
+            let node = self.tree.get(c);
+            if let Some(id) = Tree::<P>::instance_id(node.key) {
+                by_id.insert(id, (node.q, node.n));
+            }
         }
+        candidates
+            .iter()
+            .map(|i| self.tree.id_of(i).and_then(|id| by_id.get(&id).copied()).unwrap_or((0.0, 0)))
+            .collect()
     }
 
     /// Whether this rollout may add a node: always when expanding every
@@ -121,20 +134,31 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     }
 
     /// Map each child of `node` to its candidate by interned id (one pass
-    /// over the children, which are scattered in the arena).
+    /// over the candidates, one over the children, which are scattered in
+    /// the arena). A value listed twice maps to its first copy.
     fn match_by_id(&mut self, node: u32, candidates: &[MethodInstance<P>]) {
         self.map.iter_mut().for_each(|m| *m = NONE);
+        self.slot.resize(self.tree.instance_count(), NONE);
         self.keys.clear();
         self.keys.extend(candidates.iter().map(|c| self.tree.id_of(c).unwrap_or(NONE)));
+        for (i, &id) in self.keys.iter().enumerate().rev() {
+            if id != NONE {
+                self.slot[id as usize] = i as u32;
+            }
+        }
         let mut c = self.tree.get(node).first;
         while c != NONE {
             let child = self.tree.get(c);
             if let Some(id) = Tree::<P>::instance_id(child.key) {
-                if let Some(i) = self.keys.iter().position(|&k| k == id) {
-                    self.map[i] = c;
+                match self.slot.get(id as usize) {
+                    Some(&i) if i != NONE => self.map[i as usize] = c,
+                    _ => {}
                 }
             }
             c = child.next;
+        }
+        for &id in self.keys.iter().filter(|&&id| id != NONE) {
+            self.slot[id as usize] = NONE;
         }
     }
 
@@ -254,5 +278,35 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         }
         self.signature = mix(self.signature, 0x8000_0000 | s.label.0 as u64);
         Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use opmodel::MethodId;
+
+    fn inst(p: u8) -> MethodInstance<u8> {
+        MethodInstance { method: MethodId(0), params: p }
+    }
+
+    #[test]
+    fn children_are_matched_by_id_when_the_candidates_moved() {
+        let mut sim = Sim::<u8>::new(Rng::seed(1), 10, 1.0, false, None, 100, Expansion::All);
+        let a = sim.tree.add_instance(0, &inst(1), 0).expect("room");
+        let b = sim.tree.add_instance(0, &inst(2), 1).expect("room");
+        sim.tree.add_instance(0, &inst(9), 2).expect("room"); // not a candidate now
+                                                              // inst(1) moved from index 0; a value listed twice maps to its first copy.
+        let cands = [inst(5), inst(2), inst(1), inst(1)];
+        sim.map.resize(cands.len(), NONE);
+        assert!(!sim.match_by_hint(0, &cands));
+        sim.match_by_id(0, &cands);
+        assert_eq!(sim.map, vec![NONE, b, a, NONE]);
+        assert!(sim.slot.iter().all(|&s| s == NONE), "the slots are left empty");
+        let again = [inst(1)];
+        sim.map.clear();
+        sim.map.resize(1, NONE);
+        sim.match_by_id(0, &again);
+        assert_eq!(sim.map, vec![a]);
     }
 }

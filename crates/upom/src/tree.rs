@@ -114,6 +114,11 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         })
     }
 
+    /// How many instances are interned (their ids are `0..count`).
+    pub fn instance_count(&self) -> usize {
+        self.by_id.len()
+    }
+
     /// The id of an instance, if any node was ever keyed by it.
     pub fn id_of(&self, instance: &MethodInstance<P>) -> Option<u32> {
         self.instances.get(instance).copied()
@@ -135,6 +140,7 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         (candidates.get(hint) == Some(inst)).then_some(hint)
     }
 
+    #[cfg(test)]
     /// The child of `node` reached by choosing `instance`, if there is one.
     pub fn find_instance(&self, node: u32, instance: &MethodInstance<P>) -> Option<u32> {
         let id = self.id_of(instance)?;
