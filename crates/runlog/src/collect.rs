@@ -281,6 +281,7 @@ fn event<D: Domain>(report: &RunReport<D>, item: Item) -> Result<Event, LogError
                 ok: c.ok.unwrap_or(false),
                 timed_out: c.timed_out,
                 dispatched: c.dispatched.0,
+                refused: c.refused.clone(),
             }
         }
         Item::Observed { root, slot, k, entry } => {

@@ -217,6 +217,9 @@ pub enum Event {
         /// When it was dispatched, s.
         #[serde(with = "num")]
         dispatched: f64,
+        /// Why the robot refused it (then `ok` is false), if it did.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        refused: Option<String>,
     },
     /// The actor's state after a command, as the root's body resumed with
     /// it (the command's observations adopted).
@@ -384,7 +387,14 @@ mod tests {
     fn a_line_is_flat_with_its_type_tag() {
         let l = line(
             2.5,
-            Event::CommandEnded { id: 7, root: 0, ok: true, timed_out: false, dispatched: 1.0 },
+            Event::CommandEnded {
+                id: 7,
+                root: 0,
+                ok: true,
+                timed_out: false,
+                dispatched: 1.0,
+                refused: None,
+            },
         );
         let v = serde_json::to_value(&l).unwrap();
         assert_eq!(
@@ -466,7 +476,14 @@ mod tests {
                 end: RolloutEnd::Success,
             },
             Event::CommandDispatched { id: 1, root: 0, command: json!("c"), label: "c".into() },
-            Event::CommandEnded { id: 1, root: 0, ok: false, timed_out: true, dispatched: 0.0 },
+            Event::CommandEnded {
+                id: 1,
+                root: 0,
+                ok: false,
+                timed_out: false,
+                dispatched: 0.0,
+                refused: Some("busy".into()),
+            },
             Event::Observation {
                 root: 0,
                 id: None,

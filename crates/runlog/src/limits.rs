@@ -41,6 +41,7 @@ pub(crate) enum Field {
     Why,
     ProblemCommand,
     ProblemWhy,
+    Refused,
 }
 
 impl Field {
@@ -51,7 +52,11 @@ impl Field {
                 NAME_CAP
             }
             Field::Label | Field::Instance(_) | Field::ProblemCommand => LABEL_CAP,
-            Field::Message | Field::Observation | Field::Why | Field::ProblemWhy => MESSAGE_CAP,
+            Field::Message
+            | Field::Observation
+            | Field::Why
+            | Field::ProblemWhy
+            | Field::Refused => MESSAGE_CAP,
         }
     }
 
@@ -82,6 +87,7 @@ impl fmt::Display for Field {
             Field::Why => f.write_str("failure.why"),
             Field::ProblemCommand => f.write_str("problem.command"),
             Field::ProblemWhy => f.write_str("problem.why"),
+            Field::Refused => f.write_str("refused"),
         }
     }
 }
@@ -118,6 +124,7 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
                 *why = Cow::Owned(new);
             }
         }
+        Event::CommandEnded { refused: Some(why), .. } => one(Field::Refused, why)?,
         Event::Problem { problem } => match problem {
             Problem::Panic { method, message, .. } => {
                 one(Field::Method, method)?;
