@@ -196,9 +196,11 @@ enum Cmd {
         /// The files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
-        /// The scenario a decision file belongs to.
-        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
-        scenario: PathBuf,
+        /// The scenario a decision file belongs to (default trial 1.1's);
+        /// given, a log's tasks, commands and states are checked against
+        /// its domain too.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
         #[command(flatten)]
         planner: PlannerArgs,
     },
@@ -413,15 +415,28 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Check { files, scenario, planner } => {
             let opts = planner.options()?;
+            let scenario_given = scenario.clone();
+            let scenario = scenario.unwrap_or_else(|| "scenarios/1.1-box-used.toml".into());
             for f in &files {
                 match file_kind(f)? {
                     FileKind::Scenario => {
                         load_scenario(f, &opts)?;
                     }
                     FileKind::Log => {
+                        // The payloads are checked against the scenario's
+                        // domain when one is named.
+                        let sc = match &scenario_given {
+                            Some(p) => Some(load_scenario(p, &opts)?),
+                            None => None,
+                        };
+                        let domain = sc.as_ref().map(Scenario::domain);
                         let mut n = 0usize;
                         for line in runlog::open_jsonl(f)? {
-                            line.with_context(|| f.display().to_string())?;
+                            let (k, l) = line.with_context(|| f.display().to_string())?;
+                            if let Some(d) = &domain {
+                                runlog::check_payloads(d, k, &l)
+                                    .with_context(|| f.display().to_string())?;
+                            }
                             n += 1;
                         }
                         outln!("{}: a valid log of {n} lines", f.display())?;

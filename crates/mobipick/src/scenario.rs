@@ -264,9 +264,19 @@ impl Scenario {
     /// Read and check a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|cause| ScenarioError::Io { file: file.clone(), cause })?;
-        Scenario::parse(&file, &text)
+        let bytes =
+            std::fs::read(path).map_err(|cause| ScenarioError::Io { file: file.clone(), cause })?;
+        let text = std::str::from_utf8(&bytes).map_err(|e| {
+            let good = &bytes[..e.valid_up_to()];
+            let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+            let column = good.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+            ScenarioError::Parse {
+                file: file.clone(),
+                line,
+                message: format!("not UTF-8 text: the byte at column {column} is not valid UTF-8"),
+            }
+        })?;
+        Scenario::parse(&file, text)
     }
 
     /// Check a scenario given as text (`file` names it in errors).

@@ -371,7 +371,8 @@ fn syntax_unknown_fields_wrong_types_and_missing_fields() {
         (
             "unknown fault field",
             replace_line(v, "count = 1", "count = 1\nwhen = 3"),
-            Want::Parse(block(v, "[[faults]]", 0), "when"),
+            // On its own line now, named with its fault.
+            Want::Parse(at(line_of(v, "count = 1") + 1), "faults[0].when"),
         ),
         (
             "unknown fault kind",

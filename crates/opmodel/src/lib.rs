@@ -56,7 +56,7 @@ pub mod runner;
 pub mod time;
 pub mod utility;
 
-pub use check::{check_instance, check_record, Invalid};
+pub use check::{check_instance, check_record, Invalid, MAX_SECONDS};
 pub use context::{Context, Fail, Outcome};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,

@@ -53,16 +53,26 @@ fn rule(line: usize, field: &str, what: String) -> LogError {
     LogError::Rule { line, field: field.to_string(), what }
 }
 
-/// A time field: a finite number of seconds, not negative.
+/// A time field: a number of seconds in [0, `opmodel::MAX_SECONDS`].
 fn time(line: usize, field: &str, t: f64) -> Result<(), LogError> {
-    if t.is_finite() && t >= 0.0 {
+    if (0.0..=opmodel::MAX_SECONDS).contains(&t) {
         Ok(())
     } else {
         Err(rule(
             line,
             field,
-            format!("{t} is not a time (a finite, non-negative number of seconds)"),
+            format!("{t} is not a time (seconds in [0, {:e}])", opmodel::MAX_SECONDS),
         ))
+    }
+}
+
+/// A utility, reward or Q: a finite number (a domain's utilities are; a
+/// NaN in a log is nonsense, whatever wrote it).
+fn value(line: usize, field: &str, v: f64) -> Result<(), LogError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(rule(line, field, format!("{v} is not a finite number")))
     }
 }
 
@@ -135,7 +145,7 @@ impl Checker {
     /// after it, numbered from 0, at its time, choosing one of its candidates.
     fn rollouts(&mut self, line: usize, l: &LogLine) -> Result<(), LogError> {
         let open = self.pending.as_ref().filter(|p| p.seen < p.recorded);
-        let Event::Rollout { decision, index, choice, .. } = l.event else {
+        let Event::Rollout { decision, index, choice, utility, .. } = l.event else {
             return match open {
                 Some(p) => Err(self.short(p, &format!("line {line} is a `{}`", l.event.kind()))),
                 None => Ok(()),
@@ -166,6 +176,7 @@ impl Checker {
         if l.t != p.t {
             return Err(rule(line, "t", format!("{}, not the time {} of its decision", l.t, p.t)));
         }
+        value(line, "utility", utility)?;
         if choice as usize >= p.candidates {
             let what = format!("{choice}, but decision {decision} has {} candidates", p.candidates);
             return Err(rule(line, "choice", what));
@@ -216,6 +227,9 @@ impl Checker {
                 if let Some(w) = wall {
                     time(line, "wall.planning_s", w.planning_s)?;
                 }
+                for (k, c) in candidates.iter().enumerate() {
+                    value(line, &format!("candidates[{k}].q"), c.q)?;
+                }
                 self.max_decision = self.max_decision.max(Some(*decision));
                 self.counts.decisions += 1;
                 self.pending = Some(Pending {
@@ -256,9 +270,28 @@ impl Checker {
                     return Err(rule(line, "dispatched", what));
                 }
             }
-            Event::Observation { root, .. } => self.live_root(line, *root)?,
-            Event::RootEnded { root, .. } => {
+            Event::Observation { root, id, reward, .. } => {
                 self.live_root(line, *root)?;
+                value(line, "reward", *reward)?;
+                match id.map(|id| (id, self.commands.get(&id))) {
+                    None => {}
+                    Some((id, None)) => {
+                        return Err(rule(line, "id", format!("command {id} never went out")))
+                    }
+                    Some((id, Some((r, _)))) if r != root => {
+                        let what = format!("{id}, a command of root {r}, not of root {root}");
+                        return Err(rule(line, "id", what));
+                    }
+                    Some((id, Some((_, false)))) => {
+                        return Err(rule(line, "id", format!("command {id} has not ended")))
+                    }
+                    Some(_) => {}
+                }
+            }
+            Event::RootEnded { root, utility, reward, .. } => {
+                self.live_root(line, *root)?;
+                value(line, "utility", *utility)?;
+                value(line, "reward", *reward)?;
                 self.roots.insert(*root, true);
             }
             Event::Problem { .. } => {
@@ -266,8 +299,16 @@ impl Checker {
                 self.counts.problems += 1;
             }
             Event::RunEnded {
-                roots, commands, decisions, rollouts, problems, finished_at, ..
+                roots,
+                commands,
+                decisions,
+                rollouts,
+                problems,
+                finished_at,
+                utility,
+                ..
             } => {
+                value(line, "utility", *utility)?;
                 let c = &self.counts;
                 for (field, said, seen) in [
                     ("roots", roots, c.roots),

@@ -208,3 +208,23 @@ fn names_over_their_cap_are_refused() {
         "candidates[1].instance",
     );
 }
+
+#[test]
+fn values_are_finite_and_times_bounded() {
+    // Line 4 is a rollout, line 3 a decision, line 18 root 0's end.
+    refused(&edited(|v| v[3]["utility"] = json!("NaN")), 4, "utility");
+    refused(&edited(|v| v[2]["candidates"][1]["q"] = json!("inf")), 3, "candidates[1].q");
+    refused(&edited(|v| v[17]["reward"] = json!("-inf")), 18, "reward");
+    refused(&edited(|v| v[19]["utility"] = json!("NaN")), 20, "utility");
+    let msg = refused(&edited(|v| v[2]["wall"]["planning_s"] = json!(1e300)), 3, "wall.planning_s");
+    assert!(msg.contains("1000000000"), "{msg}");
+}
+
+#[test]
+fn an_observation_names_a_command_of_its_root_that_ended() {
+    // Line 11: root 0's observation of command 1.
+    refused(&edited(|v| v[10]["id"] = json!(1_000_000)), 11, "id");
+    refused(&edited(|v| v[10]["id"] = json!(2)), 11, "id");
+    // Line 14: root 1's observation, before command 3 ended.
+    refused(&edited(|v| v[13]["id"] = json!(3)), 14, "id");
+}

@@ -56,10 +56,13 @@ pub enum LogError {
         byte: usize,
     },
     /// A line is not a valid log line.
-    #[error("line {line}: {}", crate::limits::shorten(&cause.to_string()))]
+    #[error("line {line}, field `{field}`: {}", crate::limits::shorten(&cause.to_string()))]
     Parse {
         /// The line number (1-based).
         line: usize,
+        /// The JSON path of the value at fault (`candidates[2].q`; the
+        /// line's `type` when the whole line is).
+        field: String,
         /// What the parser said.
         cause: serde_json::Error,
     },

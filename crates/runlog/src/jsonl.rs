@@ -185,7 +185,23 @@ impl<R: BufRead> LineReader<R> {
                 continue;
             }
             let checked = serde_json::from_str(text)
-                .map_err(|cause| LogError::Parse { line, cause })
+                .map_err(|cause| {
+                    // serde_json counts columns in characters from 1 on one line.
+                    let offset: usize = text
+                        .char_indices()
+                        .nth(cause.column().saturating_sub(1))
+                        .map_or(text.len(), |(i, _)| i + 1);
+                    let field = match upom::json_path_at(text, offset) {
+                        p if !p.is_empty() => p,
+                        // A whole-line error of the tagged line: the value
+                        // the message quotes names the field, else `type`.
+                        _ => serde_json::from_str::<serde_json::Value>(text)
+                            .ok()
+                            .and_then(|v| crate::guess::field_of(&v, &cause.to_string()))
+                            .unwrap_or_else(|| "type".to_string()),
+                    };
+                    LogError::Parse { line, field, cause }
+                })
                 .and_then(|mut l: LogLine| self.checker.line(line, &mut l).map(|()| l));
             return Some(checked.map(|l| (line, l)));
         }
@@ -241,16 +257,16 @@ mod tests {
         v[4] = r#"{"seq":4,"t":0,"type":"rollout","decision":0"#;
         let e = read_jsonl(v.join("\n").as_bytes()).unwrap_err();
         assert!(matches!(e, LogError::Parse { line: 5, .. }), "{e:?}");
-        assert!(e.to_string().starts_with("line 5: "), "{e}");
+        assert!(e.to_string().starts_with("line 5, field `decision`: "), "{e}");
         // A wrong field type and an unknown `type` too.
         v[4] = r#"{"seq":4,"t":0,"type":"teleported"}"#;
         let e = read_jsonl(v.join("\n").as_bytes()).unwrap_err();
-        assert!(e.to_string().starts_with("line 5: ") && e.to_string().contains("teleported"));
+        assert!(
+            e.to_string().starts_with("line 5, field `") && e.to_string().contains("teleported")
+        );
         v[4] = r#"{"seq":4,"t":"soon","type":"problem","problem":{"kind":"step_budget","root":0}}"#;
-        assert!(matches!(
-            read_jsonl(v.join("\n").as_bytes()),
-            Err(LogError::Parse { line: 5, .. })
-        ));
+        let e = read_jsonl(v.join("\n").as_bytes()).unwrap_err();
+        assert!(matches!(&e, LogError::Parse { line: 5, field, .. } if field == "t"), "{e:?}");
     }
 
     #[test]

@@ -47,8 +47,10 @@ mod collect;
 mod error;
 mod event;
 mod export;
+mod guess;
 mod jsonl;
 mod limits;
+mod payload;
 mod spill;
 #[cfg(test)]
 mod toy;
@@ -65,6 +67,7 @@ pub use jsonl::{
     load_jsonl, open_jsonl, read_jsonl, save_jsonl, write_jsonl, JsonlFile, JsonlWriter, LineReader,
 };
 pub use limits::{LABEL_CAP, MAX_LINE_BYTES, MESSAGE_CAP, NAME_CAP};
+pub use payload::check_payloads;
 pub use spill::Spill;
 
 use std::path::{Path, PathBuf};

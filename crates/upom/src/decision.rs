@@ -13,6 +13,7 @@ use std::io::Read;
 use std::path::Path;
 
 mod locate;
+pub use locate::path_at as json_path_at;
 
 /// Largest decision file read (64 MiB: a record of tens of thousands of
 /// commands; the shipped one is 30 kB).

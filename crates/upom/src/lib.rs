@@ -28,7 +28,7 @@ mod settings;
 mod sim;
 mod tree;
 
-pub use decision::{Decision, MAX_DECISION_BYTES};
+pub use decision::{json_path_at, Decision, MAX_DECISION_BYTES};
 pub use plan::{
     plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
 };

@@ -107,8 +107,70 @@ fn best_distance() -> Spanned<f64> {
     Spanned::new(0..0, 1.0)
 }
 
+/// A fault as written: one flat table, so that the parser keeps each
+/// field's position (a tagged enum would buffer it away) and a wrong type
+/// is reported on its own line, naming its field.
 #[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(deny_unknown_fields)]
+struct RawFaultFields {
+    kind: FaultKind,
+    table: Option<String>,
+    count: Option<u32>,
+    after_explore: Option<bool>,
+    at: Option<f64>,
+    duration: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum FaultKind {
+    Navigation,
+    EStop,
+}
+
+impl TryFrom<RawFaultFields> for RawFault {
+    type Error = String;
+
+    fn try_from(f: RawFaultFields) -> Result<RawFault, String> {
+        let needs =
+            |what: &str, field: &str| format!("missing field `{field}` (of a `{what}` fault)");
+        let refuses =
+            |what: &str, field: &str| format!("unknown field `{field}` (of a `{what}` fault)");
+        match f.kind {
+            FaultKind::Navigation => {
+                if f.at.is_some() {
+                    return Err(refuses("navigation", "at"));
+                }
+                if f.duration.is_some() {
+                    return Err(refuses("navigation", "duration"));
+                }
+                Ok(RawFault::Navigation {
+                    table: f.table.ok_or_else(|| needs("navigation", "table"))?,
+                    count: f.count.ok_or_else(|| needs("navigation", "count"))?,
+                    after_explore: f.after_explore.unwrap_or(false),
+                })
+            }
+            FaultKind::EStop => {
+                for (field, given) in [
+                    ("table", f.table.is_some()),
+                    ("count", f.count.is_some()),
+                    ("after_explore", f.after_explore.is_some()),
+                ] {
+                    if given {
+                        return Err(refuses("e_stop", field));
+                    }
+                }
+                Ok(RawFault::EStop {
+                    at: f.at.ok_or_else(|| needs("e_stop", "at"))?,
+                    duration: f.duration.ok_or_else(|| needs("e_stop", "duration"))?,
+                })
+            }
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(try_from = "RawFaultFields")]
 pub(super) enum RawFault {
     Navigation {
         table: String,
@@ -278,6 +340,20 @@ impl Checker<'_> {
 
 /// Check the settings sections: each bad value named with its line.
 pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), ScenarioError> {
+    // Fixed-length arrays: the parser would drop extra values silently.
+    if let Ok(doc) = ck.text.parse::<toml::Table>() {
+        let perception = doc.get("perception").and_then(|v| v.as_table());
+        for (key, len) in [("default_view", 2), ("scan_view", 2), ("scan_joints_deg", 6)] {
+            let given = perception.and_then(|t| t.get(key)).and_then(|v| v.as_array());
+            if let Some(a) = given.filter(|a| a.len() != len) {
+                return ck.bad(
+                    "perception",
+                    key,
+                    format!("needs exactly {len} values, got {}", a.len()),
+                );
+            }
+        }
+    }
     let p = &raw.perception;
     for (key, set) in [("pan_set", &p.pan_set), ("lift_set", &p.lift_set)] {
         if set.is_empty() {

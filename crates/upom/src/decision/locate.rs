@@ -204,7 +204,7 @@ fn parse_path(path: &str) -> Vec<Seg<'_>> {
 /// serde_json reports at byte `offset` (it counts the bytes it consumed, so
 /// the last one is at `offset - 1`, and a value it only peeked at starts at
 /// `offset`); empty for the whole text.
-pub(crate) fn path_at<'a>(text: &'a str, offset: usize) -> String {
+pub fn path_at<'a>(text: &'a str, offset: usize) -> String {
     let last = offset.saturating_sub(1);
     let covers = |start: usize, end: usize| (start <= last && last < end) || start == offset;
     let mut best: Option<Vec<Seg<'a>>> = None;
