@@ -9,4 +9,5 @@
 
 pub mod exit;
 pub mod flags;
+pub mod heatmap_log;
 pub mod output;

@@ -3,10 +3,11 @@
 
 use crate::paper;
 use anyhow::{Context, Result};
-use figures::heatmap::{CallSummary, ClusterBuilder, RowSummary};
+use figures::heatmap::RowSummary;
 use figures::{FrustumFigure, Heatmap, HeatmapOptions, HeatmapRow, TreeFigure, TreeOptions};
 use mobipick::Scenario;
 use rae_cli::exit::BadInput;
+use rae_cli::heatmap_log::{self, RowError};
 use simrobot::{TrialResult, TrialRun};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -132,54 +133,16 @@ pub fn heatmap_from_logs(files: &[PathBuf]) -> Result<Heatmap> {
     Ok(Heatmap::from_summaries(rows, HeatmapOptions::default())?)
 }
 
-/// A log's planner calls, one at a time: `call` gets each decision that
-/// recorded rollouts and then each of its rollouts. Returns the row label.
-fn read_calls(path: &Path, call: &mut dyn FnMut(Option<upom::RolloutRecord>)) -> Result<String> {
-    let mut label = path.display().to_string();
-    let mut calls = 0usize;
-    for item in runlog::open_jsonl(path)? {
-        let (_, line) = item.with_context(|| path.display().to_string())?;
-        match line.event {
-            runlog::Event::Run { header, .. } => {
-                label = format!("Trial {} ({})", header.trial, header.name)
-            }
-            runlog::Event::Decision { recorded, .. } if recorded > 0 => {
-                calls += 1;
-                call(None);
-            }
-            // The reader checked that rollouts follow their decision.
-            runlog::Event::Rollout { worker, choice, signature, utility, end, .. } => {
-                call(Some(upom::RolloutRecord {
-                    worker,
-                    choice,
-                    signature: signature.0,
-                    utility,
-                    end,
-                }))
-            }
-            _ => {}
-        }
-    }
-    if calls == 0 {
-        return Err(BadInput(format!(
+/// A log's heatmap row, clustered as it is read (see [`heatmap_from_logs`]).
+fn heatmap_summary_from_log(path: &Path) -> Result<RowSummary> {
+    let lines = runlog::open_jsonl(path)?;
+    match heatmap_log::row_from_lines(lines, path.display().to_string(), &mut |_, _| Ok(())) {
+        Ok(row) => Ok(row),
+        Err(RowError::NoRollouts) => Err(BadInput(format!(
             "{} holds no rollouts (was it written with --log from a planner run?)",
             path.display()
         ))
-        .into());
+        .into()),
+        Err(RowError::Log(e)) => Err(anyhow::Error::new(e).context(path.display().to_string())),
     }
-    Ok(label)
-}
-
-/// A log's heatmap row, clustered as it is read (see [`heatmap_from_logs`]).
-fn heatmap_summary_from_log(path: &Path) -> Result<RowSummary> {
-    let mut calls: Vec<CallSummary> = Vec::new();
-    let mut current: Option<ClusterBuilder> = None;
-    let label = read_calls(path, &mut |r| match r {
-        None => calls.extend(
-            current.replace(ClusterBuilder::default()).map(|b| CallSummary::new(b.finish())),
-        ),
-        Some(r) => current.get_or_insert_with(ClusterBuilder::default).push(&r),
-    })?;
-    calls.extend(current.map(|b| CallSummary::new(b.finish())));
-    Ok(RowSummary::new(label, calls))
 }

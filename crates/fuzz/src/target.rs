@@ -4,8 +4,8 @@
 //! planned, a log is read line by line and clustered into a heatmap.
 
 use crate::class::{Kind, Stage};
-use figures::heatmap::{CallSummary, ClusterBuilder, RowSummary};
 use mobipick::{Scenario, ScenarioError};
+use rae_cli::heatmap_log::RowError;
 use runlog::LogError;
 use std::path::Path;
 use upom::PlanError;
@@ -191,52 +191,26 @@ fn log_error(e: LogError) -> Outcome {
     Outcome::rejected(stage, kind, line, e)
 }
 
-/// Read the log line by line, clustering each planner call's rollouts as
-/// `rae plot heatmap` does (`crates/cli/src/report.rs`), then check the
-/// heatmap's input.
+/// Read the log line by line through `rae plot heatmap`'s own reader
+/// (`rae_cli::heatmap_log`), checking its payloads against the domain of
+/// the shipped scenario its header names, then check the heatmap's input.
 fn check_log(input: &[u8]) -> Outcome {
-    let mut calls: Vec<CallSummary> = Vec::new();
-    let mut current: Option<ClusterBuilder> = None;
-    let mut label = String::new();
-    // The payloads are checked against the domain of the shipped scenario
-    // the header names, as `rae check LOG --scenario FILE` does.
     let mut domain: Option<mobipick::Mobipick> = None;
-    for item in runlog::LineReader::new(input) {
-        let (k, line) = match item {
-            Ok(item) => item,
-            Err(e) => return log_error(e),
-        };
-        if let Some(d) = &domain {
-            if let Err(e) = runlog::check_payloads(d, k, &line) {
-                return log_error(e);
-            }
+    let mut payloads = |k: usize, line: &runlog::LogLine| -> Result<(), LogError> {
+        if let runlog::Event::Run { header, .. } = &line.event {
+            domain = shipped_domain(&header.trial);
         }
-        match line.event {
-            runlog::Event::Run { header, .. } => {
-                label = format!("Trial {} ({})", header.trial, header.name);
-                domain = shipped_domain(&header.trial);
-            }
-            runlog::Event::Decision { recorded, .. } if recorded > 0 => {
-                calls.extend(
-                    current
-                        .replace(ClusterBuilder::default())
-                        .map(|b| CallSummary::new(b.finish())),
-                );
-            }
-            runlog::Event::Rollout { worker, choice, signature, utility, end, .. } => {
-                let r =
-                    upom::RolloutRecord { worker, choice, signature: signature.0, utility, end };
-                current.get_or_insert_with(ClusterBuilder::default).push(&r);
-            }
-            _ => {}
+        domain.as_ref().map_or(Ok(()), |d| runlog::check_payloads(d, k, line))
+    };
+    let lines = runlog::LineReader::new(input);
+    let row = match rae_cli::heatmap_log::row_from_lines(lines, String::new(), &mut payloads) {
+        Ok(row) => row,
+        Err(RowError::Log(e)) => return log_error(e),
+        Err(RowError::NoRollouts) => {
+            let e = rae_cli::exit::BadInput("the log holds no rollouts".into());
+            return Outcome::rejected(Stage::Run, "BadInput".into(), None, e);
         }
-    }
-    calls.extend(current.map(|b| CallSummary::new(b.finish())));
-    if calls.is_empty() {
-        let e = rae_cli::exit::BadInput("the log holds no rollouts".into());
-        return Outcome::rejected(Stage::Run, "BadInput".into(), None, e);
-    }
-    let row = RowSummary::new(label, calls);
+    };
     match figures::Heatmap::from_summaries(vec![row], figures::HeatmapOptions::default()) {
         Ok(_) => Outcome::accepted(Vec::new()),
         Err(e) => {

@@ -102,8 +102,9 @@ const fn f(
     FieldRange { field, kind, min, max, unit }
 }
 
-/// A lab is at most this far from its origin, metres.
-pub const LAB_RADIUS_M: f64 = 1000.0;
+/// A lab is at most this far from its origin, metres: the bound the
+/// domain's own checks use for every pose.
+const LAB_RADIUS_M: f64 = crate::check::LAB_BOUND_M;
 /// Longest duration any setting may have, seconds (a bit over 11 days).
 pub const MAX_DURATION_S: f64 = 1.0e6;
 /// Longest single command time, seconds (an hour).

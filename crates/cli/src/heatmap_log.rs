@@ -1,0 +1,55 @@
+//! A heatmap row from a run log read as a stream: each planner call's
+//! rollouts are clustered as they come, so memory grows with the clusters
+//! of one call, not with the log. `rae plot heatmap` and the fuzz harness
+//! both read logs through this.
+
+use figures::heatmap::{CallSummary, ClusterBuilder, RowSummary};
+use runlog::{LogError, LogLine};
+use std::io::BufRead;
+
+/// Why a log gives no heatmap row.
+#[derive(Debug, thiserror::Error)]
+pub enum RowError {
+    /// The log itself is bad (or a line failed the caller's check).
+    #[error(transparent)]
+    Log(#[from] LogError),
+    /// The log holds no planner call with recorded rollouts.
+    #[error("the log holds no rollouts (was it written with --log from a planner run?)")]
+    NoRollouts,
+}
+
+/// The row of the log `lines`, labelled by its header (`fallback` if it
+/// has none); `check` sees every line (with its number) before it counts.
+pub fn row_from_lines<R: BufRead>(
+    lines: runlog::LineReader<R>,
+    fallback: String,
+    check: &mut dyn FnMut(usize, &LogLine) -> Result<(), LogError>,
+) -> Result<RowSummary, RowError> {
+    let mut label = fallback;
+    let mut calls: Vec<CallSummary> = Vec::new();
+    let mut current: Option<ClusterBuilder> = None;
+    for item in lines {
+        let (k, line) = item?;
+        check(k, &line)?;
+        match line.event {
+            runlog::Event::Run { header, .. } => {
+                label = format!("Trial {} ({})", header.trial, header.name)
+            }
+            runlog::Event::Decision { recorded, .. } if recorded > 0 => calls.extend(
+                current.replace(ClusterBuilder::default()).map(|b| CallSummary::new(b.finish())),
+            ),
+            // The reader checked that rollouts follow their decision.
+            runlog::Event::Rollout { worker, choice, signature, utility, end, .. } => {
+                let r =
+                    upom::RolloutRecord { worker, choice, signature: signature.0, utility, end };
+                current.get_or_insert_with(ClusterBuilder::default).push(&r);
+            }
+            _ => {}
+        }
+    }
+    calls.extend(current.map(|b| CallSummary::new(b.finish())));
+    if calls.is_empty() {
+        return Err(RowError::NoRollouts);
+    }
+    Ok(RowSummary::new(label, calls))
+}
