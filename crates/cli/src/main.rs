@@ -4,6 +4,7 @@ mod live;
 mod logs;
 mod paper;
 mod report;
+mod ros2cmd;
 mod sweep;
 
 use anyhow::{Context, Result};
@@ -207,7 +208,8 @@ enum Cmd {
     /// Print the accepted range of every numeric scenario field and flag
     /// (the table of RELIABILITY.md), as Markdown.
     Ranges,
-    /// Run one scenario and print what the robot does.
+    /// Run one scenario and print what the robot does (with --ros2: on a
+    /// robot already serving over ROS 2, e.g. `rae robot-sim --ros2`).
     Run {
         /// The scenario file.
         file: PathBuf,
@@ -218,6 +220,46 @@ enum Cmd {
         json: bool,
         #[command(flatten)]
         logs: LogArgs,
+        #[command(flatten)]
+        ros: ros2cmd::RosArgs,
+        /// With --ros2: how long to wait for the robot's servers at start,
+        /// s (default: the configuration's, 10; 0: do not wait).
+        #[arg(long, value_name = "SECONDS")]
+        wait_robot: Option<f64>,
+    },
+    /// The simulated Mobipick as a ROS 2 node: serves every command of the
+    /// scenario's domain (drives as nav2 NavigateToPose, the rest as
+    /// rae_interfaces Command), publishes /clock and e-stop events.
+    RobotSim {
+        /// The scenario file (the lab, its objects and faults).
+        file: PathBuf,
+        #[command(flatten)]
+        ros: ros2cmd::RosArgs,
+        /// How much faster than the wall clock the robot runs.
+        #[arg(long, default_value_t = 50.0)]
+        speedup: f64,
+        /// Seed of the world's outcomes (else the scenario's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Commands whose servers another process provides (comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        without: Vec<String>,
+    },
+    /// The actor as a ROS 2 node: root tasks arrive as RunTask goals.
+    Serve {
+        /// The scenario file (the domain: layout, estimates, utility).
+        file: PathBuf,
+        #[command(flatten)]
+        run: RunArgs,
+        #[command(flatten)]
+        ros: ros2cmd::RosArgs,
+        /// How long to wait for the robot's servers at start, s (default:
+        /// the configuration's, 10; 0: do not wait).
+        #[arg(long, value_name = "SECONDS")]
+        wait_robot: Option<f64>,
+        /// Stop after this many goals have ended.
+        #[arg(long)]
+        max_goals: Option<usize>,
     },
 }
 
@@ -491,7 +533,28 @@ fn run(cli: Cli) -> Result<()> {
             dec.save(&out)?;
             outln!("saved {} ({} record entries)", out.display(), dec.record.entries.len())?;
         }
-        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap } } => {
+        Cmd::RobotSim { file, ros, speedup, seed, without } => {
+            let sc = ros2cmd::scenario(&file)?;
+            ros2cmd::robot_sim(&sc, &ros, speedup, seed, &without)?;
+        }
+        Cmd::Serve { file, run: args, ros, wait_robot, max_goals } => {
+            check_wait(wait_robot)?;
+            let opts = args.options(false)?;
+            let sc = load_scenario(&file, &opts)?;
+            ros2cmd::serve(&sc, &opts, &ros, wait_robot, max_goals)?;
+        }
+        Cmd::Run { file, run: args, json, ros, wait_robot, .. } if ros.ros2 => {
+            check_wait(wait_robot)?;
+            let opts = args.options(false)?;
+            let sc = load_scenario(&file, &opts)?;
+            let result = ros2cmd::run(&sc, &opts, &ros, wait_robot)?;
+            if json {
+                outln!("{}", serde_json::to_string_pretty(&result)?)?;
+            } else {
+                print_table(&[result])?;
+            }
+        }
+        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, .. } => {
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
@@ -523,6 +586,15 @@ fn run(cli: Cli) -> Result<()> {
         }
     }
     Ok(())
+}
+
+fn check_wait(wait: Option<f64>) -> Result<()> {
+    match wait {
+        Some(w) if !(w.is_finite() && (0.0..=3600.0).contains(&w)) => {
+            Err(BadInput(format!("--wait-robot {w} is out of range 0..=3600")).into())
+        }
+        _ => Ok(()),
+    }
 }
 
 fn print_table(results: &[TrialResult]) -> Result<()> {

@@ -15,6 +15,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::Arc;
 use thiserror::Error;
 
+mod control;
 mod faults;
 
 /// How the actor chooses between several applicable instances.
@@ -42,12 +43,24 @@ pub struct ActorSettings {
     /// real decisions in tests and benchmarks).
     #[serde(default)]
     pub keep_decision_inputs: bool,
+    /// Run the planner beside the actor's loop: while it thinks, statuses
+    /// and events of the other root tasks are adopted as they come (on a
+    /// real robot, where time runs on during planning). Off in simulation,
+    /// where planning takes no simulated time and runs stay deterministic.
+    #[serde(default)]
+    pub plan_beside: bool,
 }
 
 impl ActorSettings {
     /// Settings for a mode, seed 0.
     pub fn new(mode: Mode) -> Self {
-        ActorSettings { mode, seed: 0, step_budget: 1_000_000, keep_decision_inputs: false }
+        ActorSettings {
+            mode,
+            seed: 0,
+            step_budget: 1_000_000,
+            keep_decision_inputs: false,
+            plan_beside: false,
+        }
     }
 }
 
@@ -164,6 +177,7 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     next_id: u64,
     report: RunReport<D>,
     sink: Option<RolloutSink<'d>>,
+    paused: bool,
 }
 
 impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
@@ -195,6 +209,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             next_id: 0,
             report: RunReport::default(),
             sink: None,
+            paused: false,
         })
     }
 
@@ -210,9 +225,10 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         TaskQueue { tx: self.queue.clone() }
     }
 
-    /// Submit a root task.
-    pub fn submit(&mut self, task: D::Task) {
+    /// Submit a root task; its index among the run's roots.
+    pub fn submit(&mut self, task: D::Task) -> usize {
         self.start_root(task, false);
+        self.stacks.len() - 1
     }
 
     /// What the actor believes now.
@@ -277,7 +293,14 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     /// A lost robot link ends every open root task (failed, with a
     /// [`Problem::Disconnected`]) and is returned as the error.
     pub fn step(&mut self) -> Result<bool, ActorError> {
-        match self.round() {
+        self.step_until(Seconds::NEVER)
+    }
+
+    /// One round like [`Actor::step`], waiting for a status no later than
+    /// `until` (platform time), so that a caller can interleave its own work
+    /// (new goals, cancellations) with acting.
+    pub fn step_until(&mut self, until: Seconds) -> Result<bool, ActorError> {
+        match self.round(until) {
             Err(e) => {
                 self.abandon(&e);
                 Err(ActorError::Platform(e))
@@ -286,14 +309,23 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         }
     }
 
-    fn round(&mut self) -> Result<bool, PlatformError> {
+    fn round(&mut self, until: Seconds) -> Result<bool, PlatformError> {
         while let Ok(task) = self.tasks.try_recv() {
             self.start_root(task, false);
         }
+        let finished = |stacks: &[Stack<D>]| {
+            stacks.iter().filter(|s| matches!(s.state, StackState::Finished)).count()
+        };
+        let before = finished(&self.stacks);
         for i in 0..self.stacks.len() {
-            if matches!(self.stacks[i].state, StackState::Runnable) {
+            if !self.paused && matches!(self.stacks[i].state, StackState::Runnable) {
                 self.advance(i)?;
             }
+        }
+        // A root task ended: let a caller with a finite `until` see it now
+        // rather than after the wait.
+        if until != Seconds::NEVER && finished(&self.stacks) > before {
+            return Ok(true);
         }
         let mut waiting = false;
         let mut deadline = Seconds::NEVER;
@@ -303,24 +335,42 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 deadline = deadline.min(d);
             }
         }
-        if !waiting {
-            return Ok(self.stacks.iter().any(|s| matches!(s.state, StackState::Runnable)));
+        let runnable = self.stacks.iter().any(|s| matches!(s.state, StackState::Runnable));
+        let can_advance = runnable && !self.paused;
+        // Nothing to wait for: go on at once, or report idle (a caller with
+        // a finite `until` waits for outside work on the platform instead).
+        if !waiting && (can_advance || until == Seconds::NEVER) {
+            return Ok(can_advance);
         }
-        match self.platform.wait(deadline) {
+        let limit = deadline.min(until);
+        match self.platform.wait(limit) {
+            Err(e @ PlatformError::Disconnected(_)) => return Err(e),
+            status => self.take(status, limit),
+        }
+        Ok(self.stacks.iter().any(|s| !matches!(s.state, StackState::Finished)))
+    }
+
+    /// Adopt what one wait for `limit` brought.
+    fn take(&mut self, status: Result<Option<Status<D>>, PlatformError>, limit: Seconds) {
+        match status {
             Ok(Some(Status::Done { id, ok, observations })) => {
                 self.completed(id, ok, &observations)
             }
+            Ok(Some(Status::Observed { observations })) => self.adopt(&observations),
             Ok(Some(Status::Event { event, observations })) => {
                 self.adopt(&observations);
                 self.start_root(event, true);
             }
-            Ok(None) if deadline.0.is_finite() => self.time_out(),
+            // Only the commands past their deadline time out: a wait may end
+            // early (woken, or bounded by the caller's `until`).
+            Ok(None) if limit.0.is_finite() => self.time_out(),
             // Waited without a deadline and the platform says nothing can come.
             Ok(None) => self.stalled(),
             Err(PlatformError::Refused { id, why }) => self.refused_late(CommandId(id), why),
-            Err(e) => return Err(e),
+            Err(PlatformError::Disconnected(why)) => {
+                self.report.problems.push(Problem::Disconnected { message: why })
+            }
         }
-        Ok(true)
     }
 
     fn start_root(&mut self, task: D::Task, event: bool) {
@@ -578,7 +628,12 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let mut settings = settings.clone();
         settings.seed =
             Rng::stream(self.settings.seed, self.report.decisions.len() as u64 + 1).next_u64();
-        match upom::plan(self.domain, &self.utility, &decision, &settings) {
+        let planned = if self.settings.plan_beside {
+            self.plan_beside(&decision, &settings)
+        } else {
+            upom::plan(self.domain, &self.utility, &decision, &settings)
+        };
+        match planned {
             Ok(answer) => {
                 let stats: Vec<_> = answer.candidates.iter().map(|c| (c.q, c.visits)).collect();
                 let by = if answer.found_utility { ChoiceBy::Planner } else { ChoiceBy::Fallback };

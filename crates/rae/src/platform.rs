@@ -26,6 +26,12 @@ pub enum Status<D: Domain> {
         /// State changes the robot reports.
         observations: Vec<D::Observation>,
     },
+    /// The robot saw something (a state change without a task), e.g. an
+    /// object someone else moved.
+    Observed {
+        /// The state changes.
+        observations: Vec<D::Observation>,
+    },
     /// Something happened that methods handle like a task (an event).
     Event {
         /// The event, as a task of the domain.
@@ -41,6 +47,7 @@ impl<D: Domain> std::fmt::Debug for Status<D> {
             Status::Done { id, ok, observations } => {
                 write!(f, "done #{} ok={ok} {observations:?}", id.0)
             }
+            Status::Observed { observations } => write!(f, "observed {observations:?}"),
             Status::Event { event, observations } => write!(f, "event {event:?} {observations:?}"),
         }
     }
@@ -72,11 +79,18 @@ pub trait Platform<D: Domain> {
     fn dispatch(&mut self, id: CommandId, command: &D::Command) -> Result<(), PlatformError>;
     /// The actor gave up waiting for a command (timeout); stop it if possible.
     fn cancel(&mut self, _id: CommandId) {}
+    /// The robot's own timeout for `command`, overriding the domain's (a
+    /// robot configuration may set one per command); `None`: the domain's.
+    fn timeout(&self, _command: &D::Command) -> Option<Seconds> {
+        None
+    }
     /// Wait for the next status until `until`; `Ok(None)` when none came by
     /// then. With `until` = [`Seconds::NEVER`] (no deadline) it blocks until
     /// a status comes; `Ok(None)` then means that none ever will. A robot
     /// that refuses a command it took may say so here
     /// ([`PlatformError::Refused`]): that command fails, the run goes on.
+    /// A platform may also answer `Ok(None)` before `until` when woken from
+    /// outside (new work for the actor); `wait(now())` polls.
     fn wait(&mut self, until: Seconds) -> Result<Option<Status<D>>, PlatformError>;
 }
 

@@ -183,6 +183,14 @@ pub enum Problem {
         /// The command.
         command: String,
     },
+    /// An operator cancelled a root task; it failed, its command in flight
+    /// was cancelled on the robot.
+    Cancelled {
+        /// Which root task.
+        root: usize,
+        /// Who or why.
+        why: String,
+    },
     /// The link to the robot was lost; every root task still open failed.
     Disconnected {
         /// The platform's message.

@@ -144,6 +144,7 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
                 one(Field::ProblemWhy, why)?;
             }
             Problem::Stalled { command, .. } => one(Field::ProblemCommand, command)?,
+            Problem::Cancelled { why, .. } => one(Field::ProblemWhy, why)?,
             Problem::StepBudget { .. } | Problem::UnknownStatus { .. } => {}
         },
         _ => {}

@@ -14,7 +14,8 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     /// command then fails at once (the reason is the `Err`).
     pub(super) fn timeout_of(&mut self, i: usize, command: &D::Command) -> Result<Seconds, String> {
         let domain = self.domain;
-        match catch_unwind(AssertUnwindSafe(|| domain.timeout(command))) {
+        let robots = self.platform.timeout(command);
+        match catch_unwind(AssertUnwindSafe(|| robots.unwrap_or_else(|| domain.timeout(command)))) {
             Ok(t) if t.0.is_nan() => {
                 let why = "the domain's timeout for it is NaN".to_string();
                 self.report.problems.push(Problem::InvalidTimeout {
@@ -92,7 +93,7 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     }
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+pub(super) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     match p.downcast_ref::<&str>() {
         Some(s) => (*s).to_string(),
         None => p.downcast_ref::<String>().cloned().unwrap_or_else(|| "a non-text panic".into()),

@@ -1,0 +1,102 @@
+//! What an operator does to a running actor: cancel one root task, pause
+//! and resume, and (on a real robot) plan beside the loop so that the other
+//! root tasks' statuses are adopted while the planner thinks.
+
+use super::{Actor, StackState};
+use crate::platform::{Platform, PlatformError};
+use crate::report::Problem;
+use opmodel::{Domain, Fail};
+use std::time::Duration;
+
+impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
+    /// Cancel root task `root`: its command in flight is cancelled on the
+    /// robot, the root ends failed (the other roots go on). False if there
+    /// is no such root or it has already ended.
+    pub fn cancel_root(&mut self, root: usize, why: &str) -> bool {
+        let Some(stack) = self.stacks.get(root) else { return false };
+        match stack.state {
+            StackState::Finished => return false,
+            StackState::Waiting { id, log, .. } => {
+                self.platform.cancel(id);
+                let now = self.platform.now();
+                let c = &mut self.report.commands[log];
+                c.ended = Some(now);
+                c.ok = Some(false);
+                c.refused = Some(format!("cancelled: {why}"));
+            }
+            StackState::Runnable => {}
+        }
+        self.report.problems.push(Problem::Cancelled { root, why: why.to_string() });
+        let now = self.platform.now();
+        self.finish(root, Err(Fail::because(format!("cancelled: {why}"))), now);
+        true
+    }
+
+    /// Pause (no new command is dispatched, no body advances; statuses are
+    /// still adopted) or resume.
+    pub fn set_paused(&mut self, paused: bool) {
+        self.paused = paused;
+    }
+
+    /// Whether the actor is paused.
+    pub fn paused(&self) -> bool {
+        self.paused
+    }
+
+    /// Whether root `root` has ended (false for an unknown root).
+    pub fn root_ended(&self, root: usize) -> bool {
+        matches!(self.stacks.get(root).map(|s| &s.state), Some(StackState::Finished))
+    }
+
+    /// The last command dispatched for root `root` and how it stands:
+    /// "running", "ok", "failed", "timed_out" (`None` before the first).
+    pub fn last_command(&self, root: usize) -> Option<(&D::Command, &'static str)> {
+        let c = self.report.commands.iter().rev().find(|c| c.root == root)?;
+        let how = match (c.ok, c.timed_out) {
+            (None, _) => "running",
+            (Some(_), true) => "timed_out",
+            (Some(true), false) => "ok",
+            (Some(false), false) => "failed",
+        };
+        Some((&c.command, how))
+    }
+
+    /// Plan in a thread of its own while this one adopts what the robot
+    /// reports (command ends, events, observations, timeouts) for the other
+    /// root tasks; their bodies advance once the decision is made.
+    pub(super) fn plan_beside(
+        &mut self,
+        decision: &upom::Decision<D>,
+        settings: &upom::Settings,
+    ) -> Result<upom::Answer<D>, upom::PlanError> {
+        let domain = self.domain;
+        let utility = self.utility.clone();
+        let mut lost: Option<PlatformError> = None;
+        let planned = std::thread::scope(|s| {
+            let planner = s.spawn(|| upom::plan(domain, &utility, decision, settings));
+            while !planner.is_finished() {
+                let now = self.platform.now();
+                match self.platform.wait(now) {
+                    Ok(None) => std::thread::sleep(Duration::from_millis(1)),
+                    Err(e @ PlatformError::Disconnected(_)) => {
+                        lost = Some(e);
+                        break;
+                    }
+                    status => self.take(status, now),
+                }
+            }
+            planner.join()
+        });
+        if let Some(e) = lost {
+            // The loop's next wait meets the lost link again and ends the run.
+            self.report.problems.push(Problem::Disconnected { message: e.to_string() });
+        }
+        match planned {
+            Ok(answer) => answer,
+            Err(p) => {
+                let message = super::faults::panic_message(&*p);
+                Err(upom::PlanError::Worker(format!("the planner panicked: {message}")))
+            }
+        }
+    }
+}

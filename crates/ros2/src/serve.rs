@@ -1,0 +1,429 @@
+//! The actor as a ROS 2 node: `RunTask` goals become root tasks (several at
+//! once, interleaved), a cancelled goal stops its root task and its command
+//! on the robot, `SetPaused` pauses and resumes, `progress` is published on
+//! every change, and everything notable goes to `/rosout`.
+//!
+//! Two threads: the ROS side (an async loop over the action server, the
+//! pause service and the actor's answers) and the actor's loop, which alone
+//! owns the actor; they talk over channels, and the ROS side wakes the
+//! platform's wait when new work arrives.
+
+use crate::bindings::Bindings;
+use crate::error::Ros2Error;
+use crate::msgs::*;
+use crate::names;
+use crate::node::{self, action_server_qos, Logger};
+use crate::platform::{Ros2Platform, Waker};
+use futures::channel::mpsc as amp;
+use futures::stream::FuturesUnordered;
+use futures::{select, FutureExt, StreamExt};
+use futures_timer::Delay;
+use opmodel::{Domain, Seconds, Utility};
+use rae::{Actor, ActorSettings, Platform, RunReport};
+use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus};
+use ros2_client::action_msgs::GoalId;
+use ros2_client::{ActionTypeName, MessageTypeName, ServiceMapping, ServiceTypeName};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::time::Duration;
+
+/// Where the actor node lives and how it paces itself.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServeOptions {
+    /// Namespace of `run_task`, `set_paused`, `progress` (default `/rae`).
+    pub namespace: String,
+    /// Stop once this many goals have ended (for tests and benchmarks;
+    /// `None`: serve until stopped).
+    pub max_goals: Option<usize>,
+}
+
+impl Default for ServeOptions {
+    fn default() -> Self {
+        ServeOptions { namespace: "/rae".into(), max_goals: None }
+    }
+}
+
+/// What a served session did.
+pub struct Served<D: Domain> {
+    /// The actor's report over every root task.
+    pub report: RunReport<D>,
+    /// Goals accepted.
+    pub goals: usize,
+}
+
+enum ToActor<D: Domain> {
+    Goal { id: GoalId, task: D::Task },
+    Cancel { id: GoalId },
+    Pause(bool),
+}
+
+enum ToRos {
+    Feedback { id: GoalId, feedback: RunTaskFeedback },
+    Result { id: GoalId, status: GoalEndStatus, result: RunTaskResult },
+}
+
+/// The hex form of a goal id.
+fn hex(id: &GoalId) -> String {
+    id.uuid.simple().to_string()
+}
+
+/// Serve until `stop` is set (or `max_goals` goals have ended).
+#[allow(clippy::too_many_arguments)]
+pub fn serve<D: Domain, B: Bindings<D>>(
+    domain: &D,
+    utility: Utility,
+    settings: ActorSettings,
+    mut platform: Ros2Platform<D, B>,
+    state: D::State,
+    opts: &ServeOptions,
+    stop: &AtomicBool,
+) -> Result<Served<D>, Ros2Error> {
+    let ns = opts.namespace.trim_end_matches('/').to_string();
+    let logger = platform.logger();
+    let waker = platform.waker();
+    let ros_err = |what: &str, e: &dyn std::fmt::Debug| Ros2Error::Ros(format!("{what}: {e:?}"));
+    let node = &mut platform.node_mut().node;
+    let run_task = node
+        .create_action_server::<RunTaskGoal, RunTaskResult, RunTaskFeedback>(
+            ServiceMapping::Enhanced,
+            &node::name(&format!("{ns}/run_task"))?,
+            &ActionTypeName::new("rae_interfaces", "RunTask"),
+            action_server_qos(),
+        )
+        .map_err(|e| ros_err("RunTask server", &e))?;
+    let paused = node
+        .create_server::<SetPausedRequest, SetPausedResponse>(
+            ServiceMapping::Enhanced,
+            &node::name(&format!("{ns}/set_paused"))?,
+            &ServiceTypeName::new("rae_interfaces", "SetPaused"),
+            node::reliable(10),
+            node::reliable(10),
+        )
+        .map_err(|e| ros_err("SetPaused server", &e))?;
+    let topic = node
+        .create_topic(
+            &node::name(&format!("{ns}/progress"))?,
+            MessageTypeName::new("rae_interfaces", "Progress"),
+            &node::reliable(10),
+        )
+        .map_err(|e| ros_err("progress topic", &e))?;
+    let progress = node
+        .create_publisher::<Progress>(&topic, None)
+        .map_err(|e| ros_err("progress publisher", &e))?;
+    let mut actor = Actor::new(domain, utility, settings, platform, state)?;
+    let (to_actor, inbox) = mpsc::channel();
+    let (to_ros, outbox) = amp::unbounded();
+    let ros_done = AtomicBool::new(false);
+    logger.info(&format!("the actor serves {ns}/run_task"));
+    std::thread::scope(|s| {
+        let ros = s.spawn(|| {
+            let server = AsyncActionServer::new(run_task);
+            let side = RosSide {
+                server: &server,
+                paused: &paused,
+                to_actor,
+                waker,
+                logger: logger.clone(),
+            };
+            futures::executor::block_on(side.run(outbox, &ros_done));
+        });
+        let mut lp = ActorLoop {
+            goals: BTreeMap::new(),
+            events: BTreeMap::new(),
+            seen: 0,
+            accepted: 0,
+            ended: 0,
+            last: HashMap::new(),
+        };
+        let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop);
+        ros_done.store(true, Ordering::Release);
+        let _ = ros.join();
+        out.map(|()| lp.accepted)
+    })
+    .map(|goals| Served { report: actor.into_report(), goals })
+}
+
+struct RosSide<'a, D: Domain> {
+    server: &'a AsyncActionServer<RunTaskGoal, RunTaskResult, RunTaskFeedback>,
+    paused: &'a ros2_client::Server<SetPausedRequest, SetPausedResponse>,
+    to_actor: Sender<ToActor<D>>,
+    waker: Waker<D>,
+    logger: Logger,
+}
+
+impl<D: Domain> RosSide<'_, D> {
+    async fn run(self, mut outbox: amp::UnboundedReceiver<ToRos>, done: &AtomicBool) {
+        let mut handles: BTreeMap<GoalId, ExecutingGoalHandle<RunTaskGoal>> = BTreeMap::new();
+        let mut ending = FuturesUnordered::new();
+        while !done.load(Ordering::Acquire) {
+            select! {
+                g = self.server.receive_new_goal().fuse() => {
+                    let Ok(h) = g else { continue };
+                    let Some(goal) = self.server.get_new_goal(h.clone()) else { continue };
+                    match names::join::<D::Task>("task", &goal.task, &goal.args_json) {
+                        Err(e) => {
+                            self.logger.error(&format!("RunTask goal rejected: {e}"));
+                            let _ = self.server.reject_goal(h).await;
+                        }
+                        Ok(task) => {
+                            let id = h.goal_id();
+                            let Ok(acc) = self.server.accept_goal(h).await else { continue };
+                            let Ok(exec) = self.server.start_executing_goal(acc).await else { continue };
+                            handles.insert(id, exec);
+                            self.logger.info(&format!("RunTask goal {} accepted: {task:?}", hex(&id)));
+                            let _ = self.to_actor.send(ToActor::Goal { id, task });
+                            self.waker.wake();
+                        }
+                    }
+                }
+                c = self.server.receive_cancel_request().fuse() => {
+                    let Ok(c) = c else { continue };
+                    let ours: Vec<GoalId> = c.goals().filter(|g| handles.contains_key(g)).collect();
+                    let _ = self.server.respond_to_cancel_requests(&c, ours.iter().copied()).await;
+                    for id in ours {
+                        self.logger.info(&format!("RunTask goal {} cancelled", hex(&id)));
+                        let _ = self.to_actor.send(ToActor::Cancel { id });
+                    }
+                    self.waker.wake();
+                }
+                r = self.paused.async_receive_request().fuse() => {
+                    let Ok((req_id, req)) = r else { continue };
+                    let what = if req.paused { "paused" } else { "resumed" };
+                    self.logger.info(&format!("the actor is {what}"));
+                    let _ = self.to_actor.send(ToActor::Pause(req.paused));
+                    self.waker.wake();
+                    let resp = SetPausedResponse { ok: true, message: format!("the actor is {what}") };
+                    let _ = self.paused.async_send_response(req_id, resp).await;
+                }
+                m = outbox.next() => match m {
+                    Some(ToRos::Feedback { id, feedback }) => {
+                        if let Some(h) = handles.get(&id).cloned() {
+                            let _ = self.server.publish_feedback(h, feedback).await;
+                        }
+                    }
+                    Some(ToRos::Result { id, status, result }) => {
+                        if let Some(h) = handles.remove(&id) {
+                            // Resolves when the client asks for the result.
+                            ending.push(self.server.send_result_response(h, status, result));
+                        }
+                    }
+                    None => break,
+                },
+                _ = ending.select_next_some() => {}
+                _ = Delay::new(Duration::from_millis(50)).fuse() => {}
+            }
+        }
+        // Let clients that are asking fetch results already sent (bounded).
+        let drain = async { while ending.next().await.is_some() {} }.fuse();
+        let timer = Delay::new(Duration::from_secs(2)).fuse();
+        futures::pin_mut!(drain, timer);
+        select! { _ = drain => {}, _ = timer => {} }
+    }
+}
+
+struct ActorLoop {
+    goals: BTreeMap<usize, GoalId>,
+    /// Roots started by events, followed on the progress topic only.
+    events: BTreeMap<usize, ()>,
+    /// Roots seen so far (event roots are found past this).
+    seen: usize,
+    accepted: usize,
+    ended: usize,
+    last: HashMap<usize, RunTaskFeedback>,
+}
+
+impl ActorLoop {
+    #[allow(clippy::too_many_arguments)]
+    fn run<D: Domain, P: Platform<D>>(
+        &mut self,
+        actor: &mut Actor<'_, D, P>,
+        inbox: &Receiver<ToActor<D>>,
+        to_ros: &amp::UnboundedSender<ToRos>,
+        progress: &ros2_client::Publisher<Progress>,
+        logger: &Logger,
+        opts: &ServeOptions,
+        stop: &AtomicBool,
+    ) -> Result<(), Ros2Error> {
+        let mut cancelled: Vec<usize> = Vec::new();
+        while !stop.load(Ordering::Acquire) && opts.max_goals.is_none_or(|m| self.ended < m) {
+            while let Ok(m) = inbox.try_recv() {
+                match m {
+                    ToActor::Goal { id, task } => {
+                        let root = actor.submit(task);
+                        self.goals.insert(root, id);
+                        self.accepted += 1;
+                    }
+                    ToActor::Cancel { id } => {
+                        if let Some((&root, _)) = self.goals.iter().find(|(_, g)| **g == id) {
+                            if actor.cancel_root(root, "its RunTask goal was cancelled") {
+                                cancelled.push(root);
+                            }
+                        }
+                    }
+                    ToActor::Pause(p) => actor.set_paused(p),
+                }
+            }
+            let now = actor.platform().now();
+            // Wake at least every half second (robot time) to look at new work.
+            actor.step_until(Seconds(now.0 + 0.5))?;
+            self.report(actor, to_ros, progress, logger, &cancelled);
+        }
+        // Stopped: goals still open end aborted, with what they did.
+        for (&root, &id) in &self.goals {
+            if !actor.root_ended(root) {
+                actor.cancel_root(root, "the actor is shutting down");
+            }
+            let result = result_of(actor, root, "cancelled");
+            let _ =
+                to_ros.unbounded_send(ToRos::Result { id, status: GoalEndStatus::Aborted, result });
+        }
+        self.goals.clear();
+        Ok(())
+    }
+
+    /// Publish what changed: feedback and progress of open goals, results
+    /// of ended ones.
+    fn report<D: Domain, P: Platform<D>>(
+        &mut self,
+        actor: &Actor<'_, D, P>,
+        to_ros: &amp::UnboundedSender<ToRos>,
+        progress: &ros2_client::Publisher<Progress>,
+        logger: &Logger,
+        cancelled: &[usize],
+    ) {
+        let now = actor.platform().now().0;
+        let roots = actor.report().roots.len();
+        for root in self.seen..roots {
+            if actor.report().roots[root].event {
+                self.events.insert(root, ());
+            }
+        }
+        self.seen = roots;
+        let mut finished = Vec::new();
+        let followed: Vec<(usize, Option<GoalId>)> = self
+            .goals
+            .iter()
+            .map(|(&r, &g)| (r, Some(g)))
+            .chain(self.events.keys().map(|&r| (r, None)))
+            .collect();
+        for (root, id) in followed {
+            let feedback = feedback_of(actor, root);
+            let ended = actor.root_ended(root);
+            let state = if ended {
+                let r = &actor.report().roots[root];
+                if cancelled.contains(&root) {
+                    "cancelled"
+                } else if r.outcome.as_ref().is_some_and(|o| o.is_ok()) {
+                    "succeeded"
+                } else {
+                    "failed"
+                }
+            } else if actor.paused() {
+                "paused"
+            } else {
+                "running"
+            };
+            if ended || self.last.get(&root) != Some(&feedback) {
+                let task = format!("{:?}", actor.report().roots[root].record.root);
+                let _ = progress.publish(Progress {
+                    goal_id: id.as_ref().map(hex).unwrap_or_default(),
+                    root: root as u32,
+                    task,
+                    state: state.into(),
+                    stack: feedback.stack.clone(),
+                    last_command: feedback.last_command.clone(),
+                    last_outcome: feedback.last_outcome.clone(),
+                    utility_so_far: feedback.utility_so_far,
+                    time: now,
+                });
+            }
+            let Some(id) = id else {
+                if ended {
+                    finished.push(root);
+                } else {
+                    self.last.insert(root, feedback);
+                }
+                continue;
+            };
+            if ended {
+                let status = match state {
+                    "succeeded" => GoalEndStatus::Succeeded,
+                    "cancelled" => GoalEndStatus::Canceled,
+                    _ => GoalEndStatus::Aborted,
+                };
+                let result = result_of(actor, root, state);
+                logger.info(&format!(
+                    "root task {root} (goal {}) {state}, utility {:.3}",
+                    hex(&id),
+                    result.utility
+                ));
+                let _ = to_ros.unbounded_send(ToRos::Result { id, status, result });
+                finished.push(root);
+            } else if self.last.get(&root) != Some(&feedback) {
+                let _ = to_ros.unbounded_send(ToRos::Feedback { id, feedback: feedback.clone() });
+                self.last.insert(root, feedback);
+            }
+        }
+        for root in finished {
+            self.last.remove(&root);
+            if self.goals.remove(&root).is_some() {
+                self.ended += 1;
+            }
+            self.events.remove(&root);
+        }
+    }
+}
+
+fn shown<T: serde::Serialize + std::fmt::Debug>(v: &T) -> String {
+    match names::split(v) {
+        Ok((name, args)) if args == "null" => name,
+        Ok((name, args)) => format!("{name} {args}"),
+        Err(_) => format!("{v:?}"),
+    }
+}
+
+fn feedback_of<D: Domain, P: Platform<D>>(actor: &Actor<'_, D, P>, root: usize) -> RunTaskFeedback {
+    let (last_command, last_outcome) = match actor.last_command(root) {
+        Some((c, how)) => (shown(c), how.to_string()),
+        None => (String::new(), String::new()),
+    };
+    RunTaskFeedback {
+        stack: actor.stack(root).iter().map(shown).collect(),
+        last_command,
+        last_outcome,
+        utility_so_far: actor.utility_so_far(root),
+    }
+}
+
+fn result_of<D: Domain, P: Platform<D>>(
+    actor: &Actor<'_, D, P>,
+    root: usize,
+    outcome: &str,
+) -> RunTaskResult {
+    let report = actor.report();
+    let r = &report.roots[root];
+    let commands: Vec<_> = report.commands.iter().filter(|c| c.root == root).collect();
+    let decisions: Vec<_> = report
+        .decisions
+        .iter()
+        .filter(|d| d.root == root)
+        .map(|d| {
+            serde_json::json!({ "task": format!("{:?}", d.task), "at": d.at.0,
+            "candidates": d.candidates, "chosen": d.chosen, "by": d.by, "rollouts": d.rollouts })
+        })
+        .collect();
+    let json = serde_json::json!({
+        "root": root,
+        "task": format!("{:?}", r.record.root),
+        "outcome": outcome,
+        "failure": r.outcome.as_ref().and_then(|o| o.as_ref().err()).map(|f| format!("{f}")),
+        "started": r.started.0,
+        "ended": r.ended.map(|t| t.0),
+        "utility": r.utility,
+        "commands": commands,
+        "decisions": decisions,
+        "problems": report.problems,
+    });
+    RunTaskResult { outcome: outcome.into(), utility: r.utility, report_json: json.to_string() }
+}
