@@ -6,10 +6,10 @@
 use anyhow::{Context, Result};
 use mobipick::{Command, Mobipick, ObjectClass, Scenario, State, Task};
 use mobipick_ros2::{MobipickBindings, RobotConfig, RobotSimOptions};
-use rae::{Actor, ActorSettings, ChoiceBy, Mode, Platform, RunReport};
+use rae::{Actor, ActorSettings, Mode, Platform, RunReport};
 use rae_cli::exit::BadInput;
 use rae_ros2::{Ros2Platform, RosNode, ServeOptions};
-use simrobot::{Chooser, RunOptions, TrialResult};
+use simrobot::{Chooser, RunOptions, Seen, TrialResult};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -188,27 +188,17 @@ fn summarise(
         let b = state.obj(o);
         b.delivered || b.inside.is_some_and(|bx| state.obj(bx).delivered)
     };
-    let collected: Vec<String> = state
+    let collected = state
         .object_ids()
         .filter(|&o| state.obj(o).class == ObjectClass::Tool && delivered(o))
-        .map(|o| sc.layout.objects[o.0 as usize].name.clone())
         .collect();
-    let ok = |c: &&rae::CommandLog<Mobipick>| c.ok == Some(true);
-    let first_table = report.commands.iter().filter(ok).find_map(|c| match c.command {
-        Command::Grasp(_, _, mobipick::Surface::Table(tb)) => {
-            Some(sc.layout.table(tb).name.clone())
-        }
-        _ => None,
-    });
-    let views = report
-        .commands
-        .iter()
-        .filter(ok)
-        .filter_map(|c| match c.command {
-            Command::ReadCurrentPose(_, _, pan, lift) => Some((pan, lift)),
+    let first_table =
+        report.commands.iter().filter(|c| c.ok == Some(true)).find_map(|c| match c.command {
+            Command::Grasp(_, _, mobipick::Surface::Table(tb)) => {
+                Some(sc.layout.table(tb).name.clone())
+            }
             _ => None,
-        })
-        .collect();
+        });
     // Arm commands that failed while an e-stop root was open.
     let estops: Vec<(f64, f64)> = report
         .roots
@@ -222,29 +212,7 @@ fn summarise(
         .filter(|c| c.command.uses_arm() && c.ok == Some(false))
         .filter(|c| estops.iter().any(|&(a, b)| c.dispatched.0 >= a && c.dispatched.0 <= b))
         .count();
-    TrialResult {
-        trial: sc.trial.clone(),
-        name: sc.name.clone(),
-        seed,
-        utility: report.roots.iter().filter(|r| !r.event).map(|r| r.utility).sum(),
-        collected: collected.len(),
-        total: sc.layout.objects.iter().filter(|o| o.class == ObjectClass::Tool).count(),
-        planning_s: report.planning_s(),
-        acting_s,
-        box_used: report
-            .commands
-            .iter()
-            .any(|c| matches!(c.command, Command::StoreObject(..)) && c.ok == Some(true)),
-        first_table,
-        collected_names: collected,
-        decisions: report
-            .decisions
-            .iter()
-            .filter(|d| d.by != ChoiceBy::First || d.candidates.len() > 1)
-            .count(),
-        views,
-        estop_failures,
-    }
+    simrobot::row(sc, seed, report, Seen { collected, first_table, estop_failures }, acting_s)
 }
 
 /// A scenario file for a ROS command.

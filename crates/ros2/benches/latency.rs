@@ -6,8 +6,8 @@
 #[path = "../tests/support/mod.rs"]
 mod support;
 
-use rae::{ActorSettings, CommandId, Mode, Platform, Status};
-use rae_ros2::{JsonBindings, PlatformSettings, Ros2Platform, RosNode, ServeOptions};
+use rae::{CommandId, Platform, Status};
+use rae_ros2::{JsonBindings, PlatformSettings, Ros2Platform, RosNode};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -64,18 +64,7 @@ fn main() {
     let domain = Echo::new();
     let served_stop = AtomicBool::new(false);
     std::thread::scope(|s| {
-        let served = s.spawn(|| {
-            let settings = ActorSettings { plan_beside: true, ..ActorSettings::new(Mode::First) };
-            rae_ros2::serve(
-                &domain,
-                opmodel::Utility::success_ratio(),
-                settings,
-                p,
-                Vec::new(),
-                &ServeOptions::default(),
-                &served_stop,
-            )
-        });
+        let served = s.spawn(|| support::serve_echo(&domain, p, &served_stop));
         let client = TaskClient::new(0);
         let mut ms = Vec::new();
         for k in 0..(n / 4).max(10) + 3 {

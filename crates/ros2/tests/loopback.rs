@@ -5,7 +5,7 @@
 mod support;
 
 use rae::{Actor, ActorSettings, Mode};
-use rae_ros2::{JsonBindings, PlatformSettings, Ros2Platform, RosNode, ServeOptions};
+use rae_ros2::{JsonBindings, PlatformSettings, Ros2Platform, RosNode};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -87,18 +87,7 @@ fn serve_takes_goals_and_rejects_bad_ones() {
     p.wait_for_robot(10.0).expect("the echo server appears");
     let stop = AtomicBool::new(false);
     std::thread::scope(|s| {
-        let served = s.spawn(|| {
-            let settings = ActorSettings { plan_beside: true, ..ActorSettings::new(Mode::First) };
-            rae_ros2::serve(
-                &domain,
-                opmodel::Utility::success_ratio(),
-                settings,
-                p,
-                Vec::new(),
-                &ServeOptions::default(),
-                &stop,
-            )
-        });
+        let served = s.spawn(|| support::serve_echo(&domain, p, &stop));
         // Whatever happens below, the served actor is stopped (else the
         // scope would wait for it for ever).
         struct StopOnDrop<'a>(&'a AtomicBool);

@@ -188,8 +188,33 @@ fn summarise(
     world: &SimWorld,
     acting_s: f64,
 ) -> TrialResult {
+    let estop_failures =
+        world.log.iter().filter(|h| h.what.ends_with("stopped by the e-stop")).count();
+    let first_table = world.grasps.first().map(|&(_, tb)| sc.layout.table(tb).name.clone());
+    let seen = Seen { collected: world.collected(), first_table, estop_failures };
+    row(sc, seed, report, seen, acting_s)
+}
+
+/// What a run's row takes from the robot's side (the simulator's truth, or
+/// on a robot the actor cannot see into, its belief).
+pub struct Seen {
+    /// Tools on the target table at the end.
+    pub collected: Vec<mobipick::ObjId>,
+    /// The table the first tool was collected from.
+    pub first_table: Option<String>,
+    /// Arm commands that failed while the e-stop was engaged.
+    pub estop_failures: usize,
+}
+
+/// A run's row of Table II from the actor's report and what the robot saw.
+pub fn row(
+    sc: &Scenario,
+    seed: u64,
+    report: &RunReport<Mobipick>,
+    seen: Seen,
+    acting_s: f64,
+) -> TrialResult {
     let names = |o: mobipick::ObjId| sc.layout.objects[o.0 as usize].name.clone();
-    let collected = world.collected();
     let total = sc.layout.objects.iter().filter(|o| o.class == ObjectClass::Tool).count();
     let box_used = report
         .commands
@@ -204,28 +229,26 @@ fn summarise(
             _ => None,
         })
         .collect();
-    let estop_failures =
-        world.log.iter().filter(|h| h.what.ends_with("stopped by the e-stop")).count();
     let root_utility: f64 = report.roots.iter().filter(|r| !r.event).map(|r| r.utility).sum();
     TrialResult {
         trial: sc.trial.clone(),
         name: sc.name.clone(),
         seed,
         utility: root_utility,
-        collected: collected.len(),
+        collected: seen.collected.len(),
         total,
         planning_s: report.planning_s(),
         acting_s,
         box_used,
-        first_table: world.grasps.first().map(|&(_, tb)| sc.layout.table(tb).name.clone()),
-        collected_names: collected.into_iter().map(names).collect(),
+        first_table: seen.first_table,
+        collected_names: seen.collected.into_iter().map(names).collect(),
         decisions: report
             .decisions
             .iter()
             .filter(|d| d.by != ChoiceBy::First || d.candidates.len() > 1)
             .count(),
         views,
-        estop_failures,
+        estop_failures: seen.estop_failures,
     }
 }
 

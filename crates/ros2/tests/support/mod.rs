@@ -8,7 +8,8 @@ use futures::{select, FutureExt, StreamExt};
 use opmodel::{Context, Domain, Method, Rng, Sampled, Seconds};
 use rae_ros2::msgs::*;
 use rae_ros2::node::{action_client_qos, action_server_qos, name};
-use rae_ros2::RosNode;
+use rae_ros2::{JsonBindings, Ros2Platform, RosNode, ServeOptions, Served};
+use rae::{ActorSettings, Mode};
 use ros2_client::action::{AsyncActionServer, GoalEndStatus};
 use ros2_client::{ActionTypeName, ServiceMapping};
 use serde::{Deserialize, Serialize};
@@ -223,4 +224,16 @@ pub fn in_netns(test: &str) -> bool {
         .expect("unshare runs (util-linux; the tests run as root)");
     assert!(status.success(), "the run inside the network namespace failed: {status}");
     false
+}
+
+/// The echo domain's actor served as a node on `p` until `stop` (first
+/// applicable method, planning nothing).
+pub fn serve_echo(
+    domain: &Echo,
+    p: Ros2Platform<Echo, JsonBindings<Echo>>,
+    stop: &AtomicBool,
+) -> Result<Served<Echo>, rae_ros2::Ros2Error> {
+    let settings = ActorSettings { plan_beside: true, ..ActorSettings::new(Mode::First) };
+    let utility = opmodel::Utility::success_ratio();
+    rae_ros2::serve(domain, utility, settings, p, Vec::new(), &ServeOptions::default(), stop)
 }
