@@ -6,10 +6,10 @@
 
 use futures::{select, FutureExt, StreamExt};
 use opmodel::{Context, Domain, Method, Rng, Sampled, Seconds};
+use rae::{ActorSettings, Mode};
 use rae_ros2::msgs::*;
 use rae_ros2::node::{action_client_qos, action_server_qos, name};
 use rae_ros2::{JsonBindings, Ros2Platform, RosNode, ServeOptions, Served};
-use rae::{ActorSettings, Mode};
 use ros2_client::action::{AsyncActionServer, GoalEndStatus};
 use ros2_client::{ActionTypeName, ServiceMapping};
 use serde::{Deserialize, Serialize};
