@@ -134,8 +134,17 @@ pub fn serve(
     let stop = stop_on_signal()?;
     let domain = sc.domain();
     let platform = platform(&domain, &cfg, wait_robot)?;
-    let serve_opts = ServeOptions { namespace: cfg.actor_namespace.clone(), max_goals };
-    println!("serve: ready on {}/run_task", cfg.actor_namespace.trim_end_matches('/'));
+    let (ready, announced) = std::sync::mpsc::channel();
+    let ns = cfg.actor_namespace.trim_end_matches('/').to_string();
+    // The line launchers wait for, once the servers exist.
+    std::thread::spawn(move || {
+        if announced.recv().is_ok() {
+            println!("serve: ready on {ns}/run_task");
+            let _ = std::io::Write::flush(&mut std::io::stdout());
+        }
+    });
+    let serve_opts =
+        ServeOptions { namespace: cfg.actor_namespace.clone(), max_goals, ready: Some(ready) };
     let state = domain.initial_state();
     let served = rae_ros2::serve(
         &domain,

@@ -9,7 +9,7 @@ use crate::error::Ros2Error;
 use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_client_qos, Logger, RosNode};
-use futures::{pin_mut, select, FutureExt};
+use futures::{pin_mut, FutureExt};
 use futures_timer::Delay;
 use opmodel::{Domain, Seconds};
 use rae::{CommandId, Platform, PlatformError, Status};
@@ -449,7 +449,9 @@ fn wait_service(wait: impl std::future::Future<Output = ()>, until: Instant) -> 
         let wait = wait.fuse();
         let timer = Delay::new(left).fuse();
         pin_mut!(wait, timer);
-        select! {
+        // Biased: a server already there wins over a deadline already past
+        // (each server after the first may have no time left).
+        futures::select_biased! {
             _ = wait => true,
             _ = timer => false,
         }

@@ -29,18 +29,20 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::Duration;
 
 /// Where the actor node lives and how it paces itself.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct ServeOptions {
     /// Namespace of `run_task`, `set_paused`, `progress` (default `/rae`).
     pub namespace: String,
     /// Stop once this many goals have ended (for tests and benchmarks;
     /// `None`: serve until stopped).
     pub max_goals: Option<usize>,
+    /// Told once the actor's servers exist (a launcher's "ready" line).
+    pub ready: Option<Sender<()>>,
 }
 
 impl Default for ServeOptions {
     fn default() -> Self {
-        ServeOptions { namespace: "/rae".into(), max_goals: None }
+        ServeOptions { namespace: "/rae".into(), max_goals: None, ready: None }
     }
 }
 
@@ -116,6 +118,9 @@ pub fn serve<D: Domain, B: Bindings<D>>(
     let (to_ros, outbox) = amp::unbounded();
     let ros_done = AtomicBool::new(false);
     logger.info(&format!("the actor serves {ns}/run_task"));
+    if let Some(ready) = &opts.ready {
+        let _ = ready.send(());
+    }
     std::thread::scope(|s| {
         let ros = s.spawn(|| {
             let server = AsyncActionServer::new(run_task);
@@ -230,7 +235,7 @@ struct ActorLoop {
     seen: usize,
     accepted: usize,
     ended: usize,
-    last: HashMap<usize, RunTaskFeedback>,
+    last: HashMap<usize, (RunTaskFeedback, &'static str)>,
 }
 
 impl ActorLoop {
@@ -321,10 +326,13 @@ impl ActorLoop {
                 }
             } else if actor.paused() {
                 "paused"
+            } else if feedback.stack.is_empty() && feedback.last_command.is_empty() {
+                "queued"
             } else {
                 "running"
             };
-            if ended || self.last.get(&root) != Some(&feedback) {
+            let changed = self.last.get(&root) != Some(&(feedback.clone(), state));
+            if ended || changed {
                 let task = format!("{:?}", actor.report().roots[root].record.root);
                 let _ = progress.publish(Progress {
                     goal_id: id.as_ref().map(hex).unwrap_or_default(),
@@ -338,11 +346,13 @@ impl ActorLoop {
                     time: now,
                 });
             }
+            let fed = self.last.get(&root).map(|(f, _)| f) == Some(&feedback);
+            if !ended {
+                self.last.insert(root, (feedback.clone(), state));
+            }
             let Some(id) = id else {
                 if ended {
                     finished.push(root);
-                } else {
-                    self.last.insert(root, feedback);
                 }
                 continue;
             };
@@ -360,9 +370,8 @@ impl ActorLoop {
                 ));
                 let _ = to_ros.unbounded_send(ToRos::Result { id, status, result });
                 finished.push(root);
-            } else if self.last.get(&root) != Some(&feedback) {
-                let _ = to_ros.unbounded_send(ToRos::Feedback { id, feedback: feedback.clone() });
-                self.last.insert(root, feedback);
+            } else if changed && !fed {
+                let _ = to_ros.unbounded_send(ToRos::Feedback { id, feedback });
             }
         }
         for root in finished {
