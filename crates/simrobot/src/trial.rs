@@ -67,7 +67,7 @@ pub struct TrialResult {
     pub utility: f64,
     /// Tools truly on the target table at the end.
     pub collected: usize,
-    /// Tools in the scenario.
+    /// Tools to collect (those not on the target table at the start).
     pub total: usize,
     /// Planner wall time over the run, s.
     pub planning_s: f64,
@@ -215,7 +215,14 @@ pub fn row(
     acting_s: f64,
 ) -> TrialResult {
     let names = |o: mobipick::ObjId| sc.layout.objects[o.0 as usize].name.clone();
-    let total = sc.layout.objects.iter().filter(|o| o.class == ObjectClass::Tool).count();
+    // The tools there are to collect: not those on the target table already.
+    let total = sc
+        .layout
+        .objects
+        .iter()
+        .zip(&sc.objects)
+        .filter(|(o, truth)| o.class == ObjectClass::Tool && truth.table != sc.layout.target)
+        .count();
     let box_used = report
         .commands
         .iter()

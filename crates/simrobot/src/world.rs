@@ -59,6 +59,8 @@ pub struct SimWorld {
     pub deliveries: Vec<(Seconds, ObjId)>,
     /// Tools grasped from a table, in order (object, table).
     pub grasps: Vec<(ObjId, TableId)>,
+    /// Objects the robot has held at some time (what it can have delivered).
+    handled: Vec<bool>,
 }
 
 fn relative(base: Pose, p: Pose) -> Pose {
@@ -113,18 +115,29 @@ impl SimWorld {
             log: Vec::new(),
             deliveries: Vec::new(),
             grasps: Vec::new(),
+            handled: vec![false; sc.objects.len()],
             sc: sc.clone(),
         }
     }
 
-    /// Tools truly on the target table.
+    /// Tools the robot delivered: truly on the target table at the end, and
+    /// moved there by the robot (a tool that stood on the target table from
+    /// the start and was never touched does not count).
     pub fn collected(&self) -> Vec<ObjId> {
         (0..self.objects.len())
             .map(|i| ObjId(i as u8))
             .filter(|&o| {
-                self.sc.layout.objects[o.0 as usize].class == ObjectClass::Tool && self.on_target(o)
+                self.sc.layout.objects[o.0 as usize].class == ObjectClass::Tool
+                    && self.on_target(o)
+                    && self.was_handled(o)
             })
             .collect()
+    }
+
+    /// Whether the robot held `o`, or the box `o` stands in.
+    fn was_handled(&self, o: ObjId) -> bool {
+        self.handled[o.0 as usize]
+            || matches!(self.objects[o.0 as usize], Whereabouts::Inside(b) if self.handled[b.0 as usize])
     }
 
     fn on_target(&self, o: ObjId) -> bool {
@@ -395,6 +408,7 @@ impl World<Mobipick> for SimWorld {
                         self.grasps.push((o, tb));
                     }
                     self.objects[o.0 as usize] = Whereabouts::Held;
+                    self.handled[o.0 as usize] = true;
                     self.holding = Some(o);
                     self.note(now, format!("grasped {name}"));
                     Report { ok: true, observations: vec![Observation::Holding(Some(o))] }
