@@ -30,7 +30,7 @@ fn reliability_md_holds_the_table_the_code_checks() {
 }
 
 /// The base for the walk: trial 1.1 with every optional section written,
-/// a navigation fault and an e-stop.
+/// a navigation fault, an e-stop and two world events.
 fn base() -> Table {
     let text = std::fs::read_to_string(root().join("scenarios/1.1-box-used.toml")).expect("1.1");
     let mut t: Table = text.parse().expect("1.1 is TOML");
@@ -43,6 +43,18 @@ fn base() -> Table {
         kind = "e_stop"
         at = 100.0
         duration = 20.0
+        [[events]]
+        kind = "move"
+        object = "relay"
+        table = "table_1"
+        x = 0.0
+        y = 0.0
+        at = 50.0
+        [[events]]
+        kind = "block"
+        table = "table_3"
+        duration = 30.0
+        at = 10.0
     "#;
     let extra: Table = faults.parse().expect("faults");
     t.extend(extra);

@@ -27,7 +27,10 @@ mod view;
 pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
 pub use config::{Estimates, Layout, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
-pub use scenario::{Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Truth, NAME_CAP};
+pub use scenario::{
+    Change, Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Trigger, Truth, WorldEvent,
+    NAME_CAP,
+};
 
 /// The accepted range of every numeric field of a scenario file (the table
 /// `RELIABILITY.md` prints) and the rules between fields.

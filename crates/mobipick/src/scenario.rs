@@ -10,8 +10,10 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
+mod events;
 mod ranges;
 mod raw;
+pub use events::{Change, Trigger, WorldEvent};
 pub use ranges::{pattern_of, range_of, Bound, FieldRange, Kind, FIELD_RANGES};
 use raw::{check_settings, Checker, RawFault, RawScenario};
 
@@ -221,6 +223,9 @@ pub struct Scenario {
     pub objects: Vec<ObjectTruth>,
     /// Injected faults.
     pub faults: Vec<Fault>,
+    /// Changes of the lab the robot does not make (people, objects).
+    #[serde(default)]
+    pub events: Vec<WorldEvent>,
     /// Utility constants.
     pub decay: Decay,
     /// LIMIT of the collection loop, s.
@@ -548,6 +553,11 @@ impl Scenario {
                 }
             });
         }
+        let names = events::Names {
+            tables: tables.iter().map(|t| (t.name.as_str(), t.depth, t.width)).collect(),
+            objects: objects.iter().map(|o| o.name.as_str()).collect(),
+        };
+        let events = events::resolve(&ck, &raw.events, &names)?;
         check_settings(&ck, &raw)?;
         Ok(Scenario {
             trial,
@@ -564,6 +574,7 @@ impl Scenario {
             truth: raw.truth,
             objects: truths,
             faults,
+            events,
             decay,
             limit: Seconds(limit),
             planner: raw.planner,

@@ -9,6 +9,8 @@ use mobipick::{
 };
 use opmodel::{Rng, Seconds};
 use rae::{Report, World};
+
+mod changes;
 use serde::{Deserialize, Serialize};
 
 /// Where an object truly is.
@@ -20,6 +22,8 @@ pub enum Whereabouts {
     Held,
     /// Inside a box.
     Inside(ObjId),
+    /// Not in the lab (taken away, or not arrived yet).
+    Gone,
 }
 
 /// Something the world did, for the live view and the tests.
@@ -61,6 +65,10 @@ pub struct SimWorld {
     pub grasps: Vec<(ObjId, TableId)>,
     /// Objects the robot has held at some time (what it can have delivered).
     handled: Vec<bool>,
+    /// The scenario's world events, and whether each has happened.
+    world_events: Vec<(mobipick::WorldEvent, bool)>,
+    /// Tables that cannot be reached: (table, from, until), s.
+    blocks: Vec<(TableId, f64, f64)>,
 }
 
 fn relative(base: Pose, p: Pose) -> Pose {
@@ -78,7 +86,19 @@ impl SimWorld {
     /// The world of a scenario, seeded.
     pub fn new(sc: &Scenario, seed: u64) -> SimWorld {
         let domain = sc.domain();
-        let objects = sc.objects.iter().map(|t| Whereabouts::On(t.table, t.pose)).collect();
+        let absent = SimWorld::absent_at_start(&sc.events);
+        let objects = sc
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                if absent.contains(&ObjId(i as u8)) {
+                    Whereabouts::Gone
+                } else {
+                    Whereabouts::On(t.table, t.pose)
+                }
+            })
+            .collect();
         let mut nav_faults = Vec::new();
         let mut estops = Vec::new();
         let mut events = Vec::new();
@@ -116,6 +136,8 @@ impl SimWorld {
             deliveries: Vec::new(),
             grasps: Vec::new(),
             handled: vec![false; sc.objects.len()],
+            world_events: sc.events.iter().map(|&e| (e, false)).collect(),
+            blocks: Vec::new(),
             sc: sc.clone(),
         }
     }
@@ -144,7 +166,7 @@ impl SimWorld {
         match self.objects[o.0 as usize] {
             Whereabouts::On(tb, _) => tb == self.sc.layout.target,
             Whereabouts::Inside(b) => self.on_target(b),
-            Whereabouts::Held => false,
+            Whereabouts::Held | Whereabouts::Gone => false,
         }
     }
 
@@ -224,9 +246,16 @@ impl SimWorld {
         if let Some(k) = fault {
             self.nav_faults[k].1 -= 1;
         }
-        if fault.is_some() || random_fail {
+        let blocked = self.blocked(to, now);
+        if fault.is_some() || random_fail || blocked {
             self.at = None;
-            let why = if fault.is_some() { "injected fault" } else { "no path found" };
+            let why = if fault.is_some() {
+                "injected fault"
+            } else if blocked {
+                "the table cannot be reached"
+            } else {
+                "no path found"
+            };
             self.note(now, format!("navigation to {to:?} failed ({why})"));
             return Report {
                 ok: false,
@@ -280,6 +309,7 @@ impl SimWorld {
 
 impl World<Mobipick> for SimWorld {
     fn start(&mut self, command: &Command, now: Seconds) -> Option<Seconds> {
+        self.apply_due(now);
         let t = self.sc.truth.clone();
         if command.uses_arm() && self.estop_overlaps(now, now) {
             return Some(Seconds(1.0));
@@ -308,6 +338,26 @@ impl World<Mobipick> for SimWorld {
     }
 
     fn finish(&mut self, command: &Command, started: Seconds, now: Seconds) -> Report<Mobipick> {
+        self.apply_due(now);
+        let report = self.outcome(command, started, now);
+        if let (Command::PerceiveTable(_, tb, ..), true) = (command, report.ok) {
+            self.perceived(*tb, now);
+        }
+        report
+    }
+
+    fn next_event(&self) -> Option<Seconds> {
+        self.next_own_event()
+    }
+
+    fn take_event(&mut self, now: Seconds) -> Option<(Task, Vec<Observation>)> {
+        self.take_own_event(now)
+    }
+}
+
+impl SimWorld {
+    /// How `command`, started at `started`, ends at `now`.
+    fn outcome(&mut self, command: &Command, started: Seconds, now: Seconds) -> Report<Mobipick> {
         let fail = |obs: Vec<Observation>| Report { ok: false, observations: obs };
         if command.uses_arm() && self.estop_overlaps(started, now) {
             self.note(now, format!("{command:?} stopped by the e-stop"));
@@ -453,11 +503,11 @@ impl World<Mobipick> for SimWorld {
         }
     }
 
-    fn next_event(&self) -> Option<Seconds> {
+    fn next_own_event(&self) -> Option<Seconds> {
         self.events.first().map(|e| e.0)
     }
 
-    fn take_event(&mut self, now: Seconds) -> Option<(Task, Vec<Observation>)> {
+    fn take_own_event(&mut self, now: Seconds) -> Option<(Task, Vec<Observation>)> {
         if self.events.is_empty() {
             return None;
         }

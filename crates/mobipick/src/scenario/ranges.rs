@@ -190,6 +190,8 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     f("faults[].count", I, C(1.0), C(1000.0), "drives"),
     f("faults[].at", R, C(0.0), C(MAX_DURATION_S), "s"),
     f("faults[].duration", R, O(0.0), C(MAX_DURATION_S), "s"),
+    f("events[].at", R, C(0.0), C(MAX_DURATION_S), "s"),
+    f("events[].duration", R, O(0.0), C(MAX_DURATION_S), "s"),
 ];
 
 /// The range of a field, by its pattern (`objects[].reward`).

@@ -32,6 +32,8 @@ pub(super) struct RawScenario {
     pub(super) objects: Vec<RawObject>,
     #[serde(default)]
     pub(super) faults: Vec<Spanned<RawFault>>,
+    #[serde(default)]
+    pub(super) events: Vec<Spanned<super::events::RawEvent>>,
 }
 
 #[derive(Deserialize)]

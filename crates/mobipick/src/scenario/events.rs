@@ -1,0 +1,234 @@
+//! Changes of the lab that the robot does not make: a person moves an
+//! object, an object appears or disappears, a table cannot be reached for a
+//! while. Each happens at a time, or right after the robot perceives a
+//! given table. The simulated world applies them; the robot learns of them
+//! only through what it perceives.
+
+use super::raw::Checker;
+use super::ScenarioError;
+use crate::{ObjId, TableId};
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+/// When a world event happens.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Trigger {
+    /// At this time since the start, s.
+    At(f64),
+    /// Right after the robot's first successful `perceive_table` of this table.
+    AfterPerceived(TableId),
+}
+
+/// What changes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Change {
+    /// A person puts the object on a table, at a table-local position
+    /// (from wherever it is; from the gripper it is taken away).
+    Move {
+        /// The object.
+        object: ObjId,
+        /// The table it ends on.
+        table: TableId,
+        /// Table-local x, m.
+        x: f64,
+        /// Table-local y, m.
+        y: f64,
+    },
+    /// The object appears where the file puts it (until then it is absent).
+    Appear {
+        /// The object.
+        object: ObjId,
+    },
+    /// The object is taken away (from a table, a box or the gripper).
+    Disappear {
+        /// The object.
+        object: ObjId,
+    },
+    /// Drives to the table's places fail for this long.
+    Block {
+        /// The table.
+        table: TableId,
+        /// How long, s.
+        duration: f64,
+    },
+}
+
+/// One change of the lab and when it happens.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldEvent {
+    /// When.
+    pub when: Trigger,
+    /// What.
+    pub change: Change,
+}
+
+/// An event as written: one flat table (fields keep their positions).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawEvent {
+    kind: Spanned<EventKind>,
+    object: Option<Spanned<String>>,
+    table: Option<Spanned<String>>,
+    x: Option<Spanned<f64>>,
+    y: Option<Spanned<f64>>,
+    at: Option<Spanned<f64>>,
+    after_perceived: Option<Spanned<String>>,
+    duration: Option<Spanned<f64>>,
+}
+
+#[derive(Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum EventKind {
+    Move,
+    Appear,
+    Disappear,
+    Block,
+}
+
+impl EventKind {
+    fn name(self) -> &'static str {
+        match self {
+            EventKind::Move => "move",
+            EventKind::Appear => "appear",
+            EventKind::Disappear => "disappear",
+            EventKind::Block => "block",
+        }
+    }
+    /// The fields this kind needs (besides its trigger).
+    fn fields(self) -> &'static [&'static str] {
+        match self {
+            EventKind::Move => &["object", "table", "x", "y"],
+            EventKind::Appear | EventKind::Disappear => &["object"],
+            EventKind::Block => &["table", "duration"],
+        }
+    }
+}
+
+/// The names a scenario's events may refer to, with the table tops' sizes.
+pub(super) struct Names<'a> {
+    /// Table names and (depth, width), m.
+    pub tables: Vec<(&'a str, f64, f64)>,
+    /// Object names.
+    pub objects: Vec<&'a str>,
+}
+
+/// Check and resolve `raw` (the file's `[[events]]`).
+pub(super) fn resolve(
+    ck: &Checker<'_>,
+    raw: &[Spanned<RawEvent>],
+    names: &Names<'_>,
+) -> Result<Vec<WorldEvent>, ScenarioError> {
+    let mut out = Vec::with_capacity(raw.len());
+    let mut appearing: Vec<ObjId> = Vec::new();
+    for (i, e) in raw.iter().enumerate() {
+        let ev = e.get_ref();
+        let kind = *ev.kind.get_ref();
+        let field = |f: &str| format!("events[{i}].{f}");
+        let given: [(&str, Option<std::ops::Range<usize>>); 5] = [
+            ("object", ev.object.as_ref().map(Spanned::span)),
+            ("table", ev.table.as_ref().map(Spanned::span)),
+            ("x", ev.x.as_ref().map(Spanned::span)),
+            ("y", ev.y.as_ref().map(Spanned::span)),
+            ("duration", ev.duration.as_ref().map(Spanned::span)),
+        ];
+        for (name, span) in &given {
+            let needed = kind.fields().contains(name);
+            match span {
+                Some(s) if !needed => {
+                    return ck.invalid(
+                        field(name),
+                        s.clone(),
+                        format!("a `{}` event has no `{name}`", kind.name()),
+                    )
+                }
+                None if needed => {
+                    return ck.invalid(
+                        field(name),
+                        e.span(),
+                        format!("a `{}` event needs `{name}`", kind.name()),
+                    )
+                }
+                _ => {}
+            }
+        }
+        let table_id = |s: &Spanned<String>, f: &str| -> Result<TableId, ScenarioError> {
+            match names.tables.iter().position(|t| t.0 == s.get_ref()) {
+                Some(k) => Ok(TableId(k as u8)),
+                None => ck.invalid(field(f), s.span(), format!("no table named `{}`", s.get_ref())),
+            }
+        };
+        let when = match (&ev.at, &ev.after_perceived) {
+            (Some(at), None) => Trigger::At(ck.range(&field("at"), at)?),
+            (None, Some(tb)) => Trigger::AfterPerceived(table_id(tb, "after_perceived")?),
+            (Some(_), Some(tb)) => {
+                return ck.invalid(
+                    field("after_perceived"),
+                    tb.span(),
+                    "give `at` or `after_perceived`, not both",
+                )
+            }
+            (None, None) => {
+                return ck.invalid(
+                    field("at"),
+                    e.span(),
+                    "an event needs `at` (s) or `after_perceived` (a table)",
+                )
+            }
+        };
+        let object = match &ev.object {
+            None => None,
+            Some(o) => match names.objects.iter().position(|n| *n == o.get_ref()) {
+                Some(k) => Some(ObjId(k as u8)),
+                None => {
+                    return ck.invalid(
+                        field("object"),
+                        o.span(),
+                        format!("no object named `{}`", o.get_ref()),
+                    )
+                }
+            },
+        };
+        let need = "checked above: the kind needs it";
+        let change = match kind {
+            EventKind::Move => {
+                let tb = ev.table.as_ref().expect(need);
+                let table = table_id(tb, "table")?;
+                let (_, depth, width) = names.tables[table.0 as usize];
+                // Not a range of its own: the table's top bounds it.
+                let (x, y) =
+                    (*ev.x.as_ref().expect(need).get_ref(), *ev.y.as_ref().expect(need).get_ref());
+                if !(x.abs() <= depth / 2.0 && y.abs() <= width / 2.0) {
+                    return ck.invalid(
+                        field("x"),
+                        ev.x.as_ref().expect(need).span(),
+                        format!(
+                            "({x}, {y}) is not on the top of `{}` ({depth} x {width} m, x and y from its centre)",
+                            tb.get_ref()
+                        ),
+                    );
+                }
+                Change::Move { object: object.expect(need), table, x, y }
+            }
+            EventKind::Appear => {
+                let o = object.expect(need);
+                if appearing.contains(&o) {
+                    return ck.invalid(
+                        field("object"),
+                        ev.object.as_ref().expect(need).span(),
+                        "an object appears once",
+                    );
+                }
+                appearing.push(o);
+                Change::Appear { object: o }
+            }
+            EventKind::Disappear => Change::Disappear { object: object.expect(need) },
+            EventKind::Block => {
+                let table = table_id(ev.table.as_ref().expect(need), "table")?;
+                let duration = ck.range(&field("duration"), ev.duration.as_ref().expect(need))?;
+                Change::Block { table, duration }
+            }
+        };
+        out.push(WorldEvent { when, change });
+    }
+    Ok(out)
+}

@@ -1,0 +1,95 @@
+//! The lab changing under the robot: the scenario's world events (a person
+//! moves an object, an object appears or disappears, a table cannot be
+//! reached for a while), applied when they are due.
+
+use super::{SimWorld, Whereabouts};
+use mobipick::{Change, ObjId, Place, TableId, Trigger, WorldEvent};
+use opmodel::Seconds;
+
+impl SimWorld {
+    /// Objects absent at the start: those with an `appear` event.
+    pub(super) fn absent_at_start(events: &[WorldEvent]) -> Vec<ObjId> {
+        events
+            .iter()
+            .filter_map(|e| match e.change {
+                Change::Appear { object } => Some(object),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Apply every time-triggered event due by `now`, in file order.
+    pub(super) fn apply_due(&mut self, now: Seconds) {
+        for k in 0..self.world_events.len() {
+            let (e, done) = self.world_events[k];
+            if !done && matches!(e.when, Trigger::At(t) if t <= now.0) {
+                self.world_events[k].1 = true;
+                self.apply(e.change, now);
+            }
+        }
+    }
+
+    /// The robot has just perceived table `tb`: apply what waited for it.
+    pub(super) fn perceived(&mut self, tb: TableId, now: Seconds) {
+        for k in 0..self.world_events.len() {
+            let (e, done) = self.world_events[k];
+            if !done && e.when == Trigger::AfterPerceived(tb) {
+                self.world_events[k].1 = true;
+                self.apply(e.change, now);
+            }
+        }
+    }
+
+    /// Whether drives to `to` fail now (its table is blocked).
+    pub(super) fn blocked(&self, to: Place, now: Seconds) -> bool {
+        let tb = match to {
+            Place::Base(tb) | Place::Scan(tb) => tb,
+            Place::Start => return false,
+        };
+        self.blocks.iter().any(|&(b, from, until)| b == tb && from <= now.0 && now.0 < until)
+    }
+
+    fn apply(&mut self, change: Change, now: Seconds) {
+        let name = |w: &SimWorld, o: ObjId| w.sc.layout.objects[o.0 as usize].name.clone();
+        match change {
+            Change::Move { object, table, x, y } => {
+                self.take_away(object);
+                let pose = self.sc.layout.table(table).local(x, y, 0.0);
+                self.objects[object.0 as usize] = Whereabouts::On(table, pose);
+                let what = format!(
+                    "a person moved {} to {}",
+                    name(self, object),
+                    self.sc.layout.table(table).name
+                );
+                self.note(now, what);
+            }
+            Change::Appear { object } => {
+                let t = &self.sc.objects[object.0 as usize];
+                self.objects[object.0 as usize] = Whereabouts::On(t.table, t.pose);
+                let what = format!("{} appeared", name(self, object));
+                self.note(now, what);
+            }
+            Change::Disappear { object } => {
+                self.take_away(object);
+                self.objects[object.0 as usize] = Whereabouts::Gone;
+                let what = format!("{} disappeared", name(self, object));
+                self.note(now, what);
+            }
+            Change::Block { table, duration } => {
+                self.blocks.push((table, now.0, now.0 + duration));
+                let what = format!(
+                    "{} cannot be reached for {duration} s",
+                    self.sc.layout.table(table).name
+                );
+                self.note(now, what);
+            }
+        }
+    }
+
+    /// A person takes `o` from wherever it is (the gripper included).
+    fn take_away(&mut self, o: ObjId) {
+        if self.holding == Some(o) {
+            self.holding = None;
+        }
+    }
+}
