@@ -125,6 +125,7 @@ pub fn serve<D: Domain, B: Bindings<D>>(
         let ros = s.spawn(|| {
             let server = AsyncActionServer::new(run_task);
             let side = RosSide {
+                domain,
                 server: &server,
                 paused: &paused,
                 to_actor,
@@ -150,6 +151,7 @@ pub fn serve<D: Domain, B: Bindings<D>>(
 }
 
 struct RosSide<'a, D: Domain> {
+    domain: &'a D,
     server: &'a AsyncActionServer<RunTaskGoal, RunTaskResult, RunTaskFeedback>,
     paused: &'a ros2_client::Server<SetPausedRequest, SetPausedResponse>,
     to_actor: Sender<ToActor<D>>,
@@ -158,6 +160,19 @@ struct RosSide<'a, D: Domain> {
 }
 
 impl<D: Domain> RosSide<'_, D> {
+    /// The domain's own checks of a task (ids in range, ...); a panic in
+    /// them counts as a refusal.
+    fn valid(&self, task: D::Task) -> Result<D::Task, String> {
+        let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.domain.check_task(&task)
+        }));
+        match checked {
+            Ok(Ok(())) => Ok(task),
+            Ok(Err(invalid)) => Err(format!("task {task:?}: {invalid}")),
+            Err(_) => Err(format!("task {task:?}: the domain's check panicked")),
+        }
+    }
+
     async fn run(self, mut outbox: amp::UnboundedReceiver<ToRos>, done: &AtomicBool) {
         let mut handles: BTreeMap<GoalId, ExecutingGoalHandle<RunTaskGoal>> = BTreeMap::new();
         let mut ending = FuturesUnordered::new();
@@ -166,7 +181,10 @@ impl<D: Domain> RosSide<'_, D> {
                 g = self.server.receive_new_goal().fuse() => {
                     let Ok(h) = g else { continue };
                     let Some(goal) = self.server.get_new_goal(h.clone()) else { continue };
-                    match names::join::<D::Task>("task", &goal.task, &goal.args_json) {
+                    let task = names::join::<D::Task>("task", &goal.task, &goal.args_json)
+                        .map_err(|e| e.to_string())
+                        .and_then(|t| self.valid(t));
+                    match task {
                         Err(e) => {
                             self.logger.error(&format!("RunTask goal rejected: {e}"));
                             let _ = self.server.reject_goal(h).await;

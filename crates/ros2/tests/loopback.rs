@@ -109,6 +109,8 @@ fn serve_takes_goals_and_rejects_bad_ones() {
         assert!(!accepted, "an unknown task name is rejected");
         let (accepted, _) = client.run("say", "[1,", within).expect("an answer for bad JSON");
         assert!(!accepted, "bad JSON is rejected");
+        let (accepted, _) = client.run("say", "1000", within).expect("an answer for say 1000");
+        assert!(!accepted, "a task the domain's checks refuse is rejected");
         let (accepted, result) = client.run("say", "1", within).expect("the actor still works");
         assert!(accepted && result.outcome == "succeeded");
         stop.store(true, Ordering::Release);

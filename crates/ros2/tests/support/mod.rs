@@ -91,6 +91,14 @@ impl Domain for Echo {
     fn timeout(&self, _c: &Command) -> Seconds {
         Seconds(5.0)
     }
+    fn check_task(&self, t: &Task) -> Result<(), opmodel::Invalid> {
+        match t {
+            Task::Say(n) if *n > 100 => {
+                Err(opmodel::Invalid::new("Say.0", format!("{n} pings: at most 100")))
+            }
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Serve `/echo/command` until `stop`: every goal answers ok after `delay`
