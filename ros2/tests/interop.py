@@ -354,14 +354,16 @@ class Ctx:
         self.procs.wait_line(p, "robot-sim: serving", 30)
         return p
 
-    def serve_args(self, config, sim_time, wait_robot="15"):
+    # RustDDS announces its participant every 10 s: when a first
+    # announcement is missed (a busy host), discovery takes one more period.
+    def serve_args(self, config, sim_time, wait_robot="30"):
         args = ["serve", "--ros2", self.scenario, "--config", config, "--seed", SEED,
                 "--rollouts", ROLLOUTS, "--wait-robot", wait_robot]
         return args + (["--use-sim-time"] if sim_time else [])
 
-    def serve(self, config, sim_time, wait_robot="15"):
+    def serve(self, config, sim_time, wait_robot="30"):
         p = self.procs.start("serve", self.serve_args(config, sim_time, wait_robot))
-        self.procs.wait_line(p, "serve: ready", 40)
+        self.procs.wait_line(p, "serve: ready", 50)
         return p
 
 
