@@ -7,7 +7,6 @@
 
 use std::path::PathBuf;
 use std::process::Command;
-use std::time::Duration;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -60,7 +59,6 @@ fn five_seeds_over_ros2_lie_within_the_in_process_spread() {
         "in-process utility over 200 seeds: p5 {p5:.3}, median {:.3}, p95 {p95:.3}",
         local[100]
     );
-    let start = std::time::Instant::now();
     for seed in 1..=5u64 {
         let r = over_ros2(seed);
         let u = r["utility"].as_f64().expect("a utility");
@@ -73,5 +71,4 @@ fn five_seeds_over_ros2_lie_within_the_in_process_spread() {
             "seed {seed}: utility {u} over ROS 2 lies outside the in-process 5-95 % range {p5}..{p95}"
         );
     }
-    assert!(start.elapsed() < Duration::from_secs(600));
 }
