@@ -40,10 +40,11 @@ pub fn run(sc: &Scenario, base: &RunOptions, seeds: u64, jobs: usize) -> Result<
 /// The column names of [`line`].
 pub fn header() -> String {
     format!(
-        "{:<6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}  {}",
+        "{:<6} {:>6} {:>9} {:>6} {:>9} {:>9} {:>9} {:>10} {:>9}  {}",
         "trial",
         "seeds",
         "mean U",
+        "se U",
         "mean objs",
         "all objs",
         "box used",
@@ -51,6 +52,17 @@ pub fn header() -> String {
         "plan s",
         "first table"
     )
+}
+
+/// The standard error of the mean of `xs` (0 for fewer than two).
+fn standard_error(xs: impl Iterator<Item = f64> + Clone) -> f64 {
+    let n = xs.clone().count() as f64;
+    if n < 2.0 {
+        return 0.0;
+    }
+    let mean = xs.clone().sum::<f64>() / n;
+    let var = xs.map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (var / n).sqrt()
 }
 
 /// One summary line: means and rates over the seeds.
@@ -71,10 +83,11 @@ pub fn line(sc: &Scenario, rows: &[TrialResult]) -> String {
     let first: Vec<String> =
         tables.iter().map(|(t, c)| format!("{t} {:.0}%", 100.0 * *c as f64 / n)).collect();
     format!(
-        "{:<6} {:>6} {:>9.2} {:>9.2} {:>8.0}% {:>8.0}% {:>10.0} {:>9.3}  {}",
+        "{:<6} {:>6} {:>9.2} {:>6.2} {:>9.2} {:>8.0}% {:>8.0}% {:>10.0} {:>9.3}  {}",
         sc.trial,
         rows.len(),
         mean(&|r| r.utility),
+        standard_error(rows.iter().map(|r| r.utility)),
         mean(&|r| r.collected as f64),
         rate(&|r| r.collected == r.total),
         rate(&|r| r.box_used),

@@ -14,7 +14,9 @@ fn repo() -> PathBuf {
 
 const SCENARIO: &str = "scenarios/1.1-box-used.toml";
 
-/// One seed over ROS 2: robot-sim in the background, then the actor.
+/// One seed over ROS 2: robot-sim in the background, then the actor, which
+/// waits up to 30 s for its servers (RustDDS announces a participant every
+/// 10 s: a missed first announcement on a loaded host costs 10 s).
 fn over_ros2(seed: u64) -> serde_json::Value {
     let rae = env!("CARGO_BIN_EXE_rae");
     let log =
@@ -24,7 +26,7 @@ fn over_ros2(seed: u64) -> serde_json::Value {
         "ip link set lo up || exit 3
         '{rae}' robot-sim --ros2 {SCENARIO} --seed {seed} --speedup 50 >'{log}' 2>&1 &
         SIM=$!
-        timeout 120 '{rae}' run {SCENARIO} --ros2 --use-sim-time --seed {seed} --json
+        timeout 120 '{rae}' run {SCENARIO} --ros2 --use-sim-time --seed {seed} --wait-robot 30 --json
         RC=$?
         kill $SIM; wait $SIM
         exit $RC"

@@ -209,14 +209,16 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
         belief(d, s, ObjId(i as u8), b).map_err(|e| e.within(&at()))?;
     }
     let tables = if nt >= 8 { u8::MAX } else { (1u8 << nt) - 1 };
-    if s.not_visited & !tables != 0 {
-        return Err(Invalid::new(
-            "not_visited",
-            format!(
-                "bit {} is set, but the layout has {nt} tables",
-                (s.not_visited & !tables).trailing_zeros()
-            ),
-        ));
+    for (field, bits) in [("not_visited", s.not_visited), ("left", s.left)] {
+        if bits & !tables != 0 {
+            return Err(Invalid::new(
+                field,
+                format!(
+                    "bit {} is set, but the layout has {nt} tables",
+                    (bits & !tables).trailing_zeros()
+                ),
+            ));
+        }
     }
     for (tb, set) in s.collected.iter().enumerate() {
         for o in set.iter() {
@@ -238,6 +240,27 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
 }
 
 /// One object's belief, in state `s`.
+/// The learning belief's probabilities: each in 0..=1, none on tables the
+/// layout lacks, their sum at most 1 (rounding allowed).
+fn mass(s: &State, b: &Belief) -> Result<(), Invalid> {
+    let bad = |x: f32| !(0.0..=1.0).contains(&x);
+    if bad(b.here) {
+        return Err(Invalid::new("here", format!("{} is not a probability", b.here)));
+    }
+    for (t, &x) in b.elsewhere.iter().enumerate() {
+        if bad(x) || (t >= usize::from(s.n_tables) && x != 0.0) {
+            let why =
+                if bad(x) { "is not a probability" } else { "is on a table the layout lacks" };
+            return Err(Invalid::new(format!("elsewhere[{t}]"), format!("{x} {why}")));
+        }
+    }
+    let total = if b.on.is_some() { b.here } else { 0.0 } + b.elsewhere.iter().sum::<f32>();
+    if total > 1.0 + 1e-3 {
+        return Err(Invalid::new("elsewhere", format!("the probabilities sum to {total}, over 1")));
+    }
+    Ok(())
+}
+
 fn belief(d: &Mobipick, s: &State, o: ObjId, b: &Belief) -> Result<(), Invalid> {
     let spec = &d.layout.objects[usize::from(o.0)];
     if b.class != spec.class {
@@ -252,6 +275,7 @@ fn belief(d: &Mobipick, s: &State, o: ObjId, b: &Belief) -> Result<(), Invalid> 
     if let Some(p) = &b.pose {
         check_pose(p).map_err(|e| e.within("pose"))?;
     }
+    mass(s, b)?;
     if b.fine && b.pose.is_none() {
         return Err(Invalid::new("fine", "a fine estimate of a pose that is not known"));
     }
@@ -322,6 +346,7 @@ pub(crate) fn task(d: &Mobipick, t: &Task) -> Result<(), Invalid> {
         Task::EStopEngaged(r) => variant(d, "EStopEngaged", &[A::Robot(r)]),
         Task::EStopReleased(r) => variant(d, "EStopReleased", &[A::Robot(r)]),
         Task::CollectObj(r, tb) => variant(d, "CollectObj", &[A::Robot(r), A::Table(tb)]),
+        Task::AtTable(r, tb) => variant(d, "AtTable", &[A::Robot(r), A::Table(tb)]),
         Task::Perceive(r, o) => variant(d, "Perceive", &[A::Robot(r), A::Obj(o)]),
         Task::Drive(r, p) => variant(d, "Drive", &[A::Robot(r), A::At(p)]),
         Task::GetObject(r, o, tb) => {
@@ -374,7 +399,7 @@ pub(crate) fn params(d: &Mobipick, _t: &Task, m: MethodId, p: &Params) -> Result
         "collect_objs_from_table" => "Table",
         "collect_obj" => "Obj",
         "collect_obj_with_box" => "Box",
-        "perceive_method" => "View",
+        "perceive_method" | "look_again" => "View",
         _ => "None",
     };
     match (wants, *p) {
@@ -407,6 +432,19 @@ pub(crate) fn observation(d: &Mobipick, o: &Observation) -> Result<(), Invalid> 
             variant(d, "Arm", &[A::Joints(pan, lift), A::Any, A::Any])
         }
         Observation::EStop(_) => Ok(()),
+        Observation::Glimpsed(obj, pose) => variant(d, "Glimpsed", &[A::Obj(obj), A::Where(pose)]),
+        Observation::NotDetected(obj, pan, lift) => {
+            variant(d, "NotDetected", &[A::Obj(obj), A::View(pan, lift, false), A::Any])
+        }
+        Observation::TablePerceived(tb, pan, lift, found) => {
+            if let Some(o) = found.iter().find(|o| o.0 as usize >= d.layout.objects.len()) {
+                return Err(Invalid::new(
+                    "TablePerceived[3]",
+                    format!("{o} is not one of the {} objects", d.layout.objects.len()),
+                ));
+            }
+            variant(d, "TablePerceived", &[A::Table(tb), A::View(pan, lift, true), A::Any, A::Any])
+        }
     }
 }
 

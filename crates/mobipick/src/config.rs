@@ -95,6 +95,33 @@ pub struct Estimates {
     pub resume_per_wait: f64,
     /// Seconds of one wait during an e-stop.
     pub wait_time: u16,
+    /// Probability that read_current_pose detects an object that stands
+    /// where it is believed and inside the chosen view (the learning belief).
+    pub read_detect: f64,
+    /// Probability that perceive_table reports an object standing on that
+    /// table and inside the view (the learning belief).
+    pub table_detect: f64,
+    /// Probability that an object just seen is still there when the robot
+    /// comes for it; the rest is spread over the other source tables and
+    /// "taken away" (people move things).
+    pub stays: f64,
+    /// Prior probability that an object not seen yet stands on some source
+    /// table, shared equally among them; the rest is "not on any table".
+    pub prior_on_tables: f64,
+}
+
+/// Which methods and belief the domain runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Methods {
+    /// The paper's listings and belief: what is seen is where it is, a
+    /// processed table stays empty, exploration is a fixed tour.
+    Paper,
+    /// A belief that learns from every perception (hit or miss), methods
+    /// that weigh looking again against moving on, tables re-opened on
+    /// evidence, and a collection loop that keeps going while time is left.
+    #[default]
+    Learning,
 }
 
 impl Default for Estimates {
@@ -113,6 +140,10 @@ impl Default for Estimates {
             loaded_box_grasp: 0.8,
             resume_per_wait: 0.3,
             wait_time: 10,
+            read_detect: 0.97,
+            table_detect: 0.9,
+            stays: 0.98,
+            prior_on_tables: 0.9,
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The domain: tasks, commands, parameters, observations, and the
 //! planner's command models (the expert's estimates).
 
-use crate::config::{Estimates, Layout, Perception};
+use crate::belief;
+use crate::config::{Estimates, Layout, Methods, Perception};
 use crate::memo::Memo;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
@@ -32,6 +33,9 @@ pub enum Task {
     MoveObject(Robot, ObjId, TableId, TableId),
     /// Put the held object into a box standing on a table.
     InsertObject(Robot, TableId, ObjId, ObjId),
+    /// At a table being collected, do the next thing: collect an object,
+    /// look again, or leave (the learning methods).
+    AtTable(Robot, TableId),
     /// Event: the emergency stop was engaged.
     EStopEngaged(Robot),
     /// Event: the operator released the emergency stop.
@@ -108,6 +112,14 @@ pub enum Observation {
     Arm(i16, i16, ArmPose),
     /// The e-stop's state.
     EStop(bool),
+    /// read_current_pose found no object at the view (pan, lift).
+    NotDetected(ObjId, i16, i16),
+    /// An object seen in passing (in the view of a read of another one),
+    /// at this coarse pose.
+    Glimpsed(ObjId, Pose),
+    /// perceive_table of a table from (pan, lift) ended; these objects
+    /// were reported (each also by an `Object` observation), the others not.
+    TablePerceived(TableId, i16, i16, crate::types::ObjSet),
 }
 
 /// The object-collection domain with its layout, estimates and methods.
@@ -122,6 +134,8 @@ pub struct Mobipick {
     pub limit: Seconds,
     /// The robot.
     pub robot: Robot,
+    /// The paper's methods and belief, or the learning ones.
+    pub methods_kind: Methods,
     pub(crate) viewer: Viewer,
     methods: Vec<Method<Mobipick>>,
     /// Answers of the frustum check, shared by the planner's workers.
@@ -137,15 +151,47 @@ impl Mobipick {
         limit: Seconds,
     ) -> Mobipick {
         let viewer = Viewer::new(&perception);
-        let methods = crate::methods::all(&perception);
+        let kind = Methods::default();
+        let methods = crate::methods::all(&perception, kind);
         let seen = Memo::new();
-        Mobipick { layout, estimates, perception, limit, robot: Robot(1), viewer, methods, seen }
+        Mobipick {
+            layout,
+            estimates,
+            perception,
+            limit,
+            robot: Robot(1),
+            methods_kind: kind,
+            viewer,
+            methods,
+            seen,
+        }
+    }
+
+    /// The same domain with the paper's or the learning methods and belief.
+    pub fn with_methods(mut self, kind: Methods) -> Mobipick {
+        self.methods = crate::methods::all(&self.perception, kind);
+        self.methods_kind = kind;
+        self
+    }
+
+    /// Whether the belief learns (the learning methods).
+    pub fn learns(&self) -> bool {
+        self.methods_kind == Methods::Learning
     }
 
     /// The state before anything is perceived.
     pub fn initial_state(&self) -> State {
         let classes: Vec<ObjectClass> = self.layout.objects.iter().map(|o| o.class).collect();
-        State::initial(self.layout.start, self.layout.tables.len(), &classes, self.layout.target)
+        let mut s = State::initial(
+            self.layout.start,
+            self.layout.tables.len(),
+            &classes,
+            self.layout.target,
+        );
+        if self.learns() {
+            belief::prior(&mut s, &self.estimates);
+        }
+        s
     }
 
     /// The camera geometry.
@@ -214,6 +260,73 @@ impl Mobipick {
         if b.origin.is_none() {
             b.origin = on;
         }
+        if self.learns() {
+            if fine {
+                belief::certain(state, o);
+            } else {
+                belief::seen(state, o, on, &self.estimates);
+            }
+            // Seen on a table the robot had left: that table changed.
+            if let Some(tb) = on {
+                state.left &= !(1 << tb.0);
+            }
+        }
+    }
+
+    /// The probability the model gives a detection of `o` on `tb` from
+    /// (pan, lift) by perceive_table, if it stands there.
+    fn table_detect(&self, s: &State, o: ObjId, tb: TableId, pan: i16, lift: i16) -> f32 {
+        let b = s.obj(o);
+        // An object believed elsewhere or unseen has no pose here to check.
+        let in_view = b.on != Some(tb) || b.pose.is_none() || self.sees(s, o, pan, lift);
+        if in_view {
+            self.estimates.table_detect as f32
+        } else {
+            0.0
+        }
+    }
+
+    /// The probability the model gives read_current_pose of `o` from (pan,
+    /// lift) a detection, if `o` stands where it is believed.
+    fn read_detect(&self, s: &State, o: ObjId, pan: i16, lift: i16) -> f32 {
+        let near = s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max);
+        if near && self.sees(s, o, pan, lift) {
+            self.estimates.read_detect as f32
+        } else {
+            0.0
+        }
+    }
+
+    /// Objects a perception of a table could find (not held, boxed or delivered).
+    fn loose(s: &State) -> impl Iterator<Item = ObjId> + '_ {
+        s.object_ids().filter(move |&o| {
+            let b = s.obj(o);
+            s.holding != Some(o) && b.inside.is_none() && !b.delivered
+        })
+    }
+
+    /// The learning model of perceive_table: each object is found with the
+    /// belief's chance that it stands there times the detection estimate.
+    fn sample_table(&self, s: &mut State, tb: TableId, pan: i16, lift: i16, rng: &mut Rng) {
+        for o in Self::loose(s).collect::<crate::types::ObjSet>().iter() {
+            let pd = self.table_detect(s, o, tb, pan, lift);
+            let p = belief::chance_on(s, o, tb) * pd;
+            if p <= 0.0 {
+                continue;
+            }
+            if rng.chance(f64::from(p)) {
+                let b = s.obj(o);
+                // Found where it was not believed: the model knows no pose
+                // but the table's, so it takes the centre.
+                let pose = match b.pose {
+                    Some(pose) if b.on == Some(tb) => pose,
+                    _ => self.layout.table(tb).local(0.0, 0.0, 0.0),
+                };
+                self.place_belief(s, o, pose, false);
+            } else {
+                belief::missed(s, o, tb, pd);
+            }
+        }
     }
 
     /// Book the effects of a place on the believed state.
@@ -221,6 +334,9 @@ impl Mobipick {
         let spot = self.layout.table(tb).local(0.0, 0.0, 0.0);
         state.holding = None;
         self.place_belief(state, o, spot, false);
+        if self.learns() {
+            belief::certain(state, o);
+        }
         let b = state.obj_mut(o);
         b.inside = None;
         if tb == self.layout.target {
@@ -264,6 +380,7 @@ impl Domain for Mobipick {
             Task::InsertObject(..) => 9,
             Task::EStopEngaged(_) => 10,
             Task::EStopReleased(_) => 11,
+            Task::AtTable(..) => 12,
         })
     }
 
@@ -298,8 +415,26 @@ impl Domain for Mobipick {
                 s.arm = pose;
                 Sampled::success(e.arm_time)
             }
-            // The model cannot know what the scan will find: it finds nothing new.
+            Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
+                self.sample_table(s, tb, pan, lift, rng);
+                Sampled::success(e.perceive_time)
+            }
+            // The paper's model cannot know what the scan will find: it finds nothing new.
             Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
+            Command::ReadCurrentPose(_, o, pan, lift) if self.learns() => {
+                let pd = self.read_detect(s, o, pan, lift);
+                let here = s.obj(o).on.map_or(0.0, |tb| belief::chance_on(s, o, tb));
+                if here * pd > 0.0 && rng.chance(f64::from(here * pd)) {
+                    s.obj_mut(o).fine = true;
+                    belief::certain(s, o);
+                    Sampled::success(e.read_time)
+                } else {
+                    if let Some(tb) = s.obj(o).on {
+                        belief::missed(s, o, tb, pd);
+                    }
+                    Sampled::failure(e.read_time)
+                }
+            }
             Command::ReadCurrentPose(_, o, pan, lift) => {
                 let near =
                     s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max);
@@ -330,6 +465,9 @@ impl Domain for Mobipick {
                     s.holding = Some(o);
                     s.obj_mut(o).on = None;
                     s.obj_mut(o).inside = None;
+                    if self.learns() {
+                        belief::certain(s, o);
+                    }
                     Sampled::success(e.grasp_time)
                 } else {
                     Sampled::failure(e.grasp_time)
@@ -356,6 +494,10 @@ impl Domain for Mobipick {
                     let b = s.obj_mut(o);
                     b.inside = Some(bx);
                     b.on = None;
+                    if self.learns() {
+                        // It was just put in: the box is where it is believed.
+                        belief::certain(s, bx);
+                    }
                     Sampled::success(e.store_time)
                 } else {
                     Sampled::failure(e.store_time)
@@ -398,11 +540,47 @@ impl Domain for Mobipick {
                     self.place_belief(s, o, pose, fine);
                 }
             }
+            // The paper's belief learns nothing from a miss or a glimpse.
+            Observation::NotDetected(..)
+            | Observation::TablePerceived(..)
+            | Observation::Glimpsed(..)
+                if !self.learns() => {}
+            Observation::Glimpsed(o, pose) => {
+                if o.0 >= s.n_objects || s.holding == Some(o) || s.obj(o).inside.is_some() {
+                    return;
+                }
+                let on = self.layout.table_at(pose.x, pose.y);
+                if s.obj(o).on == on && on.is_some() {
+                    // Where it was believed: keep the (maybe fine) estimate.
+                    belief::seen(s, o, on, &self.estimates);
+                } else {
+                    self.place_belief(s, o, pose, false);
+                }
+            }
+            Observation::NotDetected(o, pan, lift) => {
+                if let Some(tb) = s.obj(o).on.filter(|_| o.0 < s.n_objects) {
+                    let pd = self.read_detect(s, o, pan, lift);
+                    belief::missed(s, o, tb, pd);
+                }
+            }
+            Observation::TablePerceived(tb, pan, lift, found) => {
+                if tb.0 >= s.n_tables {
+                    return;
+                }
+                let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
+                for o in missed {
+                    let pd = self.table_detect(s, o, tb, pan, lift);
+                    belief::missed(s, o, tb, pd);
+                }
+            }
             Observation::Inside(o, bx) => {
-                if (o.0) < s.n_objects {
+                if (o.0) < s.n_objects && bx.0 < s.n_objects {
                     let b = s.obj_mut(o);
                     b.inside = Some(bx);
                     b.on = None;
+                    if self.learns() {
+                        belief::certain(s, bx);
+                    }
                 }
             }
             Observation::Placed(o, tb) => {
@@ -418,6 +596,9 @@ impl Domain for Mobipick {
                 if let Some(o) = h {
                     s.obj_mut(o).on = None;
                     s.obj_mut(o).inside = None;
+                    if self.learns() {
+                        belief::certain(s, o);
+                    }
                 }
             }
             Observation::Arm(pan, lift, pose) => {
@@ -432,11 +613,14 @@ impl Domain for Mobipick {
     fn heuristic(&self, _task: &Task, s: &State) -> f64 {
         // An optimistic share of what is still known and not yet delivered:
         // half of each reward, weighted by the expert's success estimate.
+        // The learning belief weighs each by the chance it is still there.
+        let learns = self.learns();
         s.object_ids()
-            .filter(|&o| !s.obj(o).delivered && s.obj(o).pose.is_some())
+            .filter(|&o| !s.obj(o).delivered && (learns || s.obj(o).pose.is_some()))
             .map(|o| {
                 let spec = &self.layout.objects[o.0 as usize];
-                0.5 * spec.reward * spec.success
+                let p = if learns { f64::from(belief::chance_somewhere(s, o)) } else { 1.0 };
+                0.5 * spec.reward * spec.success * p
             })
             .sum()
     }

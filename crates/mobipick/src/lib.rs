@@ -14,6 +14,7 @@
 //! simulated world's truth beyond reading it from scenario files: the
 //! simulator and the command line live in crates that depend on this one.
 
+mod belief;
 mod check;
 mod config;
 mod domain;
@@ -25,7 +26,7 @@ mod types;
 mod view;
 
 pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
-pub use config::{Estimates, Layout, ObjectSpec, Perception, TableSpec};
+pub use config::{Estimates, Layout, Methods, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
 pub use scenario::{
     Change, Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Trigger, Truth, WorldEvent,

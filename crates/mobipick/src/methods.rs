@@ -2,24 +2,26 @@
 //! them for real and the planner runs them in simulation; neither is
 //! visible from here.
 
-use crate::config::Perception;
+mod learning;
+
+use crate::config::{Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::State;
 use crate::types::{ArmPose, Place, Robot, Surface, TableId};
 use opmodel::{Context, Fail, Method, Outcome};
 
-type Cx<'a> = dyn Context<Mobipick> + 'a;
+pub(super) type Cx<'a> = dyn Context<Mobipick> + 'a;
 
 /// How many waits an arm command sits through during one e-stop before it gives up.
 const MAX_WAITS: u32 = 60;
 
-fn wrong_task() -> Fail {
+pub(super) fn wrong_task() -> Fail {
     Fail::because("method called for a task it does not refine")
 }
 
 /// Run an arm command; while the e-stop is engaged, wait for the operator
 /// and try again instead of failing the method (trial 3.1).
-fn arm(cx: &mut Cx<'_>, command: Command) -> Outcome {
+pub(super) fn arm(cx: &mut Cx<'_>, command: Command) -> Outcome {
     let mut waits = 0;
     loop {
         match cx.command(command) {
@@ -39,7 +41,7 @@ fn arm(cx: &mut Cx<'_>, command: Command) -> Outcome {
     }
 }
 
-fn drive(cx: &mut Cx<'_>, r: Robot, to: Place) -> Outcome {
+pub(super) fn drive(cx: &mut Cx<'_>, r: Robot, to: Place) -> Outcome {
     if cx.state().at == Some(to) {
         return Ok(());
     }
@@ -68,7 +70,7 @@ fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     Ok(())
 }
 
-fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+pub(super) fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Explore(r) = *t else { return Err(wrong_task()) };
     let (target, n, scan) = (
         cx.domain().layout.target,
@@ -114,9 +116,16 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     Ok(())
 }
 
+/// The robot and table of a task that collects at a table.
+fn at_table(t: &Task) -> Option<(Robot, TableId)> {
+    match *t {
+        Task::CollectObj(r, tb) | Task::AtTable(r, tb) => Some((r, tb)),
+        _ => None,
+    }
+}
+
 fn collect_obj_without_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::CollectObj(r, tb), Params::Obj(o)) = (t, p) else { return Err(wrong_task()) };
-    let (r, tb, o) = (*r, *tb, *o);
+    let (Some((r, tb)), Params::Obj(o)) = (at_table(t), *p) else { return Err(wrong_task()) };
     cx.task(Task::GetObject(r, o, tb))?;
     let target = cx.state().target;
     drive(cx, r, Place::Base(target))?;
@@ -124,10 +133,9 @@ fn collect_obj_without_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
 }
 
 fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::CollectObj(r, tb), Params::Box(b)) = (t, p) else {
+    let (Some((r, tb)), Params::Box(b)) = (at_table(t), *p) else {
         return Err(wrong_task());
     };
-    let (r, tb, b) = (*r, *tb, *b);
     // Everything in the box travels together, so the order does not matter:
     // the box method takes the tools in id order (one instance per box).
     let Some(o) = cx.state().collectable(tb).next() else {
@@ -137,7 +145,7 @@ fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     cx.task(Task::InsertObject(r, tb, o, b))
 }
 
-fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+pub(super) fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     let (Task::Perceive(r, o), Params::View(pan, lift)) = (t, p) else { return Err(wrong_task()) };
     let (r, o, pan, lift) = (*r, *o, *pan, *lift);
     arm(cx, Command::SetArmJoints(r, pan, lift))?;
@@ -150,7 +158,7 @@ fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     cx.command(Command::ReadCurrentPose(r, o, pan, lift))
 }
 
-fn drive_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+pub(super) fn drive_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Drive(r, to) = *t else { return Err(wrong_task()) };
     if cx.state().arm != ArmPose::Transport {
         arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))?;
@@ -198,9 +206,9 @@ fn on_release(cx: &mut Cx<'_>, _t: &Task, _p: &Params) -> Outcome {
     Ok(())
 }
 
-/// Every method, in the order their instances are enumerated.
-pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
-    // The default view first: the no-planning baseline takes it.
+/// The camera views of perceive, the default first: the no-planning
+/// baseline takes it.
+pub(super) fn views(perception: &Perception) -> Vec<(i16, i16)> {
     let mut views = vec![perception.default_view];
     for &pan in &perception.pan_set {
         for &lift in &perception.lift_set {
@@ -209,6 +217,31 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
             }
         }
     }
+    views
+}
+
+/// Every method of `kind`, in the order their instances are enumerated.
+pub(crate) fn all(perception: &Perception, kind: Methods) -> Vec<Method<Mobipick>> {
+    match kind {
+        Methods::Paper => paper(perception),
+        Methods::Learning => learning::all(perception),
+    }
+}
+
+/// The box method's applicability: a box is worth carrying for two objects
+/// or more, and once one on this table is being filled the rest goes in too.
+fn box_worth(t: &Task, p: &Params, s: &State) -> bool {
+    match (at_table(t), *p) {
+        (Some((_, tb)), Params::Box(b)) => {
+            s.contents(b).next().is_some() || s.collectable(tb).nth(1).is_some()
+        }
+        _ => false,
+    }
+}
+
+/// The paper's methods.
+fn paper(perception: &Perception) -> Vec<Method<Mobipick>> {
+    let views = views(perception);
     vec![
         Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
         Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
@@ -219,39 +252,49 @@ pub(crate) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
         )
         // {tb | not_visited(tb), tb != target}, with something known to collect.
         .params(|_t, s: &State, out| out.extend(s.tables_left().map(Params::Table))),
-        Method::new("collect_obj", |t| matches!(t, Task::CollectObj(..)), collect_obj_without_box)
-            .params(|t, s: &State, out| {
-                if let Task::CollectObj(_, tb) = *t {
-                    out.extend(s.collectable(tb).map(Params::Obj));
-                }
-            })
-            // Once a box on this table is being filled, the rest goes in too.
-            .pre(|t, _p, s: &State| match *t {
-                Task::CollectObj(_, tb) => s.loaded_box_on(tb).is_none(),
-                _ => false,
-            }),
-        Method::new(
-            "collect_obj_with_box",
-            |t| matches!(t, Task::CollectObj(..)),
-            collect_obj_with_box,
-        )
-        .params(|t, s: &State, out| {
-            if let Task::CollectObj(_, tb) = *t {
-                out.extend(s.boxes_on(tb).map(Params::Box));
-            }
-        })
-        // A box is worth carrying for two objects or more.
-        .pre(|t, p, s: &State| match (*t, *p) {
-            (Task::CollectObj(_, tb), Params::Box(b)) => {
-                s.contents(b).next().is_some() || s.collectable(tb).nth(1).is_some()
-            }
-            _ => false,
-        }),
+    ]
+    .into_iter()
+    .chain(collect_one(|t| matches!(t, Task::CollectObj(..))))
+    .chain([
         Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
             .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
         Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
         Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
             .retries(1),
+    ])
+    .chain(carry_and_estop())
+    .collect()
+}
+
+/// The two ways to collect one object at a table, alone or into a box, for
+/// the task `refines` accepts (the paper's `CollectObj`, the learning
+/// `AtTable`).
+pub(super) fn collect_one(refines: fn(&Task) -> bool) -> [Method<Mobipick>; 2] {
+    [
+        Method::new("collect_obj", refines, collect_obj_without_box)
+            .params(|t, s: &State, out| {
+                if let Some((_, tb)) = at_table(t) {
+                    out.extend(s.collectable(tb).map(Params::Obj));
+                }
+            })
+            // Once a box on this table is being filled, the rest goes in too.
+            .pre(|t, _p, s: &State| {
+                at_table(t).is_some_and(|(_, tb)| s.loaded_box_on(tb).is_none())
+            }),
+        Method::new("collect_obj_with_box", refines, collect_obj_with_box)
+            .params(|t, s: &State, out| {
+                if let Some((_, tb)) = at_table(t) {
+                    out.extend(s.boxes_on(tb).map(Params::Box));
+                }
+            })
+            .pre(box_worth),
+    ]
+}
+
+/// The methods both lists end with, in this order: putting, carrying and
+/// inserting objects, and the e-stop events.
+pub(super) fn carry_and_estop() -> [Method<Mobipick>; 5] {
+    [
         Method::new("put_object", |t| matches!(t, Task::PutObject(..)), put_object_method)
             .retries(2),
         Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method)

@@ -232,6 +232,9 @@ pub struct Scenario {
     pub limit: Seconds,
     /// Planner settings.
     pub planner: PlannerSpec,
+    /// The paper's methods and belief, or the learning ones (`methods = "paper"`).
+    #[serde(default)]
+    pub methods: crate::config::Methods,
 }
 
 /// Whether two table tops overlap (touching edges do not): the separating
@@ -578,6 +581,7 @@ impl Scenario {
             decay,
             limit: Seconds(limit),
             planner: raw.planner,
+            methods: raw.methods,
         })
     }
 
@@ -589,6 +593,7 @@ impl Scenario {
             self.perception.clone(),
             self.limit,
         )
+        .with_methods(self.methods)
     }
 
     /// The utility of this scenario (Eq. 1 with its constants).

@@ -63,6 +63,16 @@ pub struct Belief {
     pub origin: Option<TableId>,
     /// Whether it stands on the target table.
     pub delivered: bool,
+    /// Probability that it is where `on` says (a table); 1 in the paper's
+    /// belief. Meaningless while `on` is `None`.
+    pub here: f32,
+    /// Probability that it stands on each other table, pose unknown; what
+    /// `here` and these leave is "on no table" (taken away). All zero in
+    /// the paper's belief.
+    pub elsewhere: [f32; MAX_TABLES],
+    /// Whether a look for it where it is believed failed since it was last
+    /// seen (the learning belief).
+    pub missed: bool,
 }
 
 impl Belief {
@@ -76,6 +86,9 @@ impl Belief {
             inside: None,
             origin: None,
             delivered: false,
+            here: 1.0,
+            elsewhere: [0.0; MAX_TABLES],
+            missed: false,
         }
     }
 }
@@ -112,6 +125,9 @@ pub struct State {
     pub arm: ArmPose,
     /// Whether the emergency stop is engaged.
     pub estop: bool,
+    /// Tables the robot chose to leave during their collection (one bit per
+    /// table; the learning methods' `leave_table`).
+    pub left: u8,
 }
 
 impl State {
@@ -142,6 +158,7 @@ impl State {
             lift: 0,
             arm: ArmPose::Transport,
             estop: false,
+            left: 0,
         }
     }
 

@@ -113,3 +113,13 @@ impl ObjSet {
         (0..MAX_OBJECTS as u8).filter(move |&i| self.0 & (1 << i) != 0).map(ObjId)
     }
 }
+
+impl FromIterator<ObjId> for ObjSet {
+    fn from_iter<I: IntoIterator<Item = ObjId>>(iter: I) -> Self {
+        let mut set = ObjSet::default();
+        for o in iter {
+            set.insert(o);
+        }
+        set
+    }
+}

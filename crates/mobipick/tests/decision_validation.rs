@@ -166,7 +166,9 @@ fn the_shipped_decision_validates_and_plans() {
     let answer = upom::plan(&d, &sc.utility(), &dec, &upom::Settings::default().with_rollouts(100))
         .expect("plans");
     assert_eq!(answer.rollouts, 100);
-    assert_eq!(answer.candidates.len(), 2, "two source tables to choose from");
+    // The learning belief keeps every source table worth a visit: the one
+    // with nothing seen may still hold a tool the scan missed.
+    assert_eq!(answer.candidates.len(), 3, "three source tables to choose from");
     assert!(answer.panics.is_empty(), "no domain code panicked: {:?}", answer.panics);
     // Re-written through a JSON value (keys reordered), it is still valid.
     let (v, _) = tree();

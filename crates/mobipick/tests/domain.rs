@@ -6,8 +6,11 @@ use mobipick::{
     ArmPose, Command, Mobipick, ObjId, Observation, Params, Place, Pose, Robot, Scenario, State,
     Surface, TableId, Task,
 };
-use opmodel::{instances, Domain, Label, Rng};
+use opmodel::{Domain, Label, Rng};
 use std::path::Path;
+
+mod support;
+use support::offered;
 
 /// Four tables: `a` (east, facing west), `b` (north, turned 90 degrees),
 /// `c` (south, empty) and the target `goal` (west). Table `b` holds two
@@ -129,8 +132,13 @@ const RELAY: ObjId = ObjId(2);
 const KLT: ObjId = ObjId(3);
 const MUSTARD: ObjId = ObjId(4);
 
+/// The test scenario with the paper's methods and belief: these tests
+/// check the paper's Table I and listings (`tests/learning.rs` checks the
+/// learning ones).
 fn scenario() -> Scenario {
-    Scenario::parse("domain.toml", TEXT).expect("the test scenario is valid")
+    let mut sc = Scenario::parse("domain.toml", TEXT).expect("the test scenario is valid");
+    sc.methods = mobipick::Methods::Paper;
+    sc
 }
 
 fn setup() -> (Scenario, Mobipick, State) {
@@ -152,14 +160,6 @@ fn all_seen(sc: &Scenario, d: &Mobipick, mut s: State) -> State {
 fn at(d: &Mobipick, mut s: State, p: Place) -> State {
     d.observe(&mut s, &Observation::Base(d.place_pose(p), Some(p)));
     s
-}
-
-/// (method name, params) of every applicable instance of `task`.
-fn offered(d: &Mobipick, task: Task, s: &State) -> Vec<(String, Params)> {
-    instances(d, &task, s)
-        .into_iter()
-        .map(|i| (d.methods()[i.method.0 as usize].name().to_string(), i.params))
-        .collect()
 }
 
 fn named(v: &[(&str, Params)]) -> Vec<(String, Params)> {
@@ -1062,7 +1062,9 @@ fn the_shipped_scenarios_give_consistent_domains() {
     paths.sort();
     assert!(!paths.is_empty());
     for path in paths {
-        let sc = Scenario::load(&path).unwrap();
+        let mut sc = Scenario::load(&path).unwrap();
+        assert_eq!(sc.methods, mobipick::Methods::Learning, "the shipped files use the default");
+        sc.methods = mobipick::Methods::Paper;
         let d = sc.domain();
         let s0 = d.initial_state();
         let name = path.display();

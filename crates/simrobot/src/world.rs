@@ -40,6 +40,9 @@ pub struct SimWorld {
     sc: Scenario,
     domain: Mobipick,
     rng: Rng,
+    /// Noise of objects seen in passing: its own stream, so that glimpses
+    /// change nothing else the world draws.
+    glimpse_rng: Rng,
     /// True base pose.
     pub base: Pose,
     believed: Pose,
@@ -118,6 +121,7 @@ impl SimWorld {
         SimWorld {
             domain,
             rng: Rng::stream(seed, 0x5157),
+            glimpse_rng: Rng::stream(seed, 0x6714),
             base: sc.layout.start,
             believed: sc.layout.start,
             at: Some(Place::Start),
@@ -220,6 +224,28 @@ impl SimWorld {
         est.theta += self.rng.normal(0.0, sd * 2.0);
         self.reported[o.0 as usize] = Some(est);
         Some(est)
+    }
+
+    /// Objects other than `o` on the table in front of the base that the
+    /// detector reports in the current view, with coarse poses.
+    fn glimpses(&mut self, o: ObjId) -> Vec<Observation> {
+        let Some(Place::Base(tb)) = self.at else { return Vec::new() };
+        let sd = self.sc.truth.fine_noise * 3.0;
+        let mut seen = Vec::new();
+        for i in 0..self.objects.len() {
+            let x = ObjId(i as u8);
+            let here = matches!(self.objects[i], Whereabouts::On(t, _) if t == tb);
+            if x == o || !here || self.conf(x) < THRESHOLD {
+                continue;
+            }
+            let Whereabouts::On(_, truth) = self.objects[i] else { continue };
+            let mut est = absolute(self.believed, relative(self.base, truth));
+            est.x += self.glimpse_rng.normal(0.0, sd);
+            est.y += self.glimpse_rng.normal(0.0, sd);
+            est.theta += self.glimpse_rng.normal(0.0, sd * 2.0);
+            seen.push(Observation::Glimpsed(x, est));
+        }
+        seen
     }
 
     /// The planar error of the robot's estimate of `o`, relative to the robot (m).
@@ -341,7 +367,8 @@ impl World<Mobipick> for SimWorld {
         self.apply_due(now);
         let report = self.outcome(command, started, now);
         if let (Command::PerceiveTable(_, tb, ..), true) = (command, report.ok) {
-            self.perceived(*tb, now);
+            let from_base = self.at == Some(Place::Base(*tb));
+            self.perceived(*tb, from_base, now);
         }
         report
     }
@@ -377,7 +404,7 @@ impl SimWorld {
                 self.arm = pose;
                 Report { ok: true, observations: vec![Observation::Arm(self.pan, self.lift, pose)] }
             }
-            Command::PerceiveTable(_, tb, _, _) => {
+            Command::PerceiveTable(_, tb, pan, lift) => {
                 if self.arm == ArmPose::Scan {
                     self.scanned[tb.0 as usize] = true;
                 }
@@ -407,30 +434,39 @@ impl SimWorld {
                     .collect();
                 let what = format!("perceived {}: {:?}", self.sc.layout.table(tb).name, names);
                 self.note(now, what);
+                // What the detector did not report counts too (the learning belief).
+                let found = obs
+                    .iter()
+                    .filter_map(|x| match x {
+                        Observation::Object(o, ..) => Some(*o),
+                        _ => None,
+                    })
+                    .collect();
+                obs.push(Observation::TablePerceived(tb, pan, lift, found));
                 Report { ok: true, observations: obs }
             }
-            Command::ReadCurrentPose(_, o, _, _) => {
+            Command::ReadCurrentPose(_, o, pan, lift) => {
                 let near = match self.objects.get(o.0 as usize) {
                     Some(Whereabouts::On(_, p)) => {
                         p.distance(&self.base) <= self.sc.perception.d_max
                     }
                     _ => false,
                 };
+                let glimpses = self.glimpses(o);
                 if near && self.conf(o) >= THRESHOLD {
                     let est = self.estimate(o, truth.fine_noise);
-                    Report {
-                        ok: true,
-                        observations: est
-                            .map(|e| Observation::Object(o, e, true))
-                            .into_iter()
-                            .collect(),
-                    }
+                    let mut observations: Vec<Observation> =
+                        est.map(|e| Observation::Object(o, e, true)).into_iter().collect();
+                    observations.extend(glimpses);
+                    Report { ok: true, observations }
                 } else {
                     self.note(
                         now,
                         format!("{} not detected", self.sc.layout.objects[o.0 as usize].name),
                     );
-                    fail(vec![])
+                    let mut observations = vec![Observation::NotDetected(o, pan, lift)];
+                    observations.extend(glimpses);
+                    fail(observations)
                 }
             }
             Command::Grasp(_, o, from) => {

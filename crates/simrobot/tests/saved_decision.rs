@@ -30,6 +30,10 @@ fn the_benchmark_decision_is_trial_1_1s_first_collection_decision() {
         &upom::Settings::default().with_rollouts(200),
     )
     .expect("plans");
-    assert_eq!(answer.candidates.len(), 2);
+    assert_eq!(
+        answer.candidates.len(),
+        3,
+        "every source table is worth a visit to the learning belief"
+    );
     assert!(matches!(saved.record.root, Task::CollectAllObjs(_)));
 }

@@ -495,9 +495,11 @@ fn trial_3_2_turns_to_another_table_and_returns() {
         let failed_in_a_row = three.len() == 3
             && three.iter().all(|m| m.1 == Place::Base(t2) && m.2 == Some(false))
             && three.windows(2).all(|w| w[1].0 == w[0].0 + 1);
-        // The next drive goes to table_1.
+        // The next drive goes to another table: table_1 with the paper's
+        // methods; with the learning ones often the empty table_3 nearby
+        // first (a short look, after which table_2 may be chosen again).
         let next = moves.get(first + 3);
-        let turns = failed_in_a_row && next.is_some_and(|m| m.1 == Place::Base(t1));
+        let turns = failed_in_a_row && next.is_some_and(|m| m.1 != Place::Base(t2));
         println!(
             "3.2 seed {seed}: drives from the first to table_2: {:?}",
             moves[first..(first + 5).min(moves.len())]
@@ -523,7 +525,7 @@ fn trial_3_2_turns_to_another_table_and_returns() {
     }
     // The injected fault is deterministic: 20/20 now; >= 95% allows a seed
     // where the planner does not go for table_2 first.
-    assert_rate("3.2 three failed drives to table_2, then to table_1", &turned, 0.95);
+    assert_rate("3.2 three failed drives to table_2, then to another table", &turned, 0.95);
     // 19/20 now (seed 18: the multimeter's grasp fails twice); >= 85%.
     assert_rate("3.2 tools collected at table_1 after turning", &collected_t1, 0.85);
     // 20/20 now; >= 90%.

@@ -17,6 +17,9 @@ pub enum Trigger {
     At(f64),
     /// Right after the robot's first successful `perceive_table` of this table.
     AfterPerceived(TableId),
+    /// Right after the robot's first successful `perceive_table` of this
+    /// table from its base pose: the look that starts its collection.
+    AfterBasePerceived(TableId),
 }
 
 /// What changes.
@@ -73,6 +76,7 @@ pub(super) struct RawEvent {
     y: Option<Spanned<f64>>,
     at: Option<Spanned<f64>>,
     after_perceived: Option<Spanned<String>>,
+    after_base_perceived: Option<Spanned<String>>,
     duration: Option<Spanned<f64>>,
 }
 
@@ -157,23 +161,29 @@ pub(super) fn resolve(
                 None => ck.invalid(field(f), s.span(), format!("no table named `{}`", s.get_ref())),
             }
         };
-        let when = match (&ev.at, &ev.after_perceived) {
-            (Some(at), None) => Trigger::At(ck.range(&field("at"), at)?),
-            (None, Some(tb)) => Trigger::AfterPerceived(table_id(tb, "after_perceived")?),
-            (Some(_), Some(tb)) => {
-                return ck.invalid(
-                    field("after_perceived"),
-                    tb.span(),
-                    "give `at` or `after_perceived`, not both",
-                )
+        let given: Vec<(&str, &Spanned<String>)> = [
+            ("after_perceived", ev.after_perceived.as_ref()),
+            ("after_base_perceived", ev.after_base_perceived.as_ref()),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect();
+        let when = match (&ev.at, given.as_slice()) {
+            (Some(at), []) => Trigger::At(ck.range(&field("at"), at)?),
+            (None, [("after_perceived", tb)]) => {
+                Trigger::AfterPerceived(table_id(tb, "after_perceived")?)
             }
-            (None, None) => {
-                return ck.invalid(
-                    field("at"),
-                    e.span(),
-                    "an event needs `at` (s) or `after_perceived` (a table)",
-                )
-            }
+            (None, [(_, tb)]) => Trigger::AfterBasePerceived(table_id(tb, "after_base_perceived")?),
+            (None, []) => return ck.invalid(
+                field("at"),
+                e.span(),
+                "an event needs `at` (s), `after_perceived` or `after_base_perceived` (a table)",
+            ),
+            (_, [.., (k, tb)]) => return ck.invalid(
+                field(k),
+                tb.span(),
+                "give one trigger (`at`, `after_perceived` or `after_base_perceived`), not both",
+            ),
         };
         let object = match &ev.object {
             None => None,

@@ -17,6 +17,8 @@ pub(super) struct RawScenario {
     pub(super) name: Spanned<String>,
     #[serde(default)]
     pub(super) seed: u64,
+    #[serde(default)]
+    pub(super) methods: crate::config::Methods,
     pub(super) utility: Spanned<RawUtility>,
     pub(super) limit: Spanned<f64>,
     #[serde(default)]
@@ -442,6 +444,10 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
         ("estimates", "loaded_box_grasp", e.loaded_box_grasp),
         ("estimates", "resume_per_wait", e.resume_per_wait),
         ("estimates", "wait_time", f64::from(e.wait_time)),
+        ("estimates", "read_detect", e.read_detect),
+        ("estimates", "table_detect", e.table_detect),
+        ("estimates", "stays", e.stays),
+        ("estimates", "prior_on_tables", e.prior_on_tables),
         ("truth", "speed", t.speed),
         ("truth", "drive_overhead", t.drive_overhead),
         ("truth", "nav_failure", t.nav_failure),

@@ -29,11 +29,14 @@ impl SimWorld {
         }
     }
 
-    /// The robot has just perceived table `tb`: apply what waited for it.
-    pub(super) fn perceived(&mut self, tb: TableId, now: Seconds) {
+    /// The robot has just perceived table `tb` (from its base pose if
+    /// `from_base`): apply what waited for it.
+    pub(super) fn perceived(&mut self, tb: TableId, from_base: bool, now: Seconds) {
         for k in 0..self.world_events.len() {
             let (e, done) = self.world_events[k];
-            if !done && e.when == Trigger::AfterPerceived(tb) {
+            let due = e.when == Trigger::AfterPerceived(tb)
+                || (from_base && e.when == Trigger::AfterBasePerceived(tb));
+            if !done && due {
                 self.world_events[k].1 = true;
                 self.apply(e.change, now);
             }

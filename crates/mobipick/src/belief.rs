@@ -1,0 +1,178 @@
+//! The learning belief: for each object, the probability that it stands
+//! where it was last seen, on each other table, or on none, with the Bayes
+//! updates of a hit or a miss. The actor applies them to the robot's
+//! reports and the planner to its sampled outcomes, through the same
+//! functions, with the expert's detection estimates (never the truth).
+
+use crate::config::Estimates;
+use crate::state::State;
+use crate::types::{ObjId, ObjectClass, TableId, MAX_TABLES};
+
+/// Source tables of `s` other than `except`, as a bit set, and their count.
+fn sources_but(s: &State, except: Option<TableId>) -> (u8, u32) {
+    let bits = s
+        .table_ids()
+        .filter(|&t| t != s.target && Some(t) != except)
+        .fold(0u8, |acc, t| acc | (1 << t.0));
+    (bits, bits.count_ones())
+}
+
+/// The prior of objects not seen yet: `prior_on_tables` shared equally
+/// among the source tables.
+pub(crate) fn prior(s: &mut State, e: &Estimates) {
+    let (bits, n) = sources_but(s, None);
+    let share = if n == 0 { 0.0 } else { e.prior_on_tables as f32 / n as f32 };
+    for o in 0..s.n_objects as usize {
+        for t in 0..MAX_TABLES {
+            s.objects[o].elsewhere[t] = if bits & (1 << t) != 0 { share } else { 0.0 };
+        }
+    }
+}
+
+/// `o` was just seen on `on` (coarsely): it stays there with probability
+/// `stays`; the rest is spread over the other source tables and "taken away".
+pub(crate) fn seen(s: &mut State, o: ObjId, on: Option<TableId>, e: &Estimates) {
+    let (bits, n) = sources_but(s, on);
+    let rest = (1.0 - e.stays as f32) / (n + 1) as f32;
+    let b = s.obj_mut(o);
+    b.here = if on.is_some() { e.stays as f32 } else { 0.0 };
+    b.missed = false;
+    for t in 0..MAX_TABLES {
+        b.elsewhere[t] = if bits & (1 << t) != 0 { rest } else { 0.0 };
+    }
+}
+
+/// `o`'s whereabouts are certain (held, in a box, placed, just read finely).
+pub(crate) fn certain(s: &mut State, o: ObjId) {
+    let b = s.obj_mut(o);
+    b.here = 1.0;
+    b.elsewhere = [0.0; MAX_TABLES];
+    b.missed = false;
+}
+
+/// Bayes after a look that would have found `o` on `tb` with probability
+/// `pd` had it been there, and did not: the hypothesis "on `tb`" shrinks by
+/// `1 - pd`, every other grows by the normalisation.
+pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32) {
+    let b = s.obj_mut(o);
+    let believed_here = b.on == Some(tb);
+    let m = if believed_here { b.here } else { b.elsewhere[tb.0 as usize] };
+    let norm = 1.0 - m * pd;
+    if m <= 0.0 || pd <= 0.0 || norm <= f32::EPSILON {
+        // Nothing to learn, or an outcome the belief called impossible:
+        // keep the belief rather than divide by zero.
+        return;
+    }
+    if b.on.is_some() {
+        b.here /= norm;
+    }
+    for x in &mut b.elsewhere {
+        *x /= norm;
+    }
+    let shrunk = m * (1.0 - pd) / norm;
+    if believed_here {
+        // A certain belief explains a miss as bad luck: nothing to weigh.
+        b.missed |= shrunk < m;
+        b.here = shrunk;
+    } else {
+        b.elsewhere[tb.0 as usize] = shrunk;
+    }
+}
+
+/// The probability that `o` stands on `tb`.
+pub fn chance_on(s: &State, o: ObjId, tb: TableId) -> f32 {
+    let b = s.obj(o);
+    if s.holding == Some(o) || b.inside.is_some() || b.delivered {
+        return 0.0;
+    }
+    if b.on == Some(tb) {
+        b.here
+    } else {
+        b.elsewhere[tb.0 as usize]
+    }
+}
+
+/// The probability that `o` exists somewhere it can still be collected from
+/// (the belief's mass on all tables, held and boxed counting as certain).
+pub fn chance_somewhere(s: &State, o: ObjId) -> f32 {
+    let b = s.obj(o);
+    if s.holding == Some(o) || b.inside.is_some() {
+        return 1.0;
+    }
+    let here = if b.on.is_some() { b.here } else { 0.0 };
+    here + b.elsewhere.iter().sum::<f32>()
+}
+
+/// Whether a perception of `tb` could find a tool not yet believed there.
+pub fn discoverable(s: &State, tb: TableId) -> bool {
+    s.object_ids().any(|o| {
+        let b = s.obj(o);
+        b.class == ObjectClass::Tool
+            && b.on != Some(tb)
+            && chance_on(s, o, tb) > 0.0
+            && !s.obj(o).delivered
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::Pose;
+
+    fn state() -> State {
+        let classes = [ObjectClass::Tool, ObjectClass::Tool];
+        State::initial(Pose::default(), 4, &classes, TableId(3))
+    }
+
+    fn total(s: &State, o: ObjId) -> f32 {
+        let b = s.obj(o);
+        let here = if b.on.is_some() { b.here } else { 0.0 };
+        here + b.elsewhere.iter().sum::<f32>()
+    }
+
+    #[test]
+    fn the_prior_shares_its_mass_among_source_tables_only() {
+        let mut s = state();
+        prior(&mut s, &Estimates { prior_on_tables: 0.9, ..Estimates::default() });
+        let b = s.obj(ObjId(0));
+        assert!((b.elsewhere[0] - 0.3).abs() < 1e-6);
+        assert_eq!(b.elsewhere[3], 0.0, "nothing on the target table");
+        assert!((total(&s, ObjId(0)) - 0.9).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_miss_moves_mass_away_and_a_certain_belief_does_not_move() {
+        let e = Estimates { stays: 0.95, ..Estimates::default() };
+        let mut s = state();
+        s.obj_mut(ObjId(0)).on = Some(TableId(0));
+        seen(&mut s, ObjId(0), Some(TableId(0)), &e);
+        assert!((total(&s, ObjId(0)) - (0.95 + 0.05 * 2.0 / 3.0)).abs() < 1e-6);
+        let before = s.obj(ObjId(0)).elsewhere[1];
+        missed(&mut s, ObjId(0), TableId(0), 0.9);
+        let b = s.obj(ObjId(0));
+        // 0.95 * 0.1 / (1 - 0.95 * 0.9)
+        assert!((b.here - 0.095 / 0.145).abs() < 1e-5, "{}", b.here);
+        assert!(b.elsewhere[1] > before, "the other tables gain");
+        let mut sure = state();
+        sure.obj_mut(ObjId(1)).on = Some(TableId(1));
+        certain(&mut sure, ObjId(1));
+        missed(&mut sure, ObjId(1), TableId(1), 0.9);
+        assert_eq!(sure.obj(ObjId(1)).here, 1.0, "a certain belief explains a miss as bad luck");
+        missed(&mut sure, ObjId(1), TableId(1), 1.0);
+        assert_eq!(sure.obj(ObjId(1)).here, 1.0, "an impossible miss changes nothing");
+    }
+
+    #[test]
+    fn misses_elsewhere_shrink_that_table_and_keep_a_distribution() {
+        let mut s = state();
+        prior(&mut s, &Estimates::default());
+        for _ in 0..3 {
+            missed(&mut s, ObjId(1), TableId(2), 0.85);
+        }
+        let b = s.obj(ObjId(1));
+        assert!(b.elsewhere[2] < b.elsewhere[0] / 50.0);
+        assert!(total(&s, ObjId(1)) <= 1.0 + 1e-6);
+        assert!(discoverable(&s, TableId(0)));
+        assert!(!discoverable(&s, TableId(3)), "the target table is no source");
+    }
+}

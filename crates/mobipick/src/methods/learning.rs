@@ -1,0 +1,191 @@
+//! The learning methods: the paper's listings where they hold, and where a
+//! changing lab breaks them, choices the planner scores by expected utility
+//! over the learning belief (look again or move on, re-perceive a table or
+//! leave it, go back to a table on evidence) and a collection loop that
+//! keeps going while time is left.
+
+use super::{
+    arm, carry_and_estop, collect_one, drive, drive_method, explore, perceive_method, views,
+    wrong_task, Cx,
+};
+use crate::belief;
+use crate::config::Perception;
+use crate::domain::{Command, Mobipick, Params, Task};
+use crate::state::State;
+use crate::types::{ArmPose, ObjectClass, Place, Surface, TableId};
+use opmodel::{Fail, Method, Outcome};
+
+/// Source tables worth a visit: a tool seen there and not looked for in
+/// vain since; or, unless the robot chose to leave the table and nothing was
+/// seen there since, a tool looked for in vain or a chance that a
+/// perception finds one. Each leaving is a planner choice, and only new
+/// evidence re-opens a table, so the search ends.
+fn worth_a_visit(s: &State, tb: TableId) -> bool {
+    let left = s.left & (1 << tb.0) != 0;
+    let fresh = s.collectable(tb).any(|o| !s.obj(o).missed);
+    let doubtful = s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
+    tb != s.target && (fresh || (!left && doubtful))
+}
+
+/// Whether leaving (or looking again) is an option at `t`'s table: nothing
+/// located is left to collect there, or a look for one of them failed since
+/// it was seen. While fresh objects wait, neither is: they can be had first.
+fn may_leave(t: &Task, s: &State) -> bool {
+    let Task::AtTable(_, tb) = *t else { return false };
+    let mut left = s.collectable(tb).peekable();
+    left.peek().is_none() || left.any(|o| s.obj(o).missed)
+}
+
+/// Tools not delivered, by name of the reason they are not.
+fn left_behind(cx: &Cx<'_>) -> String {
+    let s = cx.state();
+    let names: Vec<&str> = s
+        .object_ids()
+        .filter(|&o| s.obj(o).class == ObjectClass::Tool && !s.obj(o).delivered)
+        .map(|o| cx.domain().layout.objects[o.0 as usize].name.as_str())
+        .collect();
+    names.join(", ")
+}
+
+fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::CollectAllObjs(r) = *t else { return Err(wrong_task()) };
+    cx.task(Task::Explore(r))?;
+    loop {
+        let s = cx.state();
+        if !s.table_ids().any(|tb| worth_a_visit(s, tb)) {
+            break;
+        }
+        if cx.time() > cx.domain().limit {
+            let left = left_behind(cx);
+            return Err(Fail::because(format!("the time limit came with tools left: {left}")));
+        }
+        // Every attempt drives or perceives, so it costs time and the limit
+        // ends the loop; one that cost nothing would repeat for ever.
+        let before = cx.time();
+        if cx.task(Task::CollectObjsFromTable(r)).is_err() && cx.time() <= before {
+            let left = left_behind(cx);
+            return Err(Fail::because(format!("no table could be visited; tools left: {left}")));
+        }
+    }
+    Ok(())
+}
+
+fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::CollectObjsFromTable(r), Params::Table(tb)) = (*t, *p) else {
+        return Err(wrong_task());
+    };
+    drive(cx, r, Place::Base(tb))?;
+    let view = cx.domain().perception.default_view;
+    arm(cx, Command::SetArmJoints(r, view.0, view.1))?;
+    cx.command(Command::PerceiveTable(r, tb, view.0, view.1))?;
+    cx.state_mut().visit(tb);
+    cx.state_mut().left &= !(1 << tb.0);
+    while cx.time() <= cx.domain().limit {
+        let s = cx.state();
+        if !worth_a_visit(s, tb) || s.left & (1 << tb.0) != 0 {
+            break;
+        }
+        // A filled box goes once nothing else goes in, and the robot leaves
+        // the table with it: only new evidence brings it back.
+        if s.collectable(tb).next().is_none() && s.loaded_box_on(tb).is_some() {
+            cx.state_mut().left |= 1 << tb.0;
+            break;
+        }
+        // Collect something, look again, or leave: the planner weighs them.
+        // A failure that cost time (a missed grasp) is tried again; one
+        // that cost nothing would repeat for ever.
+        let before = cx.time();
+        if cx.task(Task::AtTable(r, tb)).is_err() && cx.time() <= before {
+            break;
+        }
+    }
+    let s = cx.state();
+    if let Some(b) = s.loaded_box_on(tb) {
+        let target = s.target;
+        cx.task(Task::MoveObject(r, b, tb, target))?;
+    }
+    Ok(())
+}
+
+/// Perceive the table again from a view: finds what was missed or moved here.
+fn look_again(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::AtTable(r, tb), Params::View(pan, lift)) = (*t, *p) else {
+        return Err(wrong_task());
+    };
+    drive(cx, r, Place::Base(tb))?;
+    arm(cx, Command::SetArmJoints(r, pan, lift))?;
+    cx.command(Command::PerceiveTable(r, tb, pan, lift))
+}
+
+fn leave_table(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::AtTable(_, tb) = *t else { return Err(wrong_task()) };
+    cx.state_mut().left |= 1 << tb.0;
+    Ok(())
+}
+
+/// Keep the coarse estimate and look no more (get_object then gives up on
+/// the object): the planner's alternative to another view.
+fn stop_looking(_cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::Perceive(..) = *t else { return Err(wrong_task()) };
+    Ok(())
+}
+
+fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::GetObject(r, o, tb) = *t else { return Err(wrong_task()) };
+    if cx.state().holding.is_some() {
+        return Err(Fail::because("the gripper is not free"));
+    }
+    drive(cx, r, Place::Base(tb))?;
+    cx.task(Task::Perceive(r, o))?;
+    if !cx.state().obj(o).fine {
+        return Err(Fail::because("not found from the views tried"));
+    }
+    arm(cx, Command::Grasp(r, o, Surface::Table(tb)))?;
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+/// Every learning method, in the order their instances are enumerated.
+pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
+    let views = views(perception);
+    let look = perception.default_view;
+    vec![
+        Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
+        Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
+        Method::new(
+            "collect_objs_from_table",
+            |t| matches!(t, Task::CollectObjsFromTable(_)),
+            collect_objs_from_table,
+        )
+        // Any source table worth a visit, processed before or not; those
+        // with something located to collect first.
+        .params(|_t, s: &State, out| {
+            let located = |tb: TableId| s.collectable(tb).next().is_some();
+            let worth = |tb: &TableId| worth_a_visit(s, *tb);
+            out.extend(s.table_ids().filter(worth).filter(|&t| located(t)).map(Params::Table));
+            out.extend(s.table_ids().filter(worth).filter(|&t| !located(t)).map(Params::Table));
+        }),
+    ]
+    .into_iter()
+    .chain(collect_one(|t| matches!(t, Task::AtTable(..))))
+    .chain([
+        // Leaving first: after the time limit every choice is worth the
+        // same, and the first one is taken.
+        Method::new("leave_table", |t| matches!(t, Task::AtTable(..)), leave_table)
+            .pre(|t, _p, s: &State| may_leave(t, s)),
+        Method::new("look_again", |t| matches!(t, Task::AtTable(..)), look_again)
+            .params(move |_t, _s, out| out.push(Params::View(look.0, look.1)))
+            .pre(|t, _p, s: &State| may_leave(t, s)),
+        // Once a look has failed: before that there is nothing to weigh.
+        // First, so that when nothing is to be gained any more it is taken.
+        Method::new("stop_looking", |t| matches!(t, Task::Perceive(..)), stop_looking)
+            .pre(|t, _p, s: &State| matches!(*t, Task::Perceive(_, o) if s.obj(o).missed)),
+        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
+            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
+        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
+        // As the paper's: a missed grasp is tried once more, perceiving again.
+        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
+            .retries(1),
+    ])
+    .chain(carry_and_estop())
+    .collect()
+}

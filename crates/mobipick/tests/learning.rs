@@ -1,0 +1,273 @@
+//! The learning belief and methods (the default; `methods = "paper"` turns
+//! them off): every perception, hit or miss, updates where each object may
+//! be, in the actor (from the robot's reports) and the planner (from its
+//! sampled outcomes) alike, and the methods offer moving on once looking has
+//! failed. On trial 1.1's layout: table_1 (0) holds the multimeter, table_2
+//! (1) the drill, mustard, relay and box, table_3 (2) nothing; 3 is the target.
+
+use mobipick::{
+    Methods, Mobipick, ObjId, ObjSet, Observation, Params, Place, Scenario, State, TableId, Task,
+};
+use opmodel::{Domain, Rng};
+
+mod support;
+use support::offered;
+
+const R: mobipick::Robot = mobipick::Robot(1);
+const T1: TableId = TableId(0);
+const T2: TableId = TableId(1);
+const T3: TableId = TableId(2);
+const GOAL: TableId = TableId(3);
+const MULTIMETER: ObjId = ObjId(0);
+const DRILL: ObjId = ObjId(1);
+const RELAY: ObjId = ObjId(3);
+const KLT: ObjId = ObjId(4);
+
+fn scenario() -> Scenario {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/1.1-box-used.toml");
+    Scenario::load(std::path::Path::new(path)).expect("trial 1.1 loads")
+}
+
+/// Every object seen (coarsely) at its true pose, the base at `p`.
+fn seen_from(sc: &Scenario, d: &Mobipick, p: Place) -> State {
+    let mut s = d.initial_state();
+    for (i, t) in sc.objects.iter().enumerate() {
+        d.observe(&mut s, &Observation::Object(ObjId(i as u8), t.pose, false));
+    }
+    d.observe(&mut s, &Observation::Base(d.place_pose(p), Some(p)));
+    s
+}
+
+fn names(v: &[(String, Params)]) -> Vec<&str> {
+    v.iter().map(|(n, _)| n.as_str()).collect()
+}
+
+/// A view from which the model's frustum check sees `o`.
+fn seeing_view(d: &Mobipick, s: &State, o: ObjId) -> (i16, i16) {
+    let p = &d.perception;
+    let views = p.pan_set.iter().flat_map(|&pan| p.lift_set.iter().map(move |&l| (pan, l)));
+    views.into_iter().find(|&(pan, lift)| d.sees(s, o, pan, lift)).expect("some view sees it")
+}
+
+fn close(a: f32, b: f32) -> bool {
+    (a - b).abs() < 1e-5
+}
+
+#[test]
+fn the_prior_and_a_sighting_say_where_an_object_may_be() {
+    let sc = scenario();
+    let d = sc.domain();
+    let e = &d.estimates;
+    let s = d.initial_state();
+    // Not seen yet: the prior shared among the three source tables.
+    let share = e.prior_on_tables as f32 / 3.0;
+    for tb in [T1, T2, T3] {
+        assert!(close(s.obj(DRILL).elsewhere[tb.0 as usize], share));
+    }
+    assert_eq!(s.obj(DRILL).elsewhere[GOAL.0 as usize], 0.0, "nothing on the target");
+    // Seen on table_2: there with `stays`, the rest on the other source
+    // tables and "taken away", in equal shares.
+    let s = seen_from(&sc, &d, Place::Start);
+    let b = s.obj(DRILL);
+    assert_eq!(b.on, Some(T2));
+    assert!(close(b.here, e.stays as f32));
+    let rest = (1.0 - e.stays as f32) / 3.0;
+    assert!(close(b.elsewhere[T1.0 as usize], rest) && close(b.elsewhere[T3.0 as usize], rest));
+    assert_eq!(b.elsewhere[T2.0 as usize], 0.0);
+}
+
+#[test]
+fn a_failed_read_lowers_the_belief_alike_for_actor_and_planner() {
+    let sc = scenario();
+    let d = sc.domain();
+    let s = seen_from(&sc, &d, Place::Base(T2));
+    let (pan, lift) = seeing_view(&d, &s, DRILL);
+    let read = mobipick::Command::ReadCurrentPose(R, DRILL, pan, lift);
+    // The actor: the robot reports the miss.
+    let mut actor = s.clone();
+    d.observe(&mut actor, &Observation::NotDetected(DRILL, pan, lift));
+    let (q, pd) = (d.estimates.stays as f32, d.estimates.read_detect as f32);
+    let want = q * (1.0 - pd) / (1.0 - q * pd);
+    assert!(close(actor.obj(DRILL).here, want), "{} != {want}", actor.obj(DRILL).here);
+    assert!(actor.obj(DRILL).missed);
+    assert!(actor.obj(DRILL).elsewhere[T1.0 as usize] > s.obj(DRILL).elsewhere[T1.0 as usize]);
+    // The planner: success at here x read_detect, and a sampled miss leaves
+    // the same belief as the reported one.
+    let mut rng = Rng::seed(5);
+    let (mut hits, n, mut missed) = (0, 20_000, None);
+    for _ in 0..n {
+        let mut t = s.clone();
+        if d.model(&read, &mut t, &mut rng).ok {
+            hits += 1;
+            assert!(t.obj(DRILL).fine && t.obj(DRILL).here == 1.0, "a hit makes it certain");
+        } else {
+            missed.get_or_insert(t);
+        }
+    }
+    let rate = hits as f64 / n as f64;
+    let p = f64::from(q * pd);
+    assert!((rate - p).abs() < 5.0 * (p * (1.0 - p) / n as f64).sqrt(), "{rate} vs {p}");
+    assert_eq!(missed.expect("some misses").obj(DRILL), actor.obj(DRILL));
+    // A view the frustum check says cannot see it teaches nothing.
+    let blind = d
+        .perception
+        .pan_set
+        .iter()
+        .flat_map(|&pan| d.perception.lift_set.iter().map(move |&l| (pan, l)))
+        .find(|&(pan, lift)| !d.sees(&s, DRILL, pan, lift));
+    if let Some((pan, lift)) = blind {
+        let mut t = s.clone();
+        d.observe(&mut t, &Observation::NotDetected(DRILL, pan, lift));
+        assert_eq!(t.obj(DRILL), s.obj(DRILL));
+    }
+}
+
+#[test]
+fn a_table_perception_learns_from_what_it_did_not_report() {
+    let sc = scenario();
+    let d = sc.domain();
+    let mut s = d.initial_state();
+    d.observe(&mut s, &Observation::Base(d.place_pose(Place::Base(T3)), Some(Place::Base(T3))));
+    let view = d.perception.default_view;
+    let before = s.obj(RELAY).elsewhere;
+    let mut after = s.clone();
+    d.observe(&mut after, &Observation::TablePerceived(T3, view.0, view.1, ObjSet::default()));
+    let b = after.obj(RELAY).elsewhere;
+    assert!(b[T3.0 as usize] < before[T3.0 as usize] / 5.0, "table_3 loses: {b:?}");
+    assert!(b[T1.0 as usize] > before[T1.0 as usize], "the others gain");
+    // The planner finds an unseen object at the belief's chance times the
+    // detection estimate, on the table's centre.
+    let scan = mobipick::Command::PerceiveTable(R, T3, view.0, view.1);
+    let mut rng = Rng::seed(9);
+    let n = 20_000;
+    let mut found = 0;
+    for _ in 0..n {
+        let mut t = s.clone();
+        assert!(d.model(&scan, &mut t, &mut rng).ok);
+        if t.obj(RELAY).on == Some(T3) {
+            found += 1;
+            assert!(t.obj(RELAY).pose.is_some());
+        }
+    }
+    let p = f64::from(before[T3.0 as usize]) * d.estimates.table_detect;
+    let rate = found as f64 / n as f64;
+    assert!((rate - p).abs() < 5.0 * (p * (1.0 - p) / n as f64).sqrt(), "{rate} vs {p}");
+}
+
+#[test]
+fn the_papers_belief_learns_nothing_from_misses_or_glimpses() {
+    let mut sc = scenario();
+    sc.methods = Methods::Paper;
+    let d = sc.domain();
+    let s = seen_from(&sc, &d, Place::Base(T2));
+    let mut t = s.clone();
+    let pose = d.layout.table(T1).local(0.0, 0.0, 0.0);
+    for obs in [
+        Observation::NotDetected(DRILL, 0, -85),
+        Observation::TablePerceived(T2, 0, -85, ObjSet::default()),
+        Observation::Glimpsed(DRILL, pose),
+    ] {
+        d.observe(&mut t, &obs);
+    }
+    assert_eq!(t, s);
+    assert_eq!(s.obj(DRILL).here, 1.0, "the paper's belief is certain");
+}
+
+#[test]
+fn a_glimpse_moves_what_was_believed_elsewhere_and_reopens_a_left_table() {
+    let sc = scenario();
+    let d = sc.domain();
+    let mut s = seen_from(&sc, &d, Place::Base(T1));
+    s.left |= 1 << T1.0;
+    let on_t1 = d.layout.table(T1).local(0.1, 0.1, 0.0);
+    d.observe(&mut s, &Observation::Glimpsed(RELAY, on_t1));
+    assert_eq!(s.obj(RELAY).on, Some(T1));
+    assert_eq!(s.left & (1 << T1.0), 0, "table_1 changed: it is open again");
+    // Glimpsed where it was believed: the estimate stays, the doubt goes.
+    let mut t = seen_from(&sc, &d, Place::Base(T2));
+    let pose = t.obj(DRILL).pose;
+    d.observe(&mut t, &Observation::NotDetected(DRILL, 0, -85));
+    let nearby = d.layout.table(T2).local(0.0, 0.0, 0.0);
+    d.observe(&mut t, &Observation::Glimpsed(DRILL, nearby));
+    assert_eq!(t.obj(DRILL).pose, pose);
+    assert!(!t.obj(DRILL).missed);
+}
+
+#[test]
+fn moving_on_is_offered_once_looking_failed_or_nothing_is_left() {
+    let sc = scenario();
+    let d = sc.domain();
+    let s = seen_from(&sc, &d, Place::Base(T2));
+    let at = Task::AtTable(R, T2);
+    let fresh = offered(&d, at, &s);
+    assert_eq!(
+        names(&fresh),
+        ["collect_obj", "collect_obj", "collect_obj", "collect_obj_with_box"],
+        "fresh objects wait: no leaving yet"
+    );
+    let perceive = Task::Perceive(R, DRILL);
+    assert!(!names(&offered(&d, perceive, &s)).contains(&"stop_looking"));
+    let (pan, lift) = seeing_view(&d, &s, DRILL);
+    let mut missed = s.clone();
+    d.observe(&mut missed, &Observation::NotDetected(DRILL, pan, lift));
+    let after = offered(&d, at, &missed);
+    assert!(names(&after).contains(&"leave_table") && names(&after).contains(&"look_again"));
+    assert_eq!(names(&offered(&d, perceive, &missed))[0], "stop_looking", "first: taken on ties");
+    // A table with nothing located left: leave or look again.
+    let t1 = offered(&d, Task::AtTable(R, T1), &{
+        let mut t = seen_from(&sc, &d, Place::Base(T1));
+        d.observe(&mut t, &Observation::Holding(Some(MULTIMETER)));
+        d.observe(&mut t, &Observation::Placed(MULTIMETER, GOAL));
+        t
+    });
+    assert_eq!(names(&t1), ["leave_table", "look_again"]);
+    // A certain belief (the box just filled) explains a miss as bad luck.
+    let mut boxed = s.clone();
+    d.observe(&mut boxed, &Observation::Inside(RELAY, KLT));
+    let view = seeing_view(&d, &boxed, KLT);
+    d.observe(&mut boxed, &Observation::NotDetected(KLT, view.0, view.1));
+    assert!(!boxed.obj(KLT).missed && boxed.obj(KLT).here == 1.0);
+}
+
+#[test]
+fn a_left_table_is_visited_again_only_on_evidence() {
+    let sc = scenario();
+    let d = sc.domain();
+    let tables = |s: &State| -> Vec<Params> {
+        offered(&d, Task::CollectObjsFromTable(R), s).into_iter().map(|(_, p)| p).collect()
+    };
+    let mut s = seen_from(&sc, &d, Place::Base(T1));
+    // The multimeter was looked for in vain and the robot left table_1.
+    let (pan, lift) = seeing_view(&d, &s, MULTIMETER);
+    d.observe(&mut s, &Observation::NotDetected(MULTIMETER, pan, lift));
+    s.left |= 1 << T1.0;
+    assert!(!tables(&s).contains(&Params::Table(T1)), "left, and nothing new seen there");
+    assert!(tables(&s).contains(&Params::Table(T2)), "fresh tools wait on table_2");
+    assert!(tables(&s).contains(&Params::Table(T3)), "table_3 may hold what was not seen");
+    // A sighting there (a person put the relay on it) re-opens it.
+    d.observe(&mut s, &Observation::Object(RELAY, d.layout.table(T1).local(0.0, 0.2, 0.0), false));
+    assert_eq!(tables(&s)[0], Params::Table(T1), "tables with tools to collect come first");
+}
+
+/// A change that breaks a state.
+type Breaks = fn(&mut State);
+
+#[test]
+fn bad_probabilities_in_a_state_are_refused_naming_the_field() {
+    let sc = scenario();
+    let d = sc.domain();
+    let s = seen_from(&sc, &d, Place::Start);
+    let cases: [(&str, Breaks); 4] = [
+        ("objects[1].here", |s| s.obj_mut(DRILL).here = 1.5),
+        ("objects[1].elsewhere[0]", |s| s.obj_mut(DRILL).elsewhere[0] = -0.1),
+        ("objects[1].elsewhere", |s| s.obj_mut(DRILL).elsewhere[0] = 0.5),
+        ("left", |s| s.left = 1 << 6),
+    ];
+    for (field, break_it) in cases {
+        let mut t = s.clone();
+        break_it(&mut t);
+        let e = d.check_state(&t).expect_err(field);
+        assert_eq!(e.field, field, "{e:?}");
+    }
+    d.check_state(&s).expect("the unbroken state is valid");
+}

@@ -1,0 +1,217 @@
+//! The learning belief and methods in a lab that changes under the robot
+//! (issue 11): the planner weighs looking again against moving on by
+//! expected utility, an object a person puts on the table being processed
+//! is collected, and the collection keeps going after failures that change
+//! nothing. Each claim holds on trial 1.1, on trial 1.2 mirrored and on
+//! trial 1.1 turned by 90 degrees (generated layouts), over 20 seeds.
+
+use mobipick::{ObjId, Pose, Scenario, Task};
+use opmodel::Domain;
+use simrobot::{run, RunOptions, TrialRun};
+
+fn shipped(file: &str) -> String {
+    let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(path).expect("the shipped scenario reads")
+}
+
+/// A shipped trial with extra TOML (events) appended.
+fn with(file: &str, extra: &str) -> Scenario {
+    Scenario::parse("variant.toml", &format!("{}\n{extra}", shipped(file))).expect("valid variant")
+}
+
+/// The same lab with every pose (tables, objects, start) passed through `f`,
+/// a rigid motion: what stood on a table still does.
+fn moved(mut sc: Scenario, f: impl Fn(Pose) -> Pose) -> Scenario {
+    for t in &mut sc.layout.tables {
+        t.center = f(t.center);
+    }
+    for o in &mut sc.objects {
+        o.pose = f(o.pose);
+    }
+    sc.layout.start = f(sc.layout.start);
+    sc
+}
+
+fn mirrored(sc: Scenario) -> Scenario {
+    moved(sc, |p| Pose::new(-p.x, p.y, std::f64::consts::PI - p.theta))
+}
+
+fn turned(sc: Scenario) -> Scenario {
+    moved(sc, |p| Pose::new(-p.y, p.x, p.theta + std::f64::consts::FRAC_PI_2))
+}
+
+/// Trial 1.1, trial 1.2 mirrored and trial 1.1 turned, each with `extra`.
+fn variants(extra: &str) -> Vec<(&'static str, Scenario)> {
+    vec![
+        ("1.1", with("1.1-box-used.toml", extra)),
+        ("1.2 mirrored", mirrored(with("1.2-box-unavailable.toml", extra))),
+        ("1.1 turned", turned(with("1.1-box-used.toml", extra))),
+    ]
+}
+
+fn go(sc: &Scenario, seed: u64) -> TrialRun {
+    let opts = RunOptions { seed: Some(seed), keep_decisions: true, ..RunOptions::default() };
+    run(sc, &opts).expect("a run")
+}
+
+fn collected(r: &TrialRun, name: &str) -> bool {
+    r.result.collected_names.iter().any(|n| n == name)
+}
+
+/// The seeds every claim is checked over.
+fn seeds() -> std::ops::RangeInclusive<u64> {
+    1..=20
+}
+
+#[test]
+fn the_generated_layouts_are_valid_labs() {
+    for (name, sc) in variants("") {
+        let d = sc.domain();
+        for (i, o) in sc.objects.iter().enumerate() {
+            let on = d.layout.table_at(o.pose.x, o.pose.y);
+            assert_eq!(on, Some(o.table), "{name}: object {i} still stands on its table");
+        }
+        assert!(d.check_state(&d.initial_state()).is_ok(), "{name}");
+    }
+}
+
+#[test]
+fn an_object_put_on_the_table_being_processed_is_collected() {
+    // Right after the robot looked at table_2 from its base pose (the look
+    // that starts its collection), a person puts the multimeter there: the
+    // robot sees it in passing while it reads the others and takes it too.
+    // The paper's system left such an object behind in 1 of 3 runs.
+    let event = "[[events]]\nkind = \"move\"\nobject = \"multimeter\"\ntable = \"table_2\"\n\
+                 x = 0.2\ny = 0.0\nafter_base_perceived = \"table_2\"\n";
+    for (name, sc) in variants(event) {
+        let mut got = 0;
+        for seed in seeds() {
+            let r = go(&sc, seed);
+            let moved = r.world.log.iter().any(|h| h.what.contains("moved multimeter"));
+            assert!(moved, "{name} seed {seed}: the move happened");
+            got += usize::from(collected(&r, "multimeter"));
+        }
+        assert!(got >= 18, "{name}: the multimeter collected in {got} of 20 seeds (< 90 %)");
+    }
+    // The paper's belief never looks at table_2 again, nor learns from a
+    // glimpse: the test can tell.
+    let mut paper = with("1.1-box-used.toml", event);
+    paper.methods = mobipick::Methods::Paper;
+    let paper_got = seeds().filter(|&s| collected(&go(&paper, s), "multimeter")).count();
+    assert!(paper_got < 18, "the paper's methods collect it in {paper_got} of 20 too");
+}
+
+/// The first decision between another view and moving on (stop_looking)
+/// for `o`, in a run of `sc`.
+fn look_or_move_on(sc: &Scenario, o: ObjId) -> Option<upom::Decision<mobipick::Mobipick>> {
+    seeds().find_map(|seed| {
+        go(sc, seed).report.decisions.into_iter().find_map(|d| {
+            let stop = d.candidates.iter().any(|c| c.instance.contains("stop_looking"));
+            (matches!(d.task, Task::Perceive(_, x) if x == o) && stop).then_some(d.input).flatten()
+        })
+    })
+}
+
+fn stops(sc: &Scenario, decision: &upom::Decision<mobipick::Mobipick>) -> bool {
+    let settings = upom::Settings {
+        seed: 3,
+        ..simrobot::planner_settings(
+            sc,
+            &RunOptions { rollouts: Some(4000), ..RunOptions::default() },
+        )
+    };
+    let d = sc.domain();
+    let answer = upom::plan(&d, &sc.utility(), decision, &settings).expect("plans");
+    d.methods()[answer.chosen.method.0 as usize].name() == "stop_looking"
+}
+
+#[test]
+fn looking_again_or_moving_on_flips_with_the_reward_or_the_prior_alone() {
+    // The relay is taken away once the robot has explored: at table_2 the
+    // robot misses it and must choose between another view and moving on.
+    let event =
+        "[[events]]\nkind = \"disappear\"\nobject = \"relay\"\nafter_perceived = \"table_3\"\n";
+    let sc = with("1.1-box-used.toml", event);
+    let relay = ObjId(sc.layout.objects.iter().position(|o| o.name == "relay").unwrap() as u8);
+    let decision = look_or_move_on(&sc, relay).expect("some seed meets the choice");
+    assert!(decision.state.obj(relay).missed, "a look has failed");
+    let reward = |r: f64| {
+        let mut v = sc.clone();
+        v.layout.objects[relay.0 as usize].reward = r;
+        v
+    };
+    // Only the reward changes: a precious object is looked for again, a
+    // worthless one is not.
+    assert!(!stops(&reward(300.0), &decision), "a reward of 300 is worth another look");
+    assert!(stops(&reward(0.5), &decision), "a reward of 0.5 is not");
+    // Only the prior changes: the same reward, the belief that it is there.
+    let prior = |here: f32| {
+        let mut d = decision.clone();
+        d.state.obj_mut(relay).here = here;
+        d
+    };
+    let rich = reward(60.0);
+    assert!(!stops(&rich, &prior(0.95)), "likely there: look again");
+    assert!(stops(&rich, &prior(0.001)), "almost surely gone: move on");
+}
+
+#[test]
+fn after_failures_that_change_nothing_the_collection_goes_on() {
+    // Three failed drives to table_1 after exploration (trial 3.2's fault):
+    // the paper's loop stops for good; the learning one goes on with the
+    // time that is left, and ends by saying what was left and why.
+    let mut more = 0;
+    for (name, sc) in [
+        ("3.2", Scenario::parse("3.2.toml", &shipped("3.2-navigation-failed.toml")).unwrap()),
+        (
+            "3.2 mirrored",
+            mirrored(Scenario::parse("3.2.toml", &shipped("3.2-navigation-failed.toml")).unwrap()),
+        ),
+        (
+            "3.2 turned",
+            turned(Scenario::parse("3.2.toml", &shipped("3.2-navigation-failed.toml")).unwrap()),
+        ),
+    ] {
+        let mut paper = sc.clone();
+        paper.methods = mobipick::Methods::Paper;
+        let (mut all, mut paper_all) = (0, 0);
+        for seed in seeds() {
+            let r = go(&sc, seed);
+            all += usize::from(r.result.collected == r.result.total);
+            let p = go(&paper, seed);
+            paper_all += usize::from(p.result.collected == p.result.total);
+            let root = r.report.roots.iter().find(|x| !x.event).expect("a root");
+            if let Some(Err(f)) = &root.outcome {
+                let why = f.to_string();
+                assert!(why.contains("left"), "{name} seed {seed}: the report says why: {why}");
+            }
+        }
+        assert!(all >= 17, "{name}: everything collected in {all} of 20 seeds");
+        assert!(all >= paper_all, "{name}: {all} against the paper's {paper_all}");
+        more += all - paper_all;
+    }
+    // Where the paper's loop stops (the shipped layout, at least), ours does not.
+    assert!(more > 0, "the learning loop never collected more than the paper's");
+}
+
+#[test]
+fn tables_left_are_offered_again_only_after_something_is_seen_there() {
+    let sc = with("1.1-box-used.toml", "");
+    let r = go(&sc, 1);
+    // Every table-choice decision offers only tables worth a visit: none
+    // the robot left without new evidence since.
+    for d in &r.report.decisions {
+        let (Task::CollectObjsFromTable(_), Some(input)) = (&d.task, &d.input) else { continue };
+        for c in &d.candidates {
+            let Some(tb) =
+                (0..input.state.n_tables).find(|&t| c.instance.contains(&format!("TableId({t}))")))
+            else {
+                continue;
+            };
+            let left = input.state.left & (1 << tb) != 0;
+            let fresh =
+                input.state.collectable(mobipick::TableId(tb)).any(|o| !input.state.obj(o).missed);
+            assert!(!left || fresh, "{}: table {tb} offered after the robot left it", c.instance);
+        }
+    }
+}
