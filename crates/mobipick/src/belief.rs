@@ -52,8 +52,10 @@ pub(crate) fn certain(s: &mut State, o: ObjId) {
 
 /// Bayes after a look that would have found `o` on `tb` with probability
 /// `pd` had it been there, and did not: the hypothesis "on `tb`" shrinks by
-/// `1 - pd`, every other grows by the normalisation.
-pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32) {
+/// `1 - pd`, every other grows by the normalisation. A `directed` look (a
+/// read of `o` itself) that changed the belief marks `o` as looked for in
+/// vain; a table perception does not, since it looks from one view only.
+pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32, directed: bool) {
     let b = s.obj_mut(o);
     let believed_here = b.on == Some(tb);
     let m = if believed_here { b.here } else { b.elsewhere[tb.0 as usize] };
@@ -72,7 +74,7 @@ pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32) {
     let shrunk = m * (1.0 - pd) / norm;
     if believed_here {
         // A certain belief explains a miss as bad luck: nothing to weigh.
-        b.missed |= shrunk < m;
+        b.missed |= directed && shrunk < m;
         b.here = shrunk;
     } else {
         b.elsewhere[tb.0 as usize] = shrunk;
@@ -148,7 +150,7 @@ mod tests {
         seen(&mut s, ObjId(0), Some(TableId(0)), &e);
         assert!((total(&s, ObjId(0)) - (0.95 + 0.05 * 2.0 / 3.0)).abs() < 1e-6);
         let before = s.obj(ObjId(0)).elsewhere[1];
-        missed(&mut s, ObjId(0), TableId(0), 0.9);
+        missed(&mut s, ObjId(0), TableId(0), 0.9, true);
         let b = s.obj(ObjId(0));
         // 0.95 * 0.1 / (1 - 0.95 * 0.9)
         assert!((b.here - 0.095 / 0.145).abs() < 1e-5, "{}", b.here);
@@ -156,9 +158,9 @@ mod tests {
         let mut sure = state();
         sure.obj_mut(ObjId(1)).on = Some(TableId(1));
         certain(&mut sure, ObjId(1));
-        missed(&mut sure, ObjId(1), TableId(1), 0.9);
+        missed(&mut sure, ObjId(1), TableId(1), 0.9, true);
         assert_eq!(sure.obj(ObjId(1)).here, 1.0, "a certain belief explains a miss as bad luck");
-        missed(&mut sure, ObjId(1), TableId(1), 1.0);
+        missed(&mut sure, ObjId(1), TableId(1), 1.0, true);
         assert_eq!(sure.obj(ObjId(1)).here, 1.0, "an impossible miss changes nothing");
     }
 
@@ -167,7 +169,7 @@ mod tests {
         let mut s = state();
         prior(&mut s, &Estimates::default());
         for _ in 0..3 {
-            missed(&mut s, ObjId(1), TableId(2), 0.85);
+            missed(&mut s, ObjId(1), TableId(2), 0.85, false);
         }
         let b = s.obj(ObjId(1));
         assert!(b.elsewhere[2] < b.elsewhere[0] / 50.0);

@@ -324,7 +324,7 @@ impl Mobipick {
                 };
                 self.place_belief(s, o, pose, false);
             } else {
-                belief::missed(s, o, tb, pd);
+                belief::missed(s, o, tb, pd, false);
             }
         }
     }
@@ -430,7 +430,7 @@ impl Domain for Mobipick {
                     Sampled::success(e.read_time)
                 } else {
                     if let Some(tb) = s.obj(o).on {
-                        belief::missed(s, o, tb, pd);
+                        belief::missed(s, o, tb, pd, true);
                     }
                     Sampled::failure(e.read_time)
                 }
@@ -560,7 +560,7 @@ impl Domain for Mobipick {
             Observation::NotDetected(o, pan, lift) => {
                 if let Some(tb) = s.obj(o).on.filter(|_| o.0 < s.n_objects) {
                     let pd = self.read_detect(s, o, pan, lift);
-                    belief::missed(s, o, tb, pd);
+                    belief::missed(s, o, tb, pd, true);
                 }
             }
             Observation::TablePerceived(tb, pan, lift, found) => {
@@ -570,7 +570,7 @@ impl Domain for Mobipick {
                 let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
                 for o in missed {
                     let pd = self.table_detect(s, o, tb, pan, lift);
-                    belief::missed(s, o, tb, pd);
+                    belief::missed(s, o, tb, pd, false);
                 }
             }
             Observation::Inside(o, bx) => {

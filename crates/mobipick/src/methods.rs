@@ -145,7 +145,7 @@ fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     cx.task(Task::InsertObject(r, tb, o, b))
 }
 
-pub(super) fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     let (Task::Perceive(r, o), Params::View(pan, lift)) = (t, p) else { return Err(wrong_task()) };
     let (r, o, pan, lift) = (*r, *o, *pan, *lift);
     arm(cx, Command::SetArmJoints(r, pan, lift))?;
@@ -158,7 +158,7 @@ pub(super) fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome 
     cx.command(Command::ReadCurrentPose(r, o, pan, lift))
 }
 
-pub(super) fn drive_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+fn drive_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Drive(r, to) = *t else { return Err(wrong_task()) };
     if cx.state().arm != ArmPose::Transport {
         arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))?;
@@ -208,7 +208,7 @@ fn on_release(cx: &mut Cx<'_>, _t: &Task, _p: &Params) -> Outcome {
 
 /// The camera views of perceive, the default first: the no-planning
 /// baseline takes it.
-pub(super) fn views(perception: &Perception) -> Vec<(i16, i16)> {
+fn views(perception: &Perception) -> Vec<(i16, i16)> {
     let mut views = vec![perception.default_view];
     for &pan in &perception.pan_set {
         for &lift in &perception.lift_set {
@@ -241,7 +241,6 @@ fn box_worth(t: &Task, p: &Params, s: &State) -> bool {
 
 /// The paper's methods.
 fn paper(perception: &Perception) -> Vec<Method<Mobipick>> {
-    let views = views(perception);
     vec![
         Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
         Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
@@ -255,13 +254,9 @@ fn paper(perception: &Perception) -> Vec<Method<Mobipick>> {
     ]
     .into_iter()
     .chain(collect_one(|t| matches!(t, Task::CollectObj(..))))
-    .chain([
-        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
-            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
-        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
-        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
-            .retries(1),
-    ])
+    .chain(perceive_and_drive(perception))
+    .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
+        .retries(1)])
     .chain(carry_and_estop())
     .collect()
 }
@@ -288,6 +283,17 @@ pub(super) fn collect_one(refines: fn(&Task) -> bool) -> [Method<Mobipick>; 2] {
                 }
             })
             .pre(box_worth),
+    ]
+}
+
+/// Perceiving an object from each camera view, and driving: the same in
+/// both lists.
+pub(super) fn perceive_and_drive(perception: &Perception) -> [Method<Mobipick>; 2] {
+    let views = views(perception);
+    [
+        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
+            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
+        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
     ]
 }
 

@@ -215,3 +215,32 @@ fn tables_left_are_offered_again_only_after_something_is_seen_there() {
         }
     }
 }
+
+#[test]
+fn an_object_moved_to_a_nearer_table_not_yet_processed_is_collected_at_little_cost() {
+    // Once the robot has explored, a person moves the relay from table_2 to
+    // table_1, which is nearer the target: the robot misses it at table_2,
+    // moves on, sees it at table_1 and collects it there. Against the same
+    // file without the move, same seeds, the run keeps 90 % of its utility.
+    let event = "[[events]]\nkind = \"move\"\nobject = \"relay\"\ntable = \"table_1\"\n\
+                 x = 0.1\ny = -0.2\nafter_perceived = \"table_3\"\n";
+    for ((name, sc), (_, still)) in variants(event).into_iter().zip(variants("")) {
+        let d = sc.domain();
+        let (t1, t2, goal) = (
+            d.layout.table(mobipick::TableId(0)),
+            d.layout.table(mobipick::TableId(1)),
+            d.layout.table(d.layout.target),
+        );
+        assert!(t1.center.distance(&goal.center) <= t2.center.distance(&goal.center), "{name}");
+        let (mut got, mut u_moved, mut u_still) = (0, 0.0, 0.0);
+        for seed in seeds() {
+            let r = go(&sc, seed);
+            got += usize::from(collected(&r, "relay"));
+            u_moved += r.result.utility;
+            u_still += go(&still, seed).result.utility;
+        }
+        assert!(got >= 19, "{name}: the relay collected in {got} of 20 seeds");
+        let kept = u_moved / u_still;
+        assert!(kept >= 0.9, "{name}: the move kept only {:.1} % of the utility", 100.0 * kept);
+    }
+}

@@ -5,8 +5,7 @@
 //! keeps going while time is left.
 
 use super::{
-    arm, carry_and_estop, collect_one, drive, drive_method, explore, perceive_method, views,
-    wrong_task, Cx,
+    arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, wrong_task, Cx,
 };
 use crate::belief;
 use crate::config::Perception;
@@ -146,7 +145,6 @@ fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 
 /// Every learning method, in the order their instances are enumerated.
 pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
-    let views = views(perception);
     let look = perception.default_view;
     vec![
         Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
@@ -179,13 +177,11 @@ pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
         // First, so that when nothing is to be gained any more it is taken.
         Method::new("stop_looking", |t| matches!(t, Task::Perceive(..)), stop_looking)
             .pre(|t, _p, s: &State| matches!(*t, Task::Perceive(_, o) if s.obj(o).missed)),
-        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
-            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
-        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
-        // As the paper's: a missed grasp is tried once more, perceiving again.
-        Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
-            .retries(1),
     ])
+    .chain(perceive_and_drive(perception))
+    // As the paper's: a missed grasp is tried once more, perceiving again.
+    .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
+        .retries(1)])
     .chain(carry_and_estop())
     .collect()
 }
