@@ -635,7 +635,12 @@ fn assert_first_table_is_the_best(trial: &str) {
             "{trial} seed {:2}: chose {} ({:?}); independent estimate {:?}",
             run.result.seed, values[chosen].0, run.result.first_table, values
         );
-        if chosen == best {
+        // The estimate's own noise (a third of 100x the rollouts per
+        // candidate) is about 0.1 here: a choice within 0.5 % of the best
+        // is as good as the estimate can tell. With the learning belief the
+        // empty table_3 of 3.3, on the way and perhaps holding the mustard,
+        // is such a near-tie with table_2.
+        if chosen == best || values[chosen].1 >= values[best].1 * 0.995 {
             agree.push(run.result.seed);
         }
     }
