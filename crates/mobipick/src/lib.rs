@@ -4,8 +4,11 @@
 //! operational model of object collection by the Mobipick mobile
 //! manipulator (section III, Table I and the two listings). It holds the
 //! state variables, the ten tasks and eight commands (plus the e-stop events
-//! and a wait), the refinement methods, the planner's command models built
-//! from the expert's estimates, scenario files with their validation, and
+//! and a wait), the refinement methods (the paper's listings, and by
+//! default the learning ones: a belief over where each object may be,
+//! updated by every perception, and choices to look again or move on), the
+//! planner's command models built from the expert's estimates, scenario
+//! files with their validation, and
 //! the checks of decisions, logs and robot reports against the layout (the
 //! `check_*` hooks of `opmodel::Domain`: ids in range, poses within
 //! [`LAB_BOUND_M`], views in the perception sets, consistent facts).
