@@ -35,7 +35,7 @@ fn may_leave(t: &Task, s: &State) -> bool {
     left.peek().is_none() || left.any(|o| s.obj(o).missed)
 }
 
-/// Tools not delivered, by name of the reason they are not.
+/// The names of the tools not delivered yet, comma-separated.
 fn left_behind(cx: &Cx<'_>) -> String {
     let s = cx.state();
     let names: Vec<&str> = s
