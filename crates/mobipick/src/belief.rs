@@ -107,12 +107,10 @@ pub fn chance_somewhere(s: &State, o: ObjId) -> f32 {
 
 /// Whether a perception of `tb` could find a tool not yet believed there.
 pub fn discoverable(s: &State, tb: TableId) -> bool {
+    // `chance_on` is 0 for what is held, boxed or delivered.
     s.object_ids().any(|o| {
         let b = s.obj(o);
-        b.class == ObjectClass::Tool
-            && b.on != Some(tb)
-            && chance_on(s, o, tb) > 0.0
-            && !s.obj(o).delivered
+        b.class == ObjectClass::Tool && b.on != Some(tb) && chance_on(s, o, tb) > 0.0
     })
 }
 
@@ -126,12 +124,6 @@ mod tests {
         State::initial(Pose::default(), 4, &classes, TableId(3))
     }
 
-    fn total(s: &State, o: ObjId) -> f32 {
-        let b = s.obj(o);
-        let here = if b.on.is_some() { b.here } else { 0.0 };
-        here + b.elsewhere.iter().sum::<f32>()
-    }
-
     #[test]
     fn the_prior_shares_its_mass_among_source_tables_only() {
         let mut s = state();
@@ -139,7 +131,7 @@ mod tests {
         let b = s.obj(ObjId(0));
         assert!((b.elsewhere[0] - 0.3).abs() < 1e-6);
         assert_eq!(b.elsewhere[3], 0.0, "nothing on the target table");
-        assert!((total(&s, ObjId(0)) - 0.9).abs() < 1e-6);
+        assert!((chance_somewhere(&s, ObjId(0)) - 0.9).abs() < 1e-6);
     }
 
     #[test]
@@ -148,7 +140,7 @@ mod tests {
         let mut s = state();
         s.obj_mut(ObjId(0)).on = Some(TableId(0));
         seen(&mut s, ObjId(0), Some(TableId(0)), &e);
-        assert!((total(&s, ObjId(0)) - (0.95 + 0.05 * 2.0 / 3.0)).abs() < 1e-6);
+        assert!((chance_somewhere(&s, ObjId(0)) - (0.95 + 0.05 * 2.0 / 3.0)).abs() < 1e-6);
         let before = s.obj(ObjId(0)).elsewhere[1];
         missed(&mut s, ObjId(0), TableId(0), 0.9, true);
         let b = s.obj(ObjId(0));
@@ -173,7 +165,7 @@ mod tests {
         }
         let b = s.obj(ObjId(1));
         assert!(b.elsewhere[2] < b.elsewhere[0] / 50.0);
-        assert!(total(&s, ObjId(1)) <= 1.0 + 1e-6);
+        assert!(chance_somewhere(&s, ObjId(1)) <= 1.0 + 1e-6);
         assert!(discoverable(&s, TableId(0)));
         assert!(!discoverable(&s, TableId(3)), "the target table is no source");
     }

@@ -289,12 +289,17 @@ impl Mobipick {
     /// The probability the model gives read_current_pose of `o` from (pan,
     /// lift) a detection, if `o` stands where it is believed.
     fn read_detect(&self, s: &State, o: ObjId, pan: i16, lift: i16) -> f32 {
-        let near = s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max);
-        if near && self.sees(s, o, pan, lift) {
+        if self.within_reach(s, o) && self.sees(s, o, pan, lift) {
             self.estimates.read_detect as f32
         } else {
             0.0
         }
+    }
+
+    /// Whether `o`'s estimated pose is within `d_max` of the believed base
+    /// (where read_current_pose can refine it).
+    pub fn within_reach(&self, s: &State, o: ObjId) -> bool {
+        s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max)
     }
 
     /// Objects a perception of a table could find (not held, boxed or delivered).
@@ -309,8 +314,13 @@ impl Mobipick {
     /// belief's chance that it stands there times the detection estimate.
     fn sample_table(&self, s: &mut State, tb: TableId, pan: i16, lift: i16, rng: &mut Rng) {
         for o in Self::loose(s).collect::<crate::types::ObjSet>().iter() {
+            // Nothing to find or learn where the belief puts no chance.
+            let chance = belief::chance_on(s, o, tb);
+            if chance <= 0.0 {
+                continue;
+            }
             let pd = self.table_detect(s, o, tb, pan, lift);
-            let p = belief::chance_on(s, o, tb) * pd;
+            let p = chance * pd;
             if p <= 0.0 {
                 continue;
             }
@@ -436,9 +446,7 @@ impl Domain for Mobipick {
                 }
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
-                let near =
-                    s.obj(o).pose.is_some_and(|p| p.distance(&s.base) <= self.perception.d_max);
-                if near && self.sees(s, o, pan, lift) {
+                if self.within_reach(s, o) && self.sees(s, o, pan, lift) {
                     s.obj_mut(o).fine = true;
                     Sampled::success(e.read_time)
                 } else {
@@ -558,7 +566,7 @@ impl Domain for Mobipick {
                 }
             }
             Observation::NotDetected(o, pan, lift) => {
-                if let Some(tb) = s.obj(o).on.filter(|_| o.0 < s.n_objects) {
+                if let Some(tb) = (o.0 < s.n_objects).then(|| s.obj(o).on).flatten() {
                     let pd = self.read_detect(s, o, pan, lift);
                     belief::missed(s, o, tb, pd, true);
                 }

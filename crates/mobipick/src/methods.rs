@@ -149,10 +149,7 @@ fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     let (Task::Perceive(r, o), Params::View(pan, lift)) = (t, p) else { return Err(wrong_task()) };
     let (r, o, pan, lift) = (*r, *o, *pan, *lift);
     arm(cx, Command::SetArmJoints(r, pan, lift))?;
-    let s = cx.state();
-    let near =
-        s.obj(o).pose.is_some_and(|pose| pose.distance(&s.base) <= cx.domain().perception.d_max);
-    if !near {
+    if !cx.domain().within_reach(cx.state(), o) {
         return Err(Fail::because("object farther than d_MAX"));
     }
     cx.command(Command::ReadCurrentPose(r, o, pan, lift))

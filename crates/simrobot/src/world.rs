@@ -74,6 +74,16 @@ pub struct SimWorld {
     blocks: Vec<(TableId, f64, f64)>,
 }
 
+/// Where the robot sees an object truly at `truth`: seen from the true
+/// base, placed in the world by the believed one, plus noise of `sd`.
+fn seen_at(base: Pose, believed: Pose, truth: Pose, sd: f64, rng: &mut Rng) -> Pose {
+    let mut est = absolute(believed, relative(base, truth));
+    est.x += rng.normal(0.0, sd);
+    est.y += rng.normal(0.0, sd);
+    est.theta += rng.normal(0.0, sd * 2.0);
+    est
+}
+
 fn relative(base: Pose, p: Pose) -> Pose {
     let (s, c) = base.theta.sin_cos();
     let (dx, dy) = (p.x - base.x, p.y - base.y);
@@ -217,11 +227,7 @@ impl SimWorld {
     /// base, placed in the world by the believed base, plus noise.
     fn estimate(&mut self, o: ObjId, sd: f64) -> Option<Pose> {
         let Whereabouts::On(_, truth) = self.objects[o.0 as usize] else { return None };
-        let rel = relative(self.base, truth);
-        let mut est = absolute(self.believed, rel);
-        est.x += self.rng.normal(0.0, sd);
-        est.y += self.rng.normal(0.0, sd);
-        est.theta += self.rng.normal(0.0, sd * 2.0);
+        let est = seen_at(self.base, self.believed, truth, sd, &mut self.rng);
         self.reported[o.0 as usize] = Some(est);
         Some(est)
     }
@@ -234,15 +240,11 @@ impl SimWorld {
         let mut seen = Vec::new();
         for i in 0..self.objects.len() {
             let x = ObjId(i as u8);
-            let here = matches!(self.objects[i], Whereabouts::On(t, _) if t == tb);
-            if x == o || !here || self.conf(x) < THRESHOLD {
+            let Whereabouts::On(t, truth) = self.objects[i] else { continue };
+            if x == o || t != tb || self.conf(x) < THRESHOLD {
                 continue;
             }
-            let Whereabouts::On(_, truth) = self.objects[i] else { continue };
-            let mut est = absolute(self.believed, relative(self.base, truth));
-            est.x += self.glimpse_rng.normal(0.0, sd);
-            est.y += self.glimpse_rng.normal(0.0, sd);
-            est.theta += self.glimpse_rng.normal(0.0, sd * 2.0);
+            let est = seen_at(self.base, self.believed, truth, sd, &mut self.glimpse_rng);
             seen.push(Observation::Glimpsed(x, est));
         }
         seen
