@@ -4,7 +4,7 @@
 //! like the scenarios: unknown fields are refused and every error names the
 //! field and its line.
 
-use mobipick::{Command, Mobipick, Place, Pose, TableId};
+use mobipick::{Command, Mobipick, Place, Pose, Side, TableId};
 use opmodel::Seconds;
 use rae_ros2::{PlatformSettings, Ros2Error, Server, ServerKind};
 use std::collections::BTreeMap;
@@ -254,8 +254,10 @@ impl RobotConfig {
             servers.insert(name, ResolvedServer { name: full, kind, timeout: setting.timeout });
         }
         let mut places = vec![(Place::Start, domain.place_pose(Place::Start))];
-        for i in 0..domain.layout.tables.len() {
-            for p in [Place::Base(TableId(i as u8)), Place::Scan(TableId(i as u8))] {
+        for (i, t) in domain.layout.tables.iter().enumerate() {
+            let tb = TableId(i as u8);
+            let sides = t.sides.iter().map(|&side| Place::Side(tb, side));
+            for p in [Place::Base(tb), Place::Scan(tb)].into_iter().chain(sides) {
                 places.push((p, domain.place_pose(p)));
             }
         }
@@ -273,9 +275,8 @@ impl RobotConfig {
             return Ok(Place::Start);
         }
         let field = format!("places.\"{key}\"");
-        let (kind, table) = key.split_once(':').ok_or_else(|| {
-            self.invalid(field.clone(), "is not `start`, `base:<table>` or `scan:<table>`".into())
-        })?;
+        let (kind, table) =
+            key.split_once(':').ok_or_else(|| self.invalid(field.clone(), PLACE_KEYS.into()))?;
         let tables = &domain.layout.tables;
         let Some(i) = tables.iter().position(|t| t.name == table) else {
             let known: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
@@ -288,15 +289,23 @@ impl RobotConfig {
             ));
         };
         let tb = TableId(i as u8);
-        match kind {
-            "base" => Ok(Place::Base(tb)),
-            "scan" => Ok(Place::Scan(tb)),
-            _ => {
-                Err(self.invalid(field, "is not `start`, `base:<table>` or `scan:<table>`".into()))
-            }
+        let side = Side::ALL.into_iter().find(|s| format!("{s:?}").to_lowercase() == kind);
+        match (kind, side) {
+            ("base", _) => Ok(Place::Base(tb)),
+            ("scan", _) => Ok(Place::Scan(tb)),
+            (_, Some(side)) if tables[i].sides.contains(&side) => Ok(Place::Side(tb, side)),
+            (_, Some(_)) => Err(self.invalid(
+                field,
+                format!("table `{table}` declares no {kind} side in the scenario (`sides`)"),
+            )),
+            _ => Err(self.invalid(field, PLACE_KEYS.into())),
         }
     }
 }
+
+/// What a key of `[places]` may be.
+const PLACE_KEYS: &str =
+    "is not `start`, `base:<table>`, `scan:<table>` or `left:`, `right:` or `back:<table>`";
 
 impl ResolvedConfig {
     /// The server of `command`.

@@ -224,7 +224,7 @@ fn unknown_fields_are_refused() {
     let e = err("[places]\nhome = { x = 0, y = 0 }\n");
     assert_eq!(
         e,
-        "robot.toml:2: places.home: is not `start`, `base:<table name>` or `scan:<table name>`"
+        "robot.toml:2: places.home: is not `start`, `base:<table name>`, `scan:<table name>` or a declared side (`left:`, `right:`, `back:<table name>`)"
     );
     let e = err("[places]\n\"dock:table_1\" = { x = 0, y = 0 }\n");
     assert!(e.starts_with("robot.toml:2: places.\"dock:table_1\": is not"), "{e}");

@@ -4,9 +4,93 @@
 //! reports and the planner to its sampled outcomes, through the same
 //! functions, with the expert's detection estimates (never the truth).
 
-use crate::config::Estimates;
-use crate::state::State;
+use crate::config::{Estimates, TableSpec};
+use crate::state::{Pose, State};
 use crate::types::{ObjId, ObjectClass, TableId, MAX_TABLES};
+
+/// The parts of a table top an object not located yet may stand in, each
+/// equally likely at first: 2 along the depth by 4 along the width.
+pub const CELLS: usize = 8;
+/// The sides a table is looked at from: the front, then [`crate::Side`]'s.
+pub const SIDES: usize = 4;
+
+/// The centre of cell `c` of a table (in its top's plane, world frame).
+pub fn cell_centre(t: &TableSpec, c: usize) -> Pose {
+    let lx = ((c / 4) as f64 - 0.5) * t.depth / 2.0;
+    let ly = ((c % 4) as f64 - 1.5) * t.width / 4.0;
+    t.local(lx, ly, 0.0)
+}
+
+/// How often cell `c` of `tb` was looked at from `side` in vain (0..=3).
+fn looks(s: &State, tb: TableId, c: usize, side: usize) -> i32 {
+    ((s.looked[tb.0 as usize] >> ((c * SIDES + side) * 2)) & 3) as i32
+}
+
+/// Count a look at the cells of `cover` of `tb` from `side` that found
+/// nothing new (the counts stop at 3: by then the cell is settled).
+pub(crate) fn add_look(s: &mut State, tb: TableId, cover: u8, side: usize) {
+    for c in (0..CELLS).filter(|c| cover & (1 << c) != 0) {
+        if looks(s, tb, c, side) < 3 {
+            s.looked[tb.0 as usize] += 1 << ((c * SIDES + side) * 2);
+        }
+    }
+}
+
+/// Per cell of `tb`, the weight that an object not located yet, if it
+/// stands there, stands in it and is still to be found from `side`, and the
+/// weight that it stands in it at all, given the looks so far. Its cell
+/// is uniform at first; from each side it can be detected at all with
+/// `side_visible` (each side on its own), and then a look covering its cell
+/// finds it with `table_detect`.
+fn cell_weights(s: &State, tb: TableId, side: usize, e: &Estimates) -> [(f32, f32); CELLS] {
+    let (p, q) = (e.table_detect as f32, e.side_visible as f32);
+    let mut out = [(0.0, 0.0); CELLS];
+    for (c, w) in out.iter_mut().enumerate() {
+        let missed = |d: usize| (1.0 - p).powi(looks(s, tb, c, d));
+        let mut others = 1.0;
+        for d in (0..SIDES).filter(|&d| d != side) {
+            others *= q * missed(d) + 1.0 - q;
+        }
+        let visible = q * missed(side);
+        *w = (visible * others, (visible + 1.0 - q) * others);
+    }
+    out
+}
+
+/// The probability that a look at `tb` from `side` covering the cells of
+/// `cover` finds an object not located yet, if the object stands on `tb`.
+pub(crate) fn find_unlocated(s: &State, tb: TableId, cover: u8, side: usize, e: &Estimates) -> f32 {
+    let w = cell_weights(s, tb, side, e);
+    let total: f32 = w.iter().map(|x| x.1).sum();
+    let found: f32 = (0..CELLS).filter(|c| cover & (1 << c) != 0).map(|c| w[c].0).sum();
+    if total <= 0.0 {
+        return 0.0;
+    }
+    e.table_detect as f32 * found / total
+}
+
+/// A cell of `cover` to place an object just found by the model's look
+/// from `side`, drawn by how likely it is there (`u` uniform in 0..1).
+pub(crate) fn found_cell(
+    s: &State,
+    tb: TableId,
+    cover: u8,
+    side: usize,
+    e: &Estimates,
+    u: f64,
+) -> usize {
+    let w = cell_weights(s, tb, side, e);
+    let covered = || (0..CELLS).filter(|c| cover & (1 << c) != 0);
+    let total: f32 = covered().map(|c| w[c].0).sum();
+    let mut left = u as f32 * total;
+    for c in covered() {
+        if left < w[c].0 {
+            return c;
+        }
+        left -= w[c].0;
+    }
+    covered().next_back().unwrap_or(0)
+}
 
 /// Source tables of `s` other than `except`, as a bit set, and their count.
 fn sources_but(s: &State, except: Option<TableId>) -> (u8, u32) {

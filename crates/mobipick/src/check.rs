@@ -8,6 +8,7 @@
 //! that table). The domain's code indexes by id: these checks are what lets
 //! it.
 
+use crate::belief;
 use crate::domain::{Command, Mobipick, Observation, Params, Task};
 use crate::state::{Belief, Pose, State};
 use crate::types::{ObjId, ObjectClass, Place, Robot, Surface, TableId};
@@ -119,6 +120,22 @@ impl Variant<'_> {
             A::At(Place::Start) => Ok(()),
             A::At(Place::Base(tb)) => nested("Base", A::Table(tb)),
             A::At(Place::Scan(tb)) => nested("Scan", A::Table(tb)),
+            A::At(Place::Side(tb, side)) => {
+                let at = || format!("{}.Side", self.at(k));
+                index(format!("{}[0]", at()), usize::from(tb.0), tables, "tables")?;
+                let t = d.layout.table(tb);
+                if t.sides.contains(&side) {
+                    return Ok(());
+                }
+                let name = format!("{side:?}").to_lowercase();
+                Err(Invalid::new(
+                    format!("{}[1]", at()),
+                    format!(
+                        "table `{}` declares no {name} side the base can stand at (its sides: {:?})",
+                        t.name, t.sides
+                    ),
+                ))
+            }
             A::From(Surface::Table(tb)) => nested("Table", A::Table(tb)),
             A::From(Surface::Box(b)) => nested("Box", A::Container(b)),
             A::Where(p) => check_pose(&p).map_err(|e| e.within(&self.at(k))),
@@ -220,6 +237,7 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
             ));
         }
     }
+    looked(d, s)?;
     for (tb, set) in s.collected.iter().enumerate() {
         for o in set.iter() {
             let b = &s.objects[usize::from(o.0)];
@@ -239,6 +257,41 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
     joint(|| "lift".into(), s.lift)
 }
 
+/// The counts of looks: none for tables the layout lacks, and on each
+/// table only for the front and the sides it declares.
+fn looked(d: &Mobipick, s: &State) -> Result<(), Invalid> {
+    let nt = d.layout.tables.len();
+    for (tb, &bits) in s.looked.iter().enumerate() {
+        let field = || format!("looked[{tb}]");
+        if tb >= nt {
+            if bits != 0 {
+                let why = format!("counts are set, but the layout has {nt} tables");
+                return Err(Invalid::new(field(), why));
+            }
+            continue;
+        }
+        let table = &d.layout.tables[tb];
+        let sides = std::iter::once(0).chain(table.sides.iter().map(|&x| x as usize + 1));
+        let mut allowed = 0u64;
+        for side in sides {
+            for c in 0..belief::CELLS {
+                allowed |= 3 << ((c * belief::SIDES + side) * 2);
+            }
+        }
+        if bits & !allowed != 0 {
+            let side = ((bits & !allowed).trailing_zeros() / 2) as usize % belief::SIDES;
+            let name = crate::types::Side::ALL[side - 1];
+            let why = format!(
+                "counts looks from the {} side, which table `{}` does not declare",
+                format!("{name:?}").to_lowercase(),
+                table.name
+            );
+            return Err(Invalid::new(field(), why));
+        }
+    }
+    Ok(())
+}
+
 /// One object's belief, in state `s`.
 /// The learning belief's probabilities: each in 0..=1, none on tables the
 /// layout lacks, their sum at most 1 (rounding allowed).
@@ -253,6 +306,12 @@ fn mass(s: &State, b: &Belief) -> Result<(), Invalid> {
                 if bad(x) { "is not a probability" } else { "is on a table the layout lacks" };
             return Err(Invalid::new(format!("elsewhere[{t}]"), format!("{x} {why}")));
         }
+    }
+    if b.seen_from >= 1 << 4 {
+        return Err(Invalid::new(
+            "seen_from",
+            format!("{:#b} has bits beyond the four sides of a table", b.seen_from),
+        ));
     }
     let total = if b.on.is_some() { b.here } else { 0.0 } + b.elsewhere.iter().sum::<f32>();
     if total > 1.0 + 1e-3 {
@@ -393,14 +452,31 @@ pub(crate) fn command(d: &Mobipick, c: &Command) -> Result<(), Invalid> {
 
 /// [`Domain::check_params`]: each method's own kind of parameters, with
 /// values its parameter expression could give.
-pub(crate) fn params(d: &Mobipick, _t: &Task, m: MethodId, p: &Params) -> Result<(), Invalid> {
+pub(crate) fn params(d: &Mobipick, t: &Task, m: MethodId, p: &Params) -> Result<(), Invalid> {
     let name = d.method(m).map_or("", |m| m.name());
     let wants = match name {
         "collect_objs_from_table" => "Table",
         "collect_obj" => "Obj",
         "collect_obj_with_box" => "Box",
-        "perceive_method" | "look_again" => "View",
+        "perceive_method" => "View",
+        "look_again" => "Look",
+        "get_object" if d.learns() => "At",
         _ => "None",
+    };
+    // A base pose of the task's own table.
+    let of_table = |field: &str, place: Place| {
+        variant(d, "At", &[A::At(place)]).map_err(|e| e.within(field))?;
+        let table = match *t {
+            Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
+            _ => None,
+        };
+        match (place.beside(), table) {
+            (Some(a), Some(b)) if a == b => Ok(()),
+            _ => Err(Invalid::new(
+                field,
+                format!("{place:?} is no base pose of the table of the task {t:?}"),
+            )),
+        }
     };
     match (wants, *p) {
         ("Table", Params::Table(tb)) => variant(d, "Table", &[A::Source(tb)]),
@@ -408,6 +484,11 @@ pub(crate) fn params(d: &Mobipick, _t: &Task, m: MethodId, p: &Params) -> Result
         ("Box", Params::Box(b)) => variant(d, "Box", &[A::Container(b)]),
         ("View", Params::View(pan, lift)) => {
             variant(d, "View", &[A::View(pan, lift, false), A::Any])
+        }
+        ("At", Params::At(place)) => of_table("At", place),
+        ("Look", Params::Look(place, pan, lift)) => {
+            of_table("Look[0]", place)?;
+            variant(d, "Look", &[A::Any, A::View(pan, lift, false), A::Any])
         }
         ("None", Params::None) => Ok(()),
         _ => {

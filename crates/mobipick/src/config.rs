@@ -2,7 +2,7 @@
 //! The world's truth is not here: it lives in the scenario and the simulator.
 
 use crate::state::Pose;
-use crate::types::{ObjectClass, Place, TableId};
+use crate::types::{ObjectClass, Place, Side, TableId};
 use serde::{Deserialize, Serialize};
 
 /// How far (m) beyond a table's edge a pose estimate still counts as on it.
@@ -21,6 +21,10 @@ pub struct TableSpec {
     pub width: f64,
     /// Height of the top above the floor, metres.
     pub height: f64,
+    /// The sides other than the front the base can stand at (the paper's
+    /// lab: none). Declared by the map, not discovered.
+    #[serde(default)]
+    pub sides: Vec<Side>,
 }
 
 impl TableSpec {
@@ -37,6 +41,18 @@ impl TableSpec {
         let (s, c) = geometry::sin_cos(self.center.theta);
         let back = self.depth / 2.0 + standoff;
         Pose::new(self.center.x - c * back, self.center.y - s * back, self.center.theta)
+    }
+
+    /// A pose facing the table from `standoff` metres beyond the edge of
+    /// one of its other sides.
+    pub fn facing_side(&self, side: Side, standoff: f64) -> Pose {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let (lx, ly, yaw) = match side {
+            Side::Left => (0.0, self.width / 2.0 + standoff, -FRAC_PI_2),
+            Side::Right => (0.0, -(self.width / 2.0 + standoff), FRAC_PI_2),
+            Side::Back => (self.depth / 2.0 + standoff, 0.0, PI),
+        };
+        self.local(lx, ly, yaw)
     }
 
     /// A table-frame offset as a world pose.
@@ -108,6 +124,10 @@ pub struct Estimates {
     /// Prior probability that an object not seen yet stands on some source
     /// table, shared equally among them; the rest is "not on any table".
     pub prior_on_tables: f64,
+    /// Prior probability that an object can be detected from a given side
+    /// of its table at all (not turned away from it): a miss from one side
+    /// says less about the others (the learning belief).
+    pub side_visible: f64,
 }
 
 /// Which methods and belief the domain runs.
@@ -144,6 +164,7 @@ impl Default for Estimates {
             table_detect: 0.9,
             stays: 0.98,
             prior_on_tables: 0.9,
+            side_visible: 0.8,
         }
     }
 }
@@ -224,6 +245,7 @@ impl Layout {
             Place::Start => self.start,
             Place::Base(tb) => self.table(tb).facing(perception.base_standoff),
             Place::Scan(tb) => self.table(tb).facing(perception.scan_standoff),
+            Place::Side(tb, side) => self.table(tb).facing_side(side, perception.base_standoff),
         }
     }
 

@@ -93,6 +93,11 @@ pub enum Params {
     Box(ObjId),
     /// A camera pose: shoulder pan and lift, degrees (perceive).
     View(i16, i16),
+    /// A base pose of the task's table to work from (get_object, learning).
+    At(Place),
+    /// A base pose of the task's table and a camera pose to perceive the
+    /// table from (look_again, learning).
+    Look(Place, i16, i16),
 }
 
 /// A state change the robot reports.
@@ -121,6 +126,10 @@ pub enum Observation {
     /// were reported (each also by an `Object` observation), the others not.
     TablePerceived(TableId, i16, i16, crate::types::ObjSet),
 }
+
+/// The box the model's cell coverage checks stands for an object not
+/// located yet (x, y, z), metres: a typical tool of the paper's lab.
+const CELL_PROBE: [f64; 3] = [0.1, 0.1, 0.15];
 
 /// The object-collection domain with its layout, estimates and methods.
 pub struct Mobipick {
@@ -152,7 +161,7 @@ impl Mobipick {
     ) -> Mobipick {
         let viewer = Viewer::new(&perception);
         let kind = Methods::default();
-        let methods = crate::methods::all(&perception, kind);
+        let methods = crate::methods::all(&layout, &perception, kind);
         let seen = Memo::new();
         Mobipick {
             layout,
@@ -169,7 +178,7 @@ impl Mobipick {
 
     /// The same domain with the paper's or the learning methods and belief.
     pub fn with_methods(mut self, kind: Methods) -> Mobipick {
-        self.methods = crate::methods::all(&self.perception, kind);
+        self.methods = crate::methods::all(&self.layout, &self.perception, kind);
         self.methods_kind = kind;
         self
     }
@@ -253,7 +262,9 @@ impl Mobipick {
     /// Set `on` from the pose estimate (the symbolic fact derived from poses).
     pub fn place_belief(&self, state: &mut State, o: ObjId, pose: Pose, fine: bool) {
         let on = self.layout.table_at(pose.x, pose.y);
+        let side = 1 << state.at.map_or(0, Place::approach);
         let b = state.obj_mut(o);
+        let again = b.on == on && on.is_some();
         b.pose = Some(pose);
         b.fine = fine;
         b.on = on;
@@ -261,6 +272,9 @@ impl Mobipick {
             b.origin = on;
         }
         if self.learns() {
+            // Seen again on the same table: one more side it shows itself to.
+            let b = state.obj_mut(o);
+            b.seen_from = if again { b.seen_from | side } else { side };
             if fine {
                 belief::certain(state, o);
             } else {
@@ -273,16 +287,78 @@ impl Mobipick {
         }
     }
 
-    /// The probability the model gives a detection of `o` on `tb` from
-    /// (pan, lift) by perceive_table, if it stands there.
-    fn table_detect(&self, s: &State, o: ObjId, tb: TableId, pan: i16, lift: i16) -> f32 {
+    /// The look a perception of `tb` from (pan, lift) makes from the
+    /// believed base and posture: the cells of the top it covers (see
+    /// [`belief::CELLS`]) and the side of the table it looks from.
+    fn look(&self, s: &State, tb: TableId, pan: i16, lift: i16) -> (u8, usize) {
+        let table = self.layout.table(tb);
+        let scan = u64::from(s.arm == ArmPose::Scan);
+        let mut cover = 0u8;
+        for c in 0..belief::CELLS {
+            let centre = belief::cell_centre(table, c);
+            let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
+            // Tagged apart from the keys of `sees` by the all-ones last word.
+            let key = [
+                s.base.x.to_bits(),
+                s.base.y.to_bits(),
+                s.base.theta.to_bits(),
+                centre.x.to_bits(),
+                centre.y.to_bits(),
+                table.height.to_bits(),
+                scan,
+                view,
+                c as u64,
+                u64::from(tb.0),
+                0,
+                u64::MAX,
+            ];
+            let visible = self.seen.get_or(&key, || {
+                let obb = Viewer::obb(centre, CELL_PROBE, table.height);
+                self.viewer.frustum(s.base, s.arm, pan, lift).is_some_and(|f| f.contains_box(&obb))
+            });
+            if visible {
+                cover |= 1 << c;
+            }
+        }
+        (cover, s.at.map_or(0, Place::approach))
+    }
+
+    /// The probability the model gives a detection of `o` on `tb` by a
+    /// perception making `look` from (pan, lift), if it stands there.
+    fn table_detect(
+        &self,
+        s: &State,
+        o: ObjId,
+        tb: TableId,
+        view: (i16, i16),
+        look: (u8, usize),
+    ) -> f32 {
         let b = s.obj(o);
-        // An object believed elsewhere or unseen has no pose here to check.
-        let in_view = b.on != Some(tb) || b.pose.is_none() || self.sees(s, o, pan, lift);
-        if in_view {
-            self.estimates.table_detect as f32
+        if b.on == Some(tb) && b.pose.is_some() {
+            // Located here: the frustum check on its estimate decides.
+            let seen = self.sees(s, o, view.0, view.1);
+            if seen {
+                self.estimates.table_detect as f32 * self.side_factor(s, o)
+            } else {
+                0.0
+            }
         } else {
-            0.0
+            // Believed elsewhere or unseen: no pose here to check, only the
+            // cells the look covers and what earlier looks missed.
+            belief::find_unlocated(s, tb, look.0, look.1, &self.estimates)
+        }
+    }
+
+    /// The factor on a detection of a located object from the side the
+    /// base is at: 1 from a side it was seen from (or when none is known),
+    /// `side_visible` from another.
+    fn side_factor(&self, s: &State, o: ObjId) -> f32 {
+        let seen_from = s.obj(o).seen_from;
+        let side = s.at.map_or(0, Place::approach);
+        if seen_from == 0 || seen_from & (1 << side) != 0 {
+            1.0
+        } else {
+            self.estimates.side_visible as f32
         }
     }
 
@@ -290,7 +366,7 @@ impl Mobipick {
     /// lift) a detection, if `o` stands where it is believed.
     fn read_detect(&self, s: &State, o: ObjId, pan: i16, lift: i16) -> f32 {
         if self.within_reach(s, o) && self.sees(s, o, pan, lift) {
-            self.estimates.read_detect as f32
+            self.estimates.read_detect as f32 * self.side_factor(s, o)
         } else {
             0.0
         }
@@ -313,13 +389,14 @@ impl Mobipick {
     /// The learning model of perceive_table: each object is found with the
     /// belief's chance that it stands there times the detection estimate.
     fn sample_table(&self, s: &mut State, tb: TableId, pan: i16, lift: i16, rng: &mut Rng) {
+        let look = self.look(s, tb, pan, lift);
         for o in Self::loose(s).collect::<crate::types::ObjSet>().iter() {
             // Nothing to find or learn where the belief puts no chance.
             let chance = belief::chance_on(s, o, tb);
             if chance <= 0.0 {
                 continue;
             }
-            let pd = self.table_detect(s, o, tb, pan, lift);
+            let pd = self.table_detect(s, o, tb, (pan, lift), look);
             let p = chance * pd;
             if p <= 0.0 {
                 continue;
@@ -327,16 +404,21 @@ impl Mobipick {
             if rng.chance(f64::from(p)) {
                 let b = s.obj(o);
                 // Found where it was not believed: the model knows no pose
-                // but the table's, so it takes the centre.
+                // but a cell's, drawn by how likely it is there.
                 let pose = match b.pose {
                     Some(pose) if b.on == Some(tb) => pose,
-                    _ => self.layout.table(tb).local(0.0, 0.0, 0.0),
+                    _ => {
+                        let u = rng.uniform(0.0, 1.0);
+                        let c = belief::found_cell(s, tb, look.0, look.1, &self.estimates, u);
+                        belief::cell_centre(self.layout.table(tb), c)
+                    }
                 };
                 self.place_belief(s, o, pose, false);
             } else {
                 belief::missed(s, o, tb, pd, false);
             }
         }
+        belief::add_look(s, tb, look.0, look.1);
     }
 
     /// Book the effects of a place on the believed state.
@@ -346,6 +428,8 @@ impl Mobipick {
         self.place_belief(state, o, spot, false);
         if self.learns() {
             belief::certain(state, o);
+            // Put there by the robot: no side it shows itself to is known.
+            state.obj_mut(o).seen_from = 0;
         }
         let b = state.obj_mut(o);
         b.inside = None;
@@ -456,7 +540,9 @@ impl Domain for Mobipick {
             Command::Grasp(_, o, from) => {
                 let b = *s.obj(o);
                 let reachable = match from {
-                    Surface::Table(tb) => b.on == Some(tb) && s.at == Some(Place::Base(tb)),
+                    Surface::Table(tb) => {
+                        b.on == Some(tb) && s.at.and_then(Place::beside) == Some(tb)
+                    }
                     Surface::Box(bx) => b.inside == Some(bx),
                 };
                 if s.holding.is_some() || !reachable {
@@ -466,7 +552,9 @@ impl Domain for Mobipick {
                 if s.contents(o).next().is_some() {
                     p *= e.loaded_box_grasp;
                 }
-                if !b.fine {
+                // From a box the gripper needs no pose estimate (the world's
+                // grasp error is the table's only).
+                if !b.fine && matches!(from, Surface::Table(_)) {
                     p *= 0.5;
                 }
                 if rng.chance(p) {
@@ -482,7 +570,7 @@ impl Domain for Mobipick {
                 }
             }
             Command::Place(_, o, tb) => {
-                if s.holding != Some(o) || s.at != Some(Place::Base(tb)) {
+                if s.holding != Some(o) || s.at.and_then(Place::beside) != Some(tb) {
                     return Sampled::failure(2.0);
                 }
                 if rng.chance(e.place_success) {
@@ -493,7 +581,7 @@ impl Domain for Mobipick {
                 }
             }
             Command::StoreObject(_, tb, o, bx) => {
-                let box_here = s.obj(bx).on == Some(tb) && s.at == Some(Place::Base(tb));
+                let box_here = s.obj(bx).on == Some(tb) && s.at.and_then(Place::beside) == Some(tb);
                 if s.holding != Some(o) || !box_here {
                     return Sampled::failure(2.0);
                 }
@@ -561,6 +649,7 @@ impl Domain for Mobipick {
                 if s.obj(o).on == on && on.is_some() {
                     // Where it was believed: keep the (maybe fine) estimate.
                     belief::seen(s, o, on, &self.estimates);
+                    s.obj_mut(o).seen_from |= 1 << s.at.map_or(0, Place::approach);
                 } else {
                     self.place_belief(s, o, pose, false);
                 }
@@ -575,11 +664,13 @@ impl Domain for Mobipick {
                 if tb.0 >= s.n_tables {
                     return;
                 }
+                let look = self.look(s, tb, pan, lift);
                 let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
                 for o in missed {
-                    let pd = self.table_detect(s, o, tb, pan, lift);
+                    let pd = self.table_detect(s, o, tb, (pan, lift), look);
                     belief::missed(s, o, tb, pd, false);
                 }
+                belief::add_look(s, tb, look.0, look.1);
             }
             Observation::Inside(o, bx) => {
                 if (o.0) < s.n_objects && bx.0 < s.n_objects {

@@ -6,7 +6,8 @@
 //! state variables, the ten tasks and eight commands (plus the e-stop events
 //! and a wait), the refinement methods (the paper's listings, and by
 //! default the learning ones: a belief over where each object may be,
-//! updated by every perception, and choices to look again or move on), the
+//! updated by every perception, and choices to look again or move on, from
+//! the other sides of a table a layout declares), the
 //! planner's command models built from the expert's estimates, scenario
 //! files with their validation, and
 //! the checks of decisions, logs and robot reports against the layout (the
@@ -43,6 +44,7 @@ pub mod ranges {
 }
 pub use state::{Belief, Pose, State};
 pub use types::{
-    ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId, MAX_OBJECTS, MAX_TABLES,
+    ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Side, Surface, TableId, MAX_OBJECTS,
+    MAX_TABLES,
 };
 pub use view::Viewer;

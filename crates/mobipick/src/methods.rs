@@ -4,13 +4,16 @@
 
 mod learning;
 
-use crate::config::{Methods, Perception};
+use crate::config::{Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::State;
 use crate::types::{ArmPose, Place, Robot, Surface, TableId};
 use opmodel::{Context, Fail, Method, Outcome};
 
 pub(super) type Cx<'a> = dyn Context<Mobipick> + 'a;
+
+/// A method body of this domain.
+pub(super) type MethodBody = fn(&mut Cx<'_>, &Task, &Params) -> Outcome;
 
 /// How many waits an arm command sits through during one e-stop before it gives up.
 const MAX_WAITS: u32 = 60;
@@ -218,10 +221,14 @@ fn views(perception: &Perception) -> Vec<(i16, i16)> {
 }
 
 /// Every method of `kind`, in the order their instances are enumerated.
-pub(crate) fn all(perception: &Perception, kind: Methods) -> Vec<Method<Mobipick>> {
+pub(crate) fn all(
+    layout: &Layout,
+    perception: &Perception,
+    kind: Methods,
+) -> Vec<Method<Mobipick>> {
     match kind {
         Methods::Paper => paper(perception),
-        Methods::Learning => learning::all(perception),
+        Methods::Learning => learning::all(layout, perception),
     }
 }
 
@@ -254,7 +261,7 @@ fn paper(perception: &Perception) -> Vec<Method<Mobipick>> {
     .chain(perceive_and_drive(perception))
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
         .retries(1)])
-    .chain(carry_and_estop())
+    .chain(carry_and_estop(move_object_method))
     .collect()
 }
 
@@ -294,14 +301,13 @@ pub(super) fn perceive_and_drive(perception: &Perception) -> [Method<Mobipick>; 
     ]
 }
 
-/// The methods both lists end with, in this order: putting, carrying and
-/// inserting objects, and the e-stop events.
-pub(super) fn carry_and_estop() -> [Method<Mobipick>; 5] {
+/// The methods both lists end with, in this order: putting, carrying (with
+/// the list's own body) and inserting objects, and the e-stop events.
+pub(super) fn carry_and_estop(move_object: MethodBody) -> [Method<Mobipick>; 5] {
     [
         Method::new("put_object", |t| matches!(t, Task::PutObject(..)), put_object_method)
             .retries(2),
-        Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object_method)
-            .retries(1),
+        Method::new("move_object", |t| matches!(t, Task::MoveObject(..)), move_object).retries(1),
         Method::new("insert_object", |t| matches!(t, Task::InsertObject(..)), insert_object_method)
             .retries(2),
         Method::new("on_estop_engaged", |t| matches!(t, Task::EStopEngaged(_)), on_estop),

@@ -383,12 +383,21 @@ impl Scenario {
                 }
                 target = Some(TableId(i as u8));
             }
+            let sides = t.sides.get_ref().clone();
+            if let Some(k) = (1..sides.len()).find(|&k| sides[..k].contains(&sides[k])) {
+                return ck.invalid(
+                    format!("tables[{i}].sides"),
+                    t.sides.span(),
+                    format!("side `{:?}` is listed twice", sides[k]).to_lowercase(),
+                );
+            }
             tables.push(TableSpec {
                 name,
                 center: Pose::new(x, y, yaw.to_radians()),
                 depth,
                 width,
                 height,
+                sides,
             });
         }
         for (i, t) in tables.iter().enumerate() {
@@ -398,6 +407,24 @@ impl Scenario {
                     raw.tables[i].name.span(),
                     format!("table `{}` overlaps table `{}`", t.name, tables[j].name),
                 );
+            }
+            // A declared side must be floor the base can stand on.
+            for &side in &t.sides {
+                let at = t.facing_side(side, raw.perception.base_standoff);
+                if let Some(other) = tables.iter().find(|o| o.contains(at.x, at.y, 0.0)) {
+                    return ck.invalid(
+                        format!("tables[{i}].sides"),
+                        raw.tables[i].sides.span(),
+                        format!(
+                            "the {} side of table `{}` is at ({:.2}, {:.2}), on table `{}`",
+                            format!("{side:?}").to_lowercase(),
+                            t.name,
+                            at.x,
+                            at.y,
+                            other.name
+                        ),
+                    );
+                }
             }
             if t.contains(raw.start.x, raw.start.y, 0.0) {
                 return ck.invalid(

@@ -73,6 +73,10 @@ pub struct Belief {
     /// Whether a look for it where it is believed failed since it was last
     /// seen (the learning belief).
     pub missed: bool,
+    /// The sides of its table it was detected from since it was last
+    /// located there (bit 0 the front, then [`crate::Side`]'s order); 0 when
+    /// none is known (the learning belief).
+    pub seen_from: u8,
 }
 
 impl Belief {
@@ -89,6 +93,7 @@ impl Belief {
             here: 1.0,
             elsewhere: [0.0; MAX_TABLES],
             missed: false,
+            seen_from: 0,
         }
     }
 }
@@ -128,6 +133,10 @@ pub struct State {
     /// Tables the robot chose to leave during their collection (one bit per
     /// table; the learning methods' `leave_table`).
     pub left: u8,
+    /// Per table, how often each part of its top was perceived from each
+    /// side without finding what was not located yet: 2-bit counts (at most
+    /// 3) for 8 cells by 4 sides (the learning belief; see `belief`).
+    pub looked: [u64; MAX_TABLES],
 }
 
 impl State {
@@ -159,6 +168,7 @@ impl State {
             arm: ArmPose::Transport,
             estop: false,
             left: 0,
+            looked: [0; MAX_TABLES],
         }
     }
 

@@ -42,6 +42,47 @@ pub enum Place {
     Base(TableId),
     /// A pose further back, for the wide scan of exploration.
     Scan(TableId),
+    /// A base pose at another side of a table (one the layout declares
+    /// reachable), for perceiving and grasping from there.
+    Side(TableId, Side),
+}
+
+impl Place {
+    /// The table this is a base pose of (its front or another side); the
+    /// scan pose and the start are none: nothing is grasped from them.
+    pub fn beside(self) -> Option<TableId> {
+        match self {
+            Place::Base(tb) | Place::Side(tb, _) => Some(tb),
+            Place::Start | Place::Scan(_) => None,
+        }
+    }
+
+    /// The side of its table a place looks from: 0 the front (the base
+    /// and scan poses, and anything not at a table), then [`Side`]'s order.
+    pub fn approach(self) -> usize {
+        match self {
+            Place::Side(_, side) => side as usize + 1,
+            _ => 0,
+        }
+    }
+}
+
+/// A side of a table other than the front (where the base and scan poses
+/// are), as seen from the front facing the table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// The table's +y end: on the left of a robot facing it from the front.
+    Left,
+    /// The table's -y end.
+    Right,
+    /// Opposite the front.
+    Back,
+}
+
+impl Side {
+    /// Every side, in order.
+    pub const ALL: [Side; 3] = [Side::Left, Side::Right, Side::Back];
 }
 
 /// The paper's C_O: what kind of thing an object is.

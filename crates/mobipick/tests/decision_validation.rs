@@ -184,7 +184,12 @@ fn every_integer_out_of_its_range_is_rejected_naming_its_field() {
         // 200 is a valid u8 but no table, object, robot or method of the
         // domain (a state's own joints may take it: 361 is past them).
         let state_joint = path.ends_with(".pan") || path.ends_with(".lift");
-        let bads: &[&str] = if state_joint {
+        // Counts of looks are packed 2-bit fields, so most words are valid;
+        // 8 counts a look from the left, which 1.1's tables do not declare.
+        let looked = path.contains(".looked[");
+        let bads: &[&str] = if looked {
+            &["8", "-1", "18446744073709551616", "1e300", "1.5"]
+        } else if state_joint {
             &["361", "-361", "65536", "1e300", "1.5"]
         } else {
             &["200", "361", "-1", "256", "65536", "1e300", "1.5"]

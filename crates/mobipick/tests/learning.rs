@@ -122,21 +122,43 @@ fn a_failed_read_lowers_the_belief_alike_for_actor_and_planner() {
     }
 }
 
+/// How many of the 8 cells of `tb`'s top (2 deep by 4 wide, as the belief
+/// documents) a look from the believed base of `s` at (pan, lift) covers:
+/// a 10 x 10 x 15 cm box at the cell's centre inside the frustum.
+fn cells_covered(d: &Mobipick, s: &State, tb: TableId, (pan, lift): (i16, i16)) -> u32 {
+    let t = d.layout.table(tb);
+    let centre = |c: usize| {
+        t.local(((c / 4) as f64 - 0.5) * t.depth / 2.0, ((c % 4) as f64 - 1.5) * t.width / 4.0, 0.0)
+    };
+    let probe = [0.1, 0.1, 0.15];
+    (0..8)
+        .filter(|&c| d.viewer().box_visible(s.base, pan, lift, centre(c), probe, t.height))
+        .count() as u32
+}
+
 #[test]
 fn a_table_perception_learns_from_what_it_did_not_report() {
     let sc = scenario();
     let d = sc.domain();
+    let e = &d.estimates;
     let mut s = d.initial_state();
     d.observe(&mut s, &Observation::Base(d.place_pose(Place::Base(T3)), Some(Place::Base(T3))));
+    d.observe(&mut s, &Observation::Arm(0, 0, mobipick::ArmPose::Observe));
     let view = d.perception.default_view;
+    let cover = cells_covered(&d, &s, T3, view);
+    assert!(cover >= 4, "the default view covers most of the top: {cover}");
+    // Not located: in each cell alike, detectable from the front with
+    // `side_visible`, then found with `table_detect` where the look covers.
+    let pd = (e.table_detect * e.side_visible) as f32 * cover as f32 / 8.0;
     let before = s.obj(RELAY).elsewhere;
+    let m = before[T3.0 as usize];
     let mut after = s.clone();
     d.observe(&mut after, &Observation::TablePerceived(T3, view.0, view.1, ObjSet::default()));
     let b = after.obj(RELAY).elsewhere;
-    assert!(b[T3.0 as usize] < before[T3.0 as usize] / 5.0, "table_3 loses: {b:?}");
+    assert!(close(b[T3.0 as usize], m * (1.0 - pd) / (1.0 - m * pd)), "table_3: {b:?}");
     assert!(b[T1.0 as usize] > before[T1.0 as usize], "the others gain");
-    // The planner finds an unseen object at the belief's chance times the
-    // detection estimate, on the table's centre.
+    // The planner finds an unseen object at the belief's chance times that
+    // probability, in a covered cell of the table.
     let scan = mobipick::Command::PerceiveTable(R, T3, view.0, view.1);
     let mut rng = Rng::seed(9);
     let n = 20_000;
@@ -146,12 +168,81 @@ fn a_table_perception_learns_from_what_it_did_not_report() {
         assert!(d.model(&scan, &mut t, &mut rng).ok);
         if t.obj(RELAY).on == Some(T3) {
             found += 1;
-            assert!(t.obj(RELAY).pose.is_some());
+            let pose = t.obj(RELAY).pose.expect("found: a pose");
+            assert!(d.layout.table(T3).contains(pose.x, pose.y, 0.0));
+        } else {
+            // The same update as the actor's from the same miss.
+            assert_eq!(t.obj(RELAY).elsewhere, b);
+            assert_eq!(t.looked, after.looked, "the look is counted alike");
         }
     }
-    let p = f64::from(before[T3.0 as usize]) * d.estimates.table_detect;
+    let p = f64::from(m * pd);
     let rate = found as f64 / n as f64;
     assert!((rate - p).abs() < 5.0 * (p * (1.0 - p) / n as f64).sqrt(), "{rate} vs {p}");
+}
+
+#[test]
+fn a_miss_from_one_side_leaves_hope_for_the_others() {
+    // table_3 of 1.1 with its left and back sides reachable.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/1.1-box-used.toml"
+    ))
+    .expect("trial 1.1 reads");
+    let text =
+        text.replacen("name = \"table_3\"", "name = \"table_3\"\nsides = [\"left\", \"back\"]", 1);
+    let sc = Scenario::parse("sides.toml", &text).expect("the variant is valid");
+    let d = sc.domain();
+    let perceive = |s: &mut State, p: Place| {
+        d.observe(s, &Observation::Base(d.place_pose(p), Some(p)));
+        d.observe(s, &Observation::Arm(0, 0, mobipick::ArmPose::Observe));
+        let (pan, lift) = d.perception.default_view;
+        d.observe(s, &Observation::TablePerceived(T3, pan, lift, ObjSet::default()));
+    };
+    let mut front = d.initial_state();
+    perceive(&mut front, Place::Base(T3));
+    let m = front.obj(RELAY).elsewhere[T3.0 as usize];
+    // A second look from the front learns less than the first: what the
+    // front did not show, it will likely not show again.
+    let mut again = front.clone();
+    perceive(&mut again, Place::Base(T3));
+    let mut aside = front.clone();
+    perceive(&mut aside, Place::Side(T3, mobipick::Side::Left));
+    let (a, b) =
+        (again.obj(RELAY).elsewhere[T3.0 as usize], aside.obj(RELAY).elsewhere[T3.0 as usize]);
+    assert!(b < a && a < m, "a look from the left says more: {m} -> front {a}, left {b}");
+    // Reads follow the side too: an object seen only from the left is
+    // expected less surely from the front.
+    let mut s = d.initial_state();
+    let left = Place::Side(T3, mobipick::Side::Left);
+    d.observe(&mut s, &Observation::Base(d.place_pose(left), Some(left)));
+    let spot = d.layout.table(T3).local(0.0, 0.0, 0.0);
+    d.observe(&mut s, &Observation::Object(RELAY, spot, false));
+    assert_eq!(s.obj(RELAY).seen_from, 1 << 1, "seen from the left only");
+    let offered_at = |s: &State| {
+        let got = offered(&d, Task::GetObject(R, RELAY, T3), s);
+        got.into_iter().map(|(_, p)| p).collect::<Vec<_>>()
+    };
+    assert_eq!(
+        offered_at(&s),
+        [Params::At(Place::Base(T3)), Params::At(left)],
+        "the front, and the side it was seen from"
+    );
+    let mut front_seen = s.clone();
+    d.observe(
+        &mut front_seen,
+        &Observation::Base(d.place_pose(Place::Base(T3)), Some(Place::Base(T3))),
+    );
+    d.observe(&mut front_seen, &Observation::Glimpsed(RELAY, spot));
+    assert_eq!(front_seen.obj(RELAY).seen_from, 0b11);
+    let back = Place::Side(T3, mobipick::Side::Back);
+    assert!(!offered_at(&front_seen).contains(&Params::At(back)), "no reason for the back");
+    // A failed read from the front: every side may show it.
+    d.observe(&mut front_seen, &Observation::Arm(0, -85, mobipick::ArmPose::Observe));
+    let (pan, lift) = seeing_view(&d, &front_seen, RELAY);
+    d.observe(&mut front_seen, &Observation::NotDetected(RELAY, pan, lift));
+    assert!(front_seen.obj(RELAY).missed);
+    assert_eq!(offered_at(&front_seen).len(), 3);
 }
 
 #[test]
@@ -220,6 +311,7 @@ fn moving_on_is_offered_once_looking_failed_or_nothing_is_left() {
         d.observe(&mut t, &Observation::Placed(MULTIMETER, GOAL));
         t
     });
+    // A look from the front only: table_1 declares no other side.
     assert_eq!(names(&t1), ["leave_table", "look_again"]);
     // A certain belief (the box just filled) explains a miss as bad luck.
     let mut boxed = s.clone();

@@ -235,7 +235,7 @@ impl SimWorld {
     /// Objects other than `o` on the table in front of the base that the
     /// detector reports in the current view, with coarse poses.
     fn glimpses(&mut self, o: ObjId) -> Vec<Observation> {
-        let Some(Place::Base(tb)) = self.at else { return Vec::new() };
+        let Some(tb) = self.at.and_then(Place::beside) else { return Vec::new() };
         let sd = self.sc.truth.fine_noise * 3.0;
         let mut seen = Vec::new();
         for i in 0..self.objects.len() {
@@ -474,7 +474,7 @@ impl SimWorld {
             Command::Grasp(_, o, from) => {
                 let reachable = match (from, self.objects.get(o.0 as usize)) {
                     (Surface::Table(tb), Some(Whereabouts::On(t, _))) => {
-                        *t == tb && self.at == Some(Place::Base(tb))
+                        *t == tb && self.at.and_then(Place::beside) == Some(tb)
                     }
                     (Surface::Box(b), Some(Whereabouts::Inside(x))) => *x == b,
                     _ => false,
@@ -507,7 +507,7 @@ impl SimWorld {
             }
             Command::Place(_, o, tb) => {
                 if self.holding != Some(o)
-                    || self.at != Some(Place::Base(tb))
+                    || self.at.and_then(Place::beside) != Some(tb)
                     || !self.rng.chance(truth.place_success)
                 {
                     return fail(vec![Observation::Holding(self.holding)]);
@@ -518,7 +518,7 @@ impl SimWorld {
                 let box_here = matches!(self.objects.get(b.0 as usize), Some(Whereabouts::On(t, _)) if *t == tb);
                 if self.holding != Some(o)
                     || !box_here
-                    || self.at != Some(Place::Base(tb))
+                    || self.at.and_then(Place::beside) != Some(tb)
                     || !self.rng.chance(truth.place_success)
                 {
                     return fail(vec![Observation::Holding(self.holding)]);

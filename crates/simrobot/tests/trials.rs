@@ -313,10 +313,20 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
                 }
             }
         }
+        // Where the planner's own frustum check on the estimate says so
+        // too: a coarse estimate may stand inside the default view while
+        // the object does not, and then the default is as good as any
+        // view to the planner (its choice among them is noise).
         let default_instance = format!("perceive_method(View({}, {}))", default.0, default.1);
         for d in &run.report.decisions {
             if let Task::Perceive(_, o) = d.task {
-                if !default_view_sees(sc, &domain, o) && d.by == ChoiceBy::Planner {
+                let blind = |i: &upom::Decision<mobipick::Mobipick>| {
+                    !domain.sees(&i.state, o, default.0, default.1)
+                };
+                if !default_view_sees(sc, &domain, o)
+                    && d.by == ChoiceBy::Planner
+                    && d.input.as_ref().is_some_and(blind)
+                {
                     assert_ne!(
                         d.candidates[d.chosen].instance,
                         default_instance,

@@ -7,6 +7,9 @@ use opmodel::{AbortKind, Domain, DomainPanic, Ended, Instance, Rng, Runner, Util
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// Relative difference of two Q values below which they tie.
+const TIE: f64 = 1e-9;
+
 /// The time source of a planner call's deadline and wall time (injected
 /// in tests, so the stop rule can be checked without timing anything).
 pub trait Clock: Sync {
@@ -210,12 +213,7 @@ pub fn plan_with_clock<D: Domain>(
         }
     }
     let m = merged.expect("at least one worker runs");
-    let mut best = 0;
-    for (i, s) in m.stats.iter().enumerate() {
-        if s.0 > m.stats[best].0 {
-            best = i;
-        }
-    }
+    let best = first_best(&m.stats);
     let found_utility = m.stats[best].0 > 0.0;
     let chosen_index = if found_utility { best } else { 0 };
     let candidates: Vec<Candidate<D>> = m
@@ -327,6 +325,20 @@ impl Deadline<'_> {
     }
 }
 
+/// The index of the first candidate with the best Q: a Q within a relative
+/// [`TIE`] of it ties, since running means of equal returns differ in their
+/// last bits (and taking the last of equals would let rounding choose).
+fn first_best(stats: &[(f64, u32)]) -> usize {
+    let mut best = 0;
+    for (i, s) in stats.iter().enumerate() {
+        let q = stats[best].0;
+        if s.0 > q + TIE * q.abs().max(1.0) {
+            best = i;
+        }
+    }
+    best
+}
+
 fn classify(ended: &Ended) -> RolloutEnd {
     match ended {
         Ended::Done(Ok(())) => RolloutEnd::Success,
@@ -335,5 +347,19 @@ fn classify(ended: &Ended) -> RolloutEnd {
         Ended::Aborted(AbortKind::TimeLimit) => RolloutEnd::TimeLimit,
         Ended::Aborted(AbortKind::Steps) => RolloutEnd::StepBudget,
         Ended::Aborted(AbortKind::Stop | AbortKind::Diverged) => RolloutEnd::Failure,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_best;
+
+    #[test]
+    fn equal_q_values_up_to_rounding_choose_the_first() {
+        let q = 45.364_124_028_872_75;
+        assert_eq!(first_best(&[(q, 143), (q, 143), (q + 1e-14, 142)]), 0, "rounding is a tie");
+        assert_eq!(first_best(&[(q, 143), (q + 0.01, 100), (q + 1e-14, 142)]), 1);
+        assert_eq!(first_best(&[(-3.0, 1), (-1.0, 1)]), 1, "negative values compare too");
+        assert_eq!(first_best(&[(0.0, 1), (1e-12, 1)]), 0, "near zero the tie is absolute");
     }
 }

@@ -251,16 +251,18 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RobotConfig, ConfigError
                 for (name, pose) in doc.entries("places", v, None)? {
                     let path = join("places", name.get_ref());
                     let key = name.get_ref().to_string();
+                    let kinds = ["base:", "scan:", "left:", "right:", "back:"];
                     let shape_ok = key == "start"
-                        || key
-                            .strip_prefix("base:")
-                            .or_else(|| key.strip_prefix("scan:"))
+                        || kinds
+                            .iter()
+                            .find_map(|k| key.strip_prefix(k))
                             .is_some_and(|t| !t.is_empty());
                     if !shape_ok {
                         return Err(doc.err(
                             &path,
                             name.span(),
-                            "is not `start`, `base:<table name>` or `scan:<table name>`",
+                            "is not `start`, `base:<table name>`, `scan:<table name>` or a \
+                             declared side (`left:`, `right:`, `back:<table name>`)",
                         ));
                     }
                     cfg.places.push(PlaceSetting { key, pose: place_pose(&mut doc, &path, pose)? });

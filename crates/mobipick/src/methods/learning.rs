@@ -8,11 +8,43 @@ use super::{
     arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, wrong_task, Cx,
 };
 use crate::belief;
-use crate::config::Perception;
+use crate::config::{Layout, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
-use crate::state::State;
-use crate::types::{ArmPose, ObjectClass, Place, Surface, TableId};
+use crate::state::{Pose, State};
+use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use opmodel::{Fail, Method, Outcome};
+use std::sync::Arc;
+
+/// Per table, the base poses the robot can work from: the front, then the
+/// sides the layout declares.
+fn places(layout: &Layout) -> Arc<Vec<Vec<Place>>> {
+    let per_table = (0..layout.tables.len() as u8).map(TableId).map(|tb| {
+        let sides = layout.table(tb).sides.iter().map(move |&side| Place::Side(tb, side));
+        std::iter::once(Place::Base(tb)).chain(sides).collect()
+    });
+    Arc::new(per_table.collect())
+}
+
+/// Whether grasping `o` from another side of its table than the front has
+/// a reason: it was seen from that side, a look for it failed since it was
+/// seen, or its estimate is out of `d_max` reach from the front (`front`:
+/// the tables' front base poses).
+fn side_has_reason(s: &State, o: ObjId, side: Place, front: &[Pose], d_max: f64) -> bool {
+    let b = s.obj(o);
+    let far = match (b.pose, side.beside()) {
+        (Some(p), Some(tb)) => p.distance(&front[tb.0 as usize]) > d_max,
+        _ => false,
+    };
+    b.missed || far || b.seen_from & (1 << side.approach()) != 0
+}
+
+/// The table a learning task works at.
+fn table_of(t: &Task) -> Option<TableId> {
+    match *t {
+        Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
+        _ => None,
+    }
+}
 
 /// Source tables worth a visit: a tool seen there and not looked for in
 /// vain since; or, unless the robot chose to leave the table and nothing was
@@ -106,14 +138,33 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     Ok(())
 }
 
-/// Perceive the table again from a view: finds what was missed or moved here.
+/// Perceive the table again from a base pose and view: finds what was
+/// missed, moved here, or hidden from where the robot looked before.
 fn look_again(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::AtTable(r, tb), Params::View(pan, lift)) = (*t, *p) else {
+    let (Task::AtTable(r, tb), Params::Look(place, pan, lift)) = (*t, *p) else {
         return Err(wrong_task());
     };
-    drive(cx, r, Place::Base(tb))?;
+    drive(cx, r, place)?;
     arm(cx, Command::SetArmJoints(r, pan, lift))?;
     cx.command(Command::PerceiveTable(r, tb, pan, lift))
+}
+
+/// End the collection: only hunches are left (no tool located and not
+/// looked for in vain), and the planner finds no visit worth more. Every
+/// source table counts as left, so only a new sighting brings one back.
+fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::CollectObjsFromTable(_) = *t else { return Err(wrong_task()) };
+    let s = cx.state_mut();
+    let target = s.target;
+    for tb in (0..s.n_tables).map(TableId).filter(|&tb| tb != target) {
+        s.left |= 1 << tb.0;
+    }
+    Ok(())
+}
+
+/// Whether some source table holds a tool located and not looked for in vain.
+fn fresh_somewhere(s: &State) -> bool {
+    s.table_ids().filter(|&tb| tb != s.target).any(|tb| s.collectable(tb).any(|o| !s.obj(o).missed))
 }
 
 fn leave_table(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
@@ -129,12 +180,16 @@ fn stop_looking(_cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     Ok(())
 }
 
-fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
-    let Task::GetObject(r, o, tb) = *t else { return Err(wrong_task()) };
+/// Perceive and grasp from a base pose of the table (the front, or a side
+/// it was seen from or that may see what the front missed).
+fn get_object_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::GetObject(r, o, tb), Params::At(place)) = (*t, *p) else {
+        return Err(wrong_task());
+    };
     if cx.state().holding.is_some() {
         return Err(Fail::because("the gripper is not free"));
     }
-    drive(cx, r, Place::Base(tb))?;
+    drive(cx, r, place)?;
     cx.task(Task::Perceive(r, o))?;
     if !cx.state().obj(o).fine {
         return Err(Fail::because("not found from the views tried"));
@@ -143,12 +198,63 @@ fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
 }
 
+/// Carry an object to another table. A loaded box that cannot be lifted
+/// is emptied instead, once get_object failed twice (the grasps the
+/// paper's retry of move_object would make): its tools are taken out one
+/// by one and carried singly, the box (worth nothing itself) stays. A
+/// fallback in the body, not a choice of its own, so that the planner's
+/// rollouts of a box plan do not spend half their visits on it.
+fn move_object(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::MoveObject(r, o, from, to) = *t else { return Err(wrong_task()) };
+    let loaded = |cx: &Cx<'_>| cx.state().contents(o).next().is_some();
+    let mut got = cx.task(Task::GetObject(r, o, from));
+    if matches!(&got, Err(f) if !f.is_abort()) && loaded(cx) {
+        got = cx.task(Task::GetObject(r, o, from));
+    }
+    match got {
+        Ok(()) => {}
+        Err(f) if f.is_abort() || !loaded(cx) => return Err(f),
+        Err(_) => return unload_box(cx, r, o, from, to),
+    }
+    drive(cx, r, Place::Base(to))?;
+    cx.task(Task::PutObject(r, o, to))
+}
+
+fn unload_box(cx: &mut Cx<'_>, r: Robot, b: ObjId, from: TableId, to: TableId) -> Outcome {
+    // Each round takes one tool out or fails: the loop ends.
+    loop {
+        let Some(o) = cx.state().contents(b).next() else { break };
+        if cx.state().at.and_then(Place::beside) != Some(from) {
+            drive(cx, r, Place::Base(from))?;
+        }
+        arm(cx, Command::Grasp(r, o, Surface::Box(b)))?;
+        arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))?;
+        drive(cx, r, Place::Base(to))?;
+        cx.task(Task::PutObject(r, o, to))?;
+    }
+    Ok(())
+}
+
 /// Every learning method, in the order their instances are enumerated.
-pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
-    let look = perception.default_view;
+pub(super) fn all(layout: &Layout, perception: &Perception) -> Vec<Method<Mobipick>> {
+    let view = perception.default_view;
+    let (looks, grasps) = (places(layout), places(layout));
+    let front: Vec<Pose> = (0..layout.tables.len() as u8)
+        .map(|t| layout.place(Place::Base(TableId(t)), perception))
+        .collect();
+    let d_max = perception.d_max;
     vec![
         Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
         Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
+        // First, so that it is taken when no visit is worth more (after
+        // the utility's time limit, say); offered only once nothing located
+        // waits, so that the no-planning actor keeps collecting.
+        Method::new(
+            "stop_collecting",
+            |t| matches!(t, Task::CollectObjsFromTable(_)),
+            stop_collecting,
+        )
+        .pre(|_t, _p, s: &State| !fresh_somewhere(s)),
         Method::new(
             "collect_objs_from_table",
             |t| matches!(t, Task::CollectObjsFromTable(_)),
@@ -171,7 +277,14 @@ pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
         Method::new("leave_table", |t| matches!(t, Task::AtTable(..)), leave_table)
             .pre(|t, _p, s: &State| may_leave(t, s)),
         Method::new("look_again", |t| matches!(t, Task::AtTable(..)), look_again)
-            .params(move |_t, _s, out| out.push(Params::View(look.0, look.1)))
+            .params(move |t, _s, out| {
+                let Some(tb) = table_of(t) else { return };
+                // The default view from each base pose: more views per pose
+                // spread the rollouts of a choice worth little over more
+                // branches (measured: utility lost on trials 1.1 and 3.3).
+                let at = looks[tb.0 as usize].iter();
+                out.extend(at.map(|&place| Params::Look(place, view.0, view.1)));
+            })
             .pre(|t, _p, s: &State| may_leave(t, s)),
         // Once a look has failed: before that there is nothing to weigh.
         // First, so that when nothing is to be gained any more it is taken.
@@ -181,7 +294,20 @@ pub(super) fn all(perception: &Perception) -> Vec<Method<Mobipick>> {
     .chain(perceive_and_drive(perception))
     // As the paper's: a missed grasp is tried once more, perceiving again.
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
+        .params(move |t, _s, out| {
+            if let Some(tb) = table_of(t) {
+                out.extend(grasps[tb.0 as usize].iter().map(|&p| Params::At(p)));
+            }
+        })
+        // Another side once there is a reason (the front may serve less).
+        .pre(move |t, p, s: &State| match (*t, *p) {
+            (_, Params::At(Place::Base(_))) => true,
+            (Task::GetObject(_, o, _), Params::At(side)) => {
+                side_has_reason(s, o, side, &front, d_max)
+            }
+            _ => false,
+        })
         .retries(1)])
-    .chain(carry_and_estop())
+    .chain(carry_and_estop(move_object))
     .collect()
 }

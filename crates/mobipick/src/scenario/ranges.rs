@@ -146,6 +146,7 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     f("estimates.table_detect", R, C(0.0), C(1.0), "probability"),
     f("estimates.stays", R, C(0.0), C(1.0), "probability"),
     f("estimates.prior_on_tables", R, C(0.0), C(1.0), "probability"),
+    f("estimates.side_visible", R, C(0.0), C(1.0), "probability"),
     f("perception.hfov_deg", R, O(0.0), O(180.0), "deg"),
     f("perception.vfov_deg", R, O(0.0), O(180.0), "deg"),
     f("perception.near", R, O(0.0), C(10.0), "m"),

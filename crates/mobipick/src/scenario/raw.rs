@@ -70,6 +70,13 @@ pub(super) struct RawTable {
     pub(super) height: Spanned<f64>,
     #[serde(default)]
     pub(super) target: bool,
+    /// Other sides the base can stand at.
+    #[serde(default = "no_sides")]
+    pub(super) sides: Spanned<Vec<crate::types::Side>>,
+}
+
+fn no_sides() -> Spanned<Vec<crate::types::Side>> {
+    Spanned::new(0..0, Vec::new())
 }
 
 fn default_height() -> Spanned<f64> {
@@ -448,6 +455,7 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
         ("estimates", "table_detect", e.table_detect),
         ("estimates", "stays", e.stays),
         ("estimates", "prior_on_tables", e.prior_on_tables),
+        ("estimates", "side_visible", e.side_visible),
         ("truth", "speed", t.speed),
         ("truth", "drive_overhead", t.drive_overhead),
         ("truth", "nav_failure", t.nav_failure),

@@ -46,7 +46,7 @@ impl SimWorld {
     /// Whether drives to `to` fail now (its table is blocked).
     pub(super) fn blocked(&self, to: Place, now: Seconds) -> bool {
         let tb = match to {
-            Place::Base(tb) | Place::Scan(tb) => tb,
+            Place::Base(tb) | Place::Scan(tb) | Place::Side(tb, _) => tb,
             Place::Start => return false,
         };
         self.blocks.iter().any(|&(b, from, until)| b == tb && from <= now.0 && now.0 < until)

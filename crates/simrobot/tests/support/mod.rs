@@ -1,0 +1,35 @@
+//! What the behaviour tests share: the shipped scenario files and the
+//! generated layouts (a shipped lab passed through a rigid motion).
+
+#![allow(dead_code)] // each test file uses its own part
+
+use mobipick::{Pose, Scenario};
+
+/// The text of a shipped scenario file.
+pub fn shipped(file: &str) -> String {
+    let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(path).expect("the shipped scenario reads")
+}
+
+/// The same lab with every pose (tables, objects, start) passed through `f`,
+/// a rigid motion: what stood on a table still does.
+pub fn moved(mut sc: Scenario, f: impl Fn(Pose) -> Pose) -> Scenario {
+    for t in &mut sc.layout.tables {
+        t.center = f(t.center);
+    }
+    for o in &mut sc.objects {
+        o.pose = f(o.pose);
+    }
+    sc.layout.start = f(sc.layout.start);
+    sc
+}
+
+/// The lab mirrored across the y axis.
+pub fn mirrored(sc: Scenario) -> Scenario {
+    moved(sc, |p| Pose::new(-p.x, p.y, std::f64::consts::PI - p.theta))
+}
+
+/// The lab turned by 90 degrees about the origin.
+pub fn turned(sc: Scenario) -> Scenario {
+    moved(sc, |p| Pose::new(-p.y, p.x, p.theta + std::f64::consts::FRAC_PI_2))
+}
