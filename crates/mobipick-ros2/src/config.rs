@@ -289,7 +289,7 @@ impl RobotConfig {
             ));
         };
         let tb = TableId(i as u8);
-        let side = Side::ALL.into_iter().find(|s| format!("{s:?}").to_lowercase() == kind);
+        let side = Side::ALL.into_iter().find(|s| s.name() == kind);
         match (kind, side) {
             ("base", _) => Ok(Place::Base(tb)),
             ("scan", _) => Ok(Place::Scan(tb)),

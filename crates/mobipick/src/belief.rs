@@ -21,6 +21,11 @@ pub fn cell_centre(t: &TableSpec, c: usize) -> Pose {
     t.local(lx, ly, 0.0)
 }
 
+/// The cells in a set of cells (bit `c` for cell `c`).
+fn cells(cover: u8) -> impl Iterator<Item = usize> + Clone {
+    (0..CELLS).filter(move |c| cover & (1 << c) != 0)
+}
+
 /// How often cell `c` of `tb` was looked at from `side` in vain (0..=3).
 fn looks(s: &State, tb: TableId, c: usize, side: usize) -> i32 {
     ((s.looked[tb.0 as usize] >> ((c * SIDES + side) * 2)) & 3) as i32
@@ -29,7 +34,7 @@ fn looks(s: &State, tb: TableId, c: usize, side: usize) -> i32 {
 /// Count a look at the cells of `cover` of `tb` from `side` that found
 /// nothing new (the counts stop at 3: by then the cell is settled).
 pub(crate) fn add_look(s: &mut State, tb: TableId, cover: u8, side: usize) {
-    for c in (0..CELLS).filter(|c| cover & (1 << c) != 0) {
+    for c in cells(cover) {
         if looks(s, tb, c, side) < 3 {
             s.looked[tb.0 as usize] += 1 << ((c * SIDES + side) * 2);
         }
@@ -62,7 +67,7 @@ fn cell_weights(s: &State, tb: TableId, side: usize, e: &Estimates) -> [(f32, f3
 pub(crate) fn find_unlocated(s: &State, tb: TableId, cover: u8, side: usize, e: &Estimates) -> f32 {
     let w = cell_weights(s, tb, side, e);
     let total: f32 = w.iter().map(|x| x.1).sum();
-    let found: f32 = (0..CELLS).filter(|c| cover & (1 << c) != 0).map(|c| w[c].0).sum();
+    let found: f32 = cells(cover).map(|c| w[c].0).sum();
     if total <= 0.0 {
         return 0.0;
     }
@@ -80,16 +85,15 @@ pub(crate) fn found_cell(
     u: f64,
 ) -> usize {
     let w = cell_weights(s, tb, side, e);
-    let covered = || (0..CELLS).filter(|c| cover & (1 << c) != 0);
-    let total: f32 = covered().map(|c| w[c].0).sum();
+    let total: f32 = cells(cover).map(|c| w[c].0).sum();
     let mut left = u as f32 * total;
-    for c in covered() {
+    for c in cells(cover) {
         if left < w[c].0 {
             return c;
         }
         left -= w[c].0;
     }
-    covered().next_back().unwrap_or(0)
+    cells(cover).last().unwrap_or(0)
 }
 
 /// Source tables of `s` other than `except`, as a bit set, and their count.

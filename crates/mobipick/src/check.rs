@@ -127,12 +127,13 @@ impl Variant<'_> {
                 if t.sides.contains(&side) {
                     return Ok(());
                 }
-                let name = format!("{side:?}").to_lowercase();
+                let declared: Vec<&str> = t.sides.iter().map(|s| s.name()).collect();
                 Err(Invalid::new(
                     format!("{}[1]", at()),
                     format!(
-                        "table `{}` declares no {name} side the base can stand at (its sides: {:?})",
-                        t.name, t.sides
+                        "table `{}` declares no {} side the base can stand at (its sides: {declared:?})",
+                        t.name,
+                        side.name()
                     ),
                 ))
             }
@@ -280,10 +281,9 @@ fn looked(d: &Mobipick, s: &State) -> Result<(), Invalid> {
         }
         if bits & !allowed != 0 {
             let side = ((bits & !allowed).trailing_zeros() / 2) as usize % belief::SIDES;
-            let name = crate::types::Side::ALL[side - 1];
+            let name = crate::types::Side::ALL[side - 1].name();
             let why = format!(
-                "counts looks from the {} side, which table `{}` does not declare",
-                format!("{name:?}").to_lowercase(),
+                "counts looks from the {name} side, which table `{}` does not declare",
                 table.name
             );
             return Err(Invalid::new(field(), why));
@@ -466,11 +466,7 @@ pub(crate) fn params(d: &Mobipick, t: &Task, m: MethodId, p: &Params) -> Result<
     // A base pose of the task's own table.
     let of_table = |field: &str, place: Place| {
         variant(d, "At", &[A::At(place)]).map_err(|e| e.within(field))?;
-        let table = match *t {
-            Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
-            _ => None,
-        };
-        match (place.beside(), table) {
+        match (place.beside(), t.table()) {
             (Some(a), Some(b)) if a == b => Ok(()),
             _ => Err(Invalid::new(
                 field,

@@ -9,6 +9,7 @@ use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use crate::view::Viewer;
 use opmodel::{Decay, Domain, Invalid, Label, Method, MethodId, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
+use std::cell::OnceCell;
 
 /// The ten tasks of the paper's Table I, plus the e-stop events.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,6 +41,16 @@ pub enum Task {
     EStopEngaged(Robot),
     /// Event: the operator released the emergency stop.
     EStopReleased(Robot),
+}
+
+impl Task {
+    /// The table a task works at, for those that work at one table.
+    pub fn table(&self) -> Option<TableId> {
+        match *self {
+            Task::CollectObj(_, tb) | Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
+            _ => None,
+        }
+    }
 }
 
 /// The eight commands of the paper's Table I, plus a wait used during an e-stop.
@@ -130,6 +141,19 @@ pub enum Observation {
 /// The box the model's cell coverage checks stands for an object not
 /// located yet (x, y, z), metres: a typical tool of the paper's lab.
 const CELL_PROBE: [f64; 3] = [0.1, 0.1, 0.15];
+
+/// One perception of a table as the learning belief sees it.
+struct Look {
+    /// The camera view (pan, lift).
+    view: (i16, i16),
+    /// The cells of the table top its frustum covers (see [`belief::CELLS`]).
+    cover: u8,
+    /// The side of the table it looks from.
+    side: usize,
+    /// Its chance to find an object not located yet, if it stands there
+    /// (worked out when first asked).
+    unlocated: OnceCell<f32>,
+}
 
 /// The object-collection domain with its layout, estimates and methods.
 pub struct Mobipick {
@@ -262,7 +286,7 @@ impl Mobipick {
     /// Set `on` from the pose estimate (the symbolic fact derived from poses).
     pub fn place_belief(&self, state: &mut State, o: ObjId, pose: Pose, fine: bool) {
         let on = self.layout.table_at(pose.x, pose.y);
-        let side = 1 << state.at.map_or(0, Place::approach);
+        let side = 1 << state.side();
         let b = state.obj_mut(o);
         let again = b.on == on && on.is_some();
         b.pose = Some(pose);
@@ -288,15 +312,17 @@ impl Mobipick {
     }
 
     /// The look a perception of `tb` from (pan, lift) makes from the
-    /// believed base and posture: the cells of the top it covers (see
-    /// [`belief::CELLS`]) and the side of the table it looks from.
-    fn look(&self, s: &State, tb: TableId, pan: i16, lift: i16) -> (u8, usize) {
+    /// believed base and posture: the cells of the top it covers, the side
+    /// it looks from, and its chance to find an object not located yet.
+    fn look(&self, s: &State, tb: TableId, pan: i16, lift: i16) -> Look {
         let table = self.layout.table(tb);
         let scan = u64::from(s.arm == ArmPose::Scan);
+        let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
+        // Computed on the first cell the memo does not know, then kept.
+        let mut frustum = None;
         let mut cover = 0u8;
         for c in 0..belief::CELLS {
             let centre = belief::cell_centre(table, c);
-            let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
             // Tagged apart from the keys of `sees` by the all-ones last word.
             let key = [
                 s.base.x.to_bits(),
@@ -313,39 +339,36 @@ impl Mobipick {
                 u64::MAX,
             ];
             let visible = self.seen.get_or(&key, || {
+                let f =
+                    frustum.get_or_insert_with(|| self.viewer.frustum(s.base, s.arm, pan, lift));
                 let obb = Viewer::obb(centre, CELL_PROBE, table.height);
-                self.viewer.frustum(s.base, s.arm, pan, lift).is_some_and(|f| f.contains_box(&obb))
+                f.as_ref().is_some_and(|f| f.contains_box(&obb))
             });
             if visible {
                 cover |= 1 << c;
             }
         }
-        (cover, s.at.map_or(0, Place::approach))
+        Look { view: (pan, lift), cover, side: s.side(), unlocated: OnceCell::new() }
     }
 
     /// The probability the model gives a detection of `o` on `tb` by a
-    /// perception making `look` from (pan, lift), if it stands there.
-    fn table_detect(
-        &self,
-        s: &State,
-        o: ObjId,
-        tb: TableId,
-        view: (i16, i16),
-        look: (u8, usize),
-    ) -> f32 {
+    /// perception making `look`, if it stands there.
+    fn table_detect(&self, s: &State, o: ObjId, tb: TableId, look: &Look) -> f32 {
         let b = s.obj(o);
         if b.on == Some(tb) && b.pose.is_some() {
             // Located here: the frustum check on its estimate decides.
-            let seen = self.sees(s, o, view.0, view.1);
-            if seen {
+            if self.sees(s, o, look.view.0, look.view.1) {
                 self.estimates.table_detect as f32 * self.side_factor(s, o)
             } else {
                 0.0
             }
         } else {
             // Believed elsewhere or unseen: no pose here to check, only the
-            // cells the look covers and what earlier looks missed.
-            belief::find_unlocated(s, tb, look.0, look.1, &self.estimates)
+            // cells the look covers and what earlier looks missed; the same
+            // for every such object (the counts are the table's).
+            *look.unlocated.get_or_init(|| {
+                belief::find_unlocated(s, tb, look.cover, look.side, &self.estimates)
+            })
         }
     }
 
@@ -354,7 +377,7 @@ impl Mobipick {
     /// `side_visible` from another.
     fn side_factor(&self, s: &State, o: ObjId) -> f32 {
         let seen_from = s.obj(o).seen_from;
-        let side = s.at.map_or(0, Place::approach);
+        let side = s.side();
         if seen_from == 0 || seen_from & (1 << side) != 0 {
             1.0
         } else {
@@ -396,7 +419,7 @@ impl Mobipick {
             if chance <= 0.0 {
                 continue;
             }
-            let pd = self.table_detect(s, o, tb, (pan, lift), look);
+            let pd = self.table_detect(s, o, tb, &look);
             let p = chance * pd;
             if p <= 0.0 {
                 continue;
@@ -409,7 +432,8 @@ impl Mobipick {
                     Some(pose) if b.on == Some(tb) => pose,
                     _ => {
                         let u = rng.uniform(0.0, 1.0);
-                        let c = belief::found_cell(s, tb, look.0, look.1, &self.estimates, u);
+                        let c =
+                            belief::found_cell(s, tb, look.cover, look.side, &self.estimates, u);
                         belief::cell_centre(self.layout.table(tb), c)
                     }
                 };
@@ -418,7 +442,7 @@ impl Mobipick {
                 belief::missed(s, o, tb, pd, false);
             }
         }
-        belief::add_look(s, tb, look.0, look.1);
+        belief::add_look(s, tb, look.cover, look.side);
     }
 
     /// Book the effects of a place on the believed state.
@@ -649,7 +673,7 @@ impl Domain for Mobipick {
                 if s.obj(o).on == on && on.is_some() {
                     // Where it was believed: keep the (maybe fine) estimate.
                     belief::seen(s, o, on, &self.estimates);
-                    s.obj_mut(o).seen_from |= 1 << s.at.map_or(0, Place::approach);
+                    s.obj_mut(o).seen_from |= 1 << s.side();
                 } else {
                     self.place_belief(s, o, pose, false);
                 }
@@ -667,10 +691,10 @@ impl Domain for Mobipick {
                 let look = self.look(s, tb, pan, lift);
                 let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
                 for o in missed {
-                    let pd = self.table_detect(s, o, tb, (pan, lift), look);
+                    let pd = self.table_detect(s, o, tb, &look);
                     belief::missed(s, o, tb, pd, false);
                 }
-                belief::add_look(s, tb, look.0, look.1);
+                belief::add_look(s, tb, look.cover, look.side);
             }
             Observation::Inside(o, bx) => {
                 if (o.0) < s.n_objects && bx.0 < s.n_objects {

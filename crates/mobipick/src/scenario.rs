@@ -388,7 +388,7 @@ impl Scenario {
                 return ck.invalid(
                     format!("tables[{i}].sides"),
                     t.sides.span(),
-                    format!("side `{:?}` is listed twice", sides[k]).to_lowercase(),
+                    format!("side `{}` is listed twice", sides[k].name()),
                 );
             }
             tables.push(TableSpec {
@@ -417,7 +417,7 @@ impl Scenario {
                         raw.tables[i].sides.span(),
                         format!(
                             "the {} side of table `{}` is at ({:.2}, {:.2}), on table `{}`",
-                            format!("{side:?}").to_lowercase(),
+                            side.name(),
                             t.name,
                             at.x,
                             at.y,

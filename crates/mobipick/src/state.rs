@@ -172,6 +172,11 @@ impl State {
         }
     }
 
+    /// The side of its table the base looks from (see [`Place::approach`]).
+    pub fn side(&self) -> usize {
+        self.at.map_or(0, Place::approach)
+    }
+
     /// The belief about `o`.
     pub fn obj(&self, o: ObjId) -> &Belief {
         &self.objects[o.0 as usize]

@@ -83,6 +83,15 @@ pub enum Side {
 impl Side {
     /// Every side, in order.
     pub const ALL: [Side; 3] = [Side::Left, Side::Right, Side::Back];
+
+    /// Its name in scenario and robot files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+            Side::Back => "back",
+        }
+    }
 }
 
 /// The paper's C_O: what kind of thing an object is.

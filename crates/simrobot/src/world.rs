@@ -4,7 +4,7 @@
 
 use crate::detect::{confidence, THRESHOLD};
 use mobipick::{
-    ArmPose, Command, Fault, Mobipick, ObjId, ObjectClass, Observation, Place, Pose, Robot,
+    ArmPose, Command, Fault, Mobipick, ObjId, ObjSet, ObjectClass, Observation, Place, Pose, Robot,
     Scenario, Surface, TableId, Task,
 };
 use opmodel::{Rng, Seconds};
@@ -416,34 +416,24 @@ impl SimWorld {
                     truth.fine_noise * 3.0
                 };
                 let mut obs = Vec::new();
+                // What the detector did not report counts too (the learning belief).
+                let mut found = ObjSet::default();
                 for i in 0..self.objects.len() {
                     let o = ObjId(i as u8);
                     let on_tb = matches!(self.objects[i], Whereabouts::On(t, _) if t == tb);
                     if on_tb && self.conf(o) >= THRESHOLD {
                         if let Some(est) = self.estimate(o, sd) {
                             obs.push(Observation::Object(o, est, false));
+                            found.insert(o);
                         }
                     }
                 }
-                let names: Vec<&str> = obs
+                let names: Vec<&str> = found
                     .iter()
-                    .filter_map(|x| match x {
-                        Observation::Object(o, ..) => {
-                            Some(self.sc.layout.objects[o.0 as usize].name.as_str())
-                        }
-                        _ => None,
-                    })
+                    .map(|o| self.sc.layout.objects[o.0 as usize].name.as_str())
                     .collect();
                 let what = format!("perceived {}: {:?}", self.sc.layout.table(tb).name, names);
                 self.note(now, what);
-                // What the detector did not report counts too (the learning belief).
-                let found = obs
-                    .iter()
-                    .filter_map(|x| match x {
-                        Observation::Object(o, ..) => Some(*o),
-                        _ => None,
-                    })
-                    .collect();
                 obs.push(Observation::TablePerceived(tb, pan, lift, found));
                 Report { ok: true, observations: obs }
             }

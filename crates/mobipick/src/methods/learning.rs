@@ -38,14 +38,6 @@ fn side_has_reason(s: &State, o: ObjId, side: Place, front: &[Pose], d_max: f64)
     b.missed || far || b.seen_from & (1 << side.approach()) != 0
 }
 
-/// The table a learning task works at.
-fn table_of(t: &Task) -> Option<TableId> {
-    match *t {
-        Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
-        _ => None,
-    }
-}
-
 /// Source tables worth a visit: a tool seen there and not looked for in
 /// vain since; or, unless the robot chose to leave the table and nothing was
 /// seen there since, a tool looked for in vain or a chance that a
@@ -278,7 +270,7 @@ pub(super) fn all(layout: &Layout, perception: &Perception) -> Vec<Method<Mobipi
             .pre(|t, _p, s: &State| may_leave(t, s)),
         Method::new("look_again", |t| matches!(t, Task::AtTable(..)), look_again)
             .params(move |t, _s, out| {
-                let Some(tb) = table_of(t) else { return };
+                let Some(tb) = t.table() else { return };
                 // The default view from each base pose: more views per pose
                 // spread the rollouts of a choice worth little over more
                 // branches (measured: utility lost on trials 1.1 and 3.3).
@@ -295,7 +287,7 @@ pub(super) fn all(layout: &Layout, perception: &Perception) -> Vec<Method<Mobipi
     // As the paper's: a missed grasp is tried once more, perceiving again.
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
         .params(move |t, _s, out| {
-            if let Some(tb) = table_of(t) {
+            if let Some(tb) = t.table() {
                 out.extend(grasps[tb.0 as usize].iter().map(|&p| Params::At(p)));
             }
         })
