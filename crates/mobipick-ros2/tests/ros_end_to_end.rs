@@ -164,16 +164,9 @@ fn concurrent_goals(domain_id: u16, domain: &Mobipick) {
         .create_action_client(ServiceMapping::Enhanced, &name, &ty, action_client_qos())
         .unwrap_or_else(|e| panic!("{e:?}"));
     let node = &ros.node;
-    let discovered = futures::executor::block_on(async {
-        let all = futures::future::join3(
-            client.goal_client().wait_for_service(node),
-            client.result_client().wait_for_service(node),
-            client.cancel_client().wait_for_service(node),
-        );
-        futures::future::select(Box::pin(all), futures_timer::Delay::new(Duration::from_secs(10)))
-            .await
-    });
-    assert!(matches!(discovered, futures::future::Either::Left(_)), "/mobipick/wait not found");
+    let until = std::time::Instant::now() + Duration::from_secs(10);
+    let discovered = node::wait_for_action_server(node, &client, until);
+    assert!(discovered, "/mobipick/wait not found");
     let goal = |robot: u8, secs: u16| {
         let (name, args_json) =
             names::split(&Command::Wait(mobipick::Robot(robot), secs)).expect("a variant");

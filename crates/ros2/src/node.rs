@@ -2,13 +2,15 @@
 //! thread of its own, the QoS profiles ROS 2 peers expect, and `/rosout`.
 
 use crate::error::Ros2Error;
+use futures::{pin_mut, FutureExt};
 use ros2_client::{
-    action::{ActionClientQosPolicies, ActionServerQosPolicies},
+    action::{ActionClient, ActionClientQosPolicies, ActionServerQosPolicies},
     qos::{Durability, History, Reliability, WhenFull},
     rosout, Context, ContextOptions, Name, Node, NodeLoggingHandle, NodeName, NodeOptions,
     QosProfile,
 };
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 pub use ros2_client::ros2::LogLevel;
 
@@ -113,6 +115,65 @@ impl Drop for RosNode {
         self.node.stop_spinner();
         if let Some(h) = self.spinner.take() {
             let _ = h.join();
+        }
+    }
+}
+
+/// How often a wait for a server looks again at what has been matched.
+///
+/// ros2-client wakes a wait only on a match event, sent without blocking
+/// into a queue of 8: in a burst of discovery on a loaded host the one
+/// event a wait needs can be dropped, and that wait would never end (seen
+/// in CI: one of nine servers "missing" after 30 s while the robot served
+/// all nine). A fresh wait reads the match tables first, so waiting in
+/// slices of this length recovers from a dropped event.
+const RECHECK: Duration = Duration::from_millis(250);
+
+/// Wait until `client`'s goal, result and cancel services are all matched
+/// with a server, at most until `until`; whether they are.
+pub fn wait_for_action_server<G, R, F>(
+    node: &Node,
+    client: &ActionClient<G, R, F>,
+    until: Instant,
+) -> bool
+where
+    G: ros2_client::Message + Clone + 'static,
+    R: ros2_client::Message + Clone + 'static,
+    F: ros2_client::Message,
+{
+    wait_until(until, || {
+        futures::future::join3(
+            client.goal_client().wait_for_service(node),
+            client.result_client().wait_for_service(node),
+            client.cancel_client().wait_for_service(node),
+        )
+        .map(|_| ())
+    })
+}
+
+/// Run fresh `wait()` futures in slices of [`RECHECK`] until one ends (true)
+/// or `until` passes (false).
+fn wait_until<W: std::future::Future<Output = ()>>(
+    until: Instant,
+    mut wait: impl FnMut() -> W,
+) -> bool {
+    loop {
+        let slice = until.saturating_duration_since(Instant::now()).min(RECHECK);
+        let ended = futures::executor::block_on(async {
+            let wait = wait().fuse();
+            let timer = futures_timer::Delay::new(slice).fuse();
+            pin_mut!(wait, timer);
+            // Biased: a server already there wins over a deadline already past.
+            futures::select_biased! {
+                _ = wait => true,
+                _ = timer => false,
+            }
+        });
+        if ended {
+            return true;
+        }
+        if Instant::now() >= until {
+            return false;
         }
     }
 }

@@ -9,8 +9,6 @@ use crate::error::Ros2Error;
 use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_client_qos, Logger, RosNode};
-use futures::{pin_mut, FutureExt};
-use futures_timer::Delay;
 use opmodel::{Domain, Seconds};
 use rae::{CommandId, Platform, PlatformError, Status};
 use ros2_client::action::ActionClient;
@@ -217,12 +215,12 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
         let mut missing = Vec::new();
         let node = &self.ros.node;
         for (name, c) in &self.commands {
-            if !wait_service(c.goal_client().wait_for_service(node), until) {
+            if !node::wait_for_action_server(node, c, until) {
                 missing.push(name.clone());
             }
         }
         for (name, c) in &self.navs {
-            if !wait_service(c.goal_client().wait_for_service(node), until) {
+            if !node::wait_for_action_server(node, c, until) {
                 missing.push(name.clone());
             }
         }
@@ -441,21 +439,6 @@ fn poll_topic<M: Message + 'static>(
             _ => std::thread::sleep(Duration::from_millis(2)),
         }
     }
-}
-
-fn wait_service(wait: impl std::future::Future<Output = ()>, until: Instant) -> bool {
-    let left = until.saturating_duration_since(Instant::now());
-    futures::executor::block_on(async {
-        let wait = wait.fuse();
-        let timer = Delay::new(left).fuse();
-        pin_mut!(wait, timer);
-        // Biased: a server already there wins over a deadline already past
-        // (each server after the first may have no time left).
-        futures::select_biased! {
-            _ = wait => true,
-            _ = timer => false,
-        }
-    })
 }
 
 impl<D: Domain, B: Bindings<D>> Platform<D> for Ros2Platform<D, B> {

@@ -176,15 +176,11 @@ impl TaskClient {
             )
             .expect("the RunTask client");
         // A goal sent before the server is matched would be lost (volatile).
-        futures::executor::block_on(async {
-            let wait = client.goal_client().wait_for_service(&ros.node).fuse();
-            let timer = futures_timer::Delay::new(Duration::from_secs(10)).fuse();
-            futures::pin_mut!(wait, timer);
-            select! {
-                _ = wait => {},
-                _ = timer => panic!("the RunTask server did not appear within 10 s"),
-            }
-        });
+        let until = std::time::Instant::now() + Duration::from_secs(10);
+        assert!(
+            rae_ros2::node::wait_for_action_server(&ros.node, &client, until),
+            "the RunTask server did not appear within 10 s"
+        );
         TaskClient { client, ros }
     }
 
