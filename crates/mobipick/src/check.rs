@@ -227,7 +227,8 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
         belief(d, s, ObjId(i as u8), b).map_err(|e| e.within(&at()))?;
     }
     let tables = if nt >= 8 { u8::MAX } else { (1u8 << nt) - 1 };
-    for (field, bits) in [("not_visited", s.not_visited), ("left", s.left)] {
+    for (field, bits) in [("not_visited", s.not_visited), ("left", s.left), ("scanned", s.scanned)]
+    {
         if bits & !tables != 0 {
             return Err(Invalid::new(
                 field,

@@ -144,6 +144,20 @@ pub enum Methods {
     Learning,
 }
 
+/// How the learning methods explore the tables before collecting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Exploration {
+    /// The planner chooses the next table to scan, or to end exploring: a
+    /// table that cannot pay for its drive within the time limit need not
+    /// be scanned (the collection loop may still visit it on a chance).
+    #[default]
+    Planned,
+    /// Every source table in layout order, as the paper's robot does (the
+    /// six trial files pin it; the paper's methods always tour).
+    Tour,
+}
+
 impl Default for Estimates {
     fn default() -> Self {
         Estimates {

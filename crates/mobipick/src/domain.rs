@@ -2,7 +2,7 @@
 //! planner's command models (the expert's estimates).
 
 use crate::belief;
-use crate::config::{Estimates, Layout, Methods, Perception};
+use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::memo::Memo;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
@@ -169,6 +169,8 @@ pub struct Mobipick {
     pub robot: Robot,
     /// The paper's methods and belief, or the learning ones.
     pub methods_kind: Methods,
+    /// How the learning methods explore (the paper's always tour).
+    pub exploration: Exploration,
     pub(crate) viewer: Viewer,
     methods: Vec<Method<Mobipick>>,
     /// Answers of the frustum check, shared by the planner's workers.
@@ -184,8 +186,8 @@ impl Mobipick {
         limit: Seconds,
     ) -> Mobipick {
         let viewer = Viewer::new(&perception);
-        let kind = Methods::default();
-        let methods = crate::methods::all(&layout, &perception, kind);
+        let (kind, exploration) = (Methods::default(), Exploration::default());
+        let methods = crate::methods::all(&layout, &perception, kind, exploration);
         let seen = Memo::new();
         Mobipick {
             layout,
@@ -194,6 +196,7 @@ impl Mobipick {
             limit,
             robot: Robot(1),
             methods_kind: kind,
+            exploration,
             viewer,
             methods,
             seen,
@@ -202,8 +205,16 @@ impl Mobipick {
 
     /// The same domain with the paper's or the learning methods and belief.
     pub fn with_methods(mut self, kind: Methods) -> Mobipick {
-        self.methods = crate::methods::all(&self.layout, &self.perception, kind);
+        self.methods = crate::methods::all(&self.layout, &self.perception, kind, self.exploration);
         self.methods_kind = kind;
+        self
+    }
+
+    /// The same domain exploring as `exploration` says (learning methods).
+    pub fn with_exploration(mut self, exploration: Exploration) -> Mobipick {
+        self.methods =
+            crate::methods::all(&self.layout, &self.perception, self.methods_kind, exploration);
+        self.exploration = exploration;
         self
     }
 

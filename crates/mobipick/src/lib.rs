@@ -30,7 +30,7 @@ mod types;
 mod view;
 
 pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
-pub use config::{Estimates, Layout, Methods, ObjectSpec, Perception, TableSpec};
+pub use config::{Estimates, Exploration, Layout, Methods, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
 pub use scenario::{
     Change, Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Trigger, Truth, WorldEvent,

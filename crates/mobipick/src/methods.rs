@@ -4,7 +4,7 @@
 
 mod learning;
 
-use crate::config::{Layout, Methods, Perception};
+use crate::config::{Exploration, Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::State;
 use crate::types::{ArmPose, Place, Robot, Surface, TableId};
@@ -75,20 +75,24 @@ fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 
 pub(super) fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Explore(r) = *t else { return Err(wrong_task()) };
-    let (target, n, scan) = (
-        cx.domain().layout.target,
-        cx.domain().layout.tables.len(),
-        cx.domain().perception.scan_view,
-    );
+    let (target, n) = (cx.domain().layout.target, cx.domain().layout.tables.len());
     for tb in (0..n as u8).map(TableId).filter(|&tb| tb != target) {
-        // A table the base cannot reach is skipped, not fatal.
-        if drive(cx, r, Place::Scan(tb)).is_err() {
-            continue;
-        }
-        arm(cx, Command::MoveArmToPose(r, ArmPose::Scan))?;
-        cx.command(Command::PerceiveTable(r, tb, scan.0, scan.1))?;
+        scan(cx, r, tb)?;
     }
     arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+/// Scan `tb` from its scan pose, the table counting as scanned even when
+/// the base could not reach it (an unreachable table is skipped, not
+/// fatal).
+pub(super) fn scan(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
+    cx.state_mut().scanned |= 1 << tb.0;
+    if drive(cx, r, Place::Scan(tb)).is_err() {
+        return Ok(());
+    }
+    let view = cx.domain().perception.scan_view;
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Scan))?;
+    cx.command(Command::PerceiveTable(r, tb, view.0, view.1))
 }
 
 fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
@@ -225,10 +229,11 @@ pub(crate) fn all(
     layout: &Layout,
     perception: &Perception,
     kind: Methods,
+    exploration: Exploration,
 ) -> Vec<Method<Mobipick>> {
     match kind {
         Methods::Paper => paper(perception),
-        Methods::Learning => learning::all(layout, perception),
+        Methods::Learning => learning::all(layout, perception, exploration),
     }
 }
 

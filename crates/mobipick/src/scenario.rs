@@ -2,7 +2,7 @@
 //! truth, injected faults and settings of one trial, checked field by field
 //! with the line of anything wrong.
 
-use crate::config::{Estimates, Layout, ObjectSpec, Perception, TableSpec};
+use crate::config::{Estimates, Exploration, Layout, Methods, ObjectSpec, Perception, TableSpec};
 use crate::state::Pose;
 use crate::types::{ObjectClass, TableId, MAX_OBJECTS, MAX_TABLES};
 use opmodel::{Decay, Seconds};
@@ -145,13 +145,15 @@ pub struct ObjectTruth {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Fault {
-    /// The next `count` drives to a table's base pose fail (after exploration if `after_explore`).
+    /// The next `count` drives to a table fail: to its base pose, and
+    /// unless `after_explore`, to its scan pose as well.
     Navigation {
         /// The table.
         table: TableId,
         /// How many drives fail.
         count: u32,
-        /// Only drives after the exploration scans count.
+        /// Only drives to collect count (exploration's drives to the scan
+        /// pose pass): the table becomes unreachable after exploration.
         after_explore: bool,
     },
     /// The e-stop engages at `at` and the operator releases it `duration` later.
@@ -235,6 +237,10 @@ pub struct Scenario {
     /// The paper's methods and belief, or the learning ones (`methods = "paper"`).
     #[serde(default)]
     pub methods: crate::config::Methods,
+    /// How the learning methods explore (`explore = "tour"` for the
+    /// paper's fixed tour; the paper's methods always tour).
+    #[serde(default)]
+    pub explore: crate::config::Exploration,
 }
 
 /// Whether two table tops overlap (touching edges do not): the separating
@@ -344,6 +350,19 @@ impl Scenario {
             return ck.invalid("utility", raw.utility.span(), e.to_string());
         }
         let limit = ck.range("limit", &raw.limit)?;
+        let explore = match (&raw.explore, raw.methods) {
+            (Some(e), Methods::Paper) if *e.get_ref() == Exploration::Planned => {
+                return ck.invalid(
+                    "explore",
+                    e.span(),
+                    "\"planned\" needs the learning methods: the paper's explore by a fixed \
+                     tour (leave `explore` out, or set \"tour\")",
+                );
+            }
+            (Some(e), _) => *e.get_ref(),
+            (None, Methods::Paper) => Exploration::Tour,
+            (None, Methods::Learning) => Exploration::default(),
+        };
 
         if raw.tables.is_empty() || raw.tables.len() > MAX_TABLES {
             return Err(ScenarioError::Invalid {
@@ -609,6 +628,7 @@ impl Scenario {
             limit: Seconds(limit),
             planner: raw.planner,
             methods: raw.methods,
+            explore,
         })
     }
 
@@ -620,6 +640,7 @@ impl Scenario {
             self.perception.clone(),
             self.limit,
         )
+        .with_exploration(self.explore)
         .with_methods(self.methods)
     }
 

@@ -349,11 +349,12 @@ fn bad_probabilities_in_a_state_are_refused_naming_the_field() {
     let sc = scenario();
     let d = sc.domain();
     let s = seen_from(&sc, &d, Place::Start);
-    let cases: [(&str, Breaks); 4] = [
+    let cases: [(&str, Breaks); 5] = [
         ("objects[1].here", |s| s.obj_mut(DRILL).here = 1.5),
         ("objects[1].elsewhere[0]", |s| s.obj_mut(DRILL).elsewhere[0] = -0.1),
         ("objects[1].elsewhere", |s| s.obj_mut(DRILL).elsewhere[0] = 0.5),
         ("left", |s| s.left = 1 << 6),
+        ("scanned", |s| s.scanned = 1 << 6),
     ];
     for (field, break_it) in cases {
         let mut t = s.clone();

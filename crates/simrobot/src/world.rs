@@ -55,7 +55,6 @@ pub struct SimWorld {
     pan: i16,
     lift: i16,
     arm: ArmPose,
-    scanned: Vec<bool>,
     nav_faults: Vec<(TableId, u32, bool)>,
     estops: Vec<(f64, f64)>,
     events: Vec<(Seconds, bool)>,
@@ -141,7 +140,6 @@ impl SimWorld {
             pan: 0,
             lift: 0,
             arm: ArmPose::Transport,
-            scanned: vec![false; sc.layout.tables.len()],
             nav_faults,
             estops,
             events,
@@ -192,9 +190,13 @@ impl SimWorld {
         self.estops.iter().any(|&(a, b)| from.0 < b && to.0 >= a)
     }
 
-    fn explored(&self) -> bool {
-        let target = self.sc.layout.target.0 as usize;
-        self.scanned.iter().enumerate().all(|(i, s)| *s || i == target)
+    /// Whether the navigation fault `(tb, left, after_explore)` hits a
+    /// drive to `to`: a base pose of `tb`, or with `after_explore` unset its
+    /// scan pose too (blocked from the start; exploration drives only to
+    /// scan poses, so base-pose drives always come after it).
+    fn nav_fault_hits(fault: (TableId, u32, bool), to: Place) -> bool {
+        let (tb, left, after) = fault;
+        left > 0 && (to == Place::Base(tb) || (!after && to == Place::Scan(tb)))
     }
 
     fn jitter(&mut self, t: f64) -> f64 {
@@ -267,9 +269,7 @@ impl SimWorld {
     }
 
     fn finish_move(&mut self, to: Place, now: Seconds) -> Report<Mobipick> {
-        let fault = self.nav_faults.iter().position(|&(tb, n, after)| {
-            n > 0 && to == Place::Base(tb) && (!after || self.explored())
-        });
+        let fault = self.nav_faults.iter().position(|&f| Self::nav_fault_hits(f, to));
         let random_fail = self.rng.chance(self.sc.truth.nav_failure);
         if let Some(k) = fault {
             self.nav_faults[k].1 -= 1;
@@ -346,9 +346,7 @@ impl World<Mobipick> for SimWorld {
             Command::Move(_, _, to) => {
                 let goal = self.domain.place_pose(to);
                 let d = self.base.distance(&goal) / t.speed + t.drive_overhead;
-                if self.nav_faults.iter().any(|&(tb, n, after)| {
-                    n > 0 && to == Place::Base(tb) && (!after || self.explored())
-                }) {
+                if self.nav_faults.iter().any(|&f| Self::nav_fault_hits(f, to)) {
                     d * 0.6
                 } else {
                     d
@@ -407,9 +405,6 @@ impl SimWorld {
                 Report { ok: true, observations: vec![Observation::Arm(self.pan, self.lift, pose)] }
             }
             Command::PerceiveTable(_, tb, pan, lift) => {
-                if self.arm == ArmPose::Scan {
-                    self.scanned[tb.0 as usize] = true;
-                }
                 let sd = if self.arm == ArmPose::Scan {
                     truth.scan_noise
                 } else {

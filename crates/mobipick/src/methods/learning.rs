@@ -5,10 +5,10 @@
 //! keeps going while time is left.
 
 use super::{
-    arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, wrong_task, Cx,
+    arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, scan, wrong_task, Cx,
 };
 use crate::belief;
-use crate::config::{Layout, Perception};
+use crate::config::{Exploration, Layout, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
@@ -141,6 +141,32 @@ fn look_again(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     cx.command(Command::PerceiveTable(r, tb, pan, lift))
 }
 
+/// Scan one table during exploration, then choose again: which tables to
+/// scan, and in which order, are the planner's choices (a far table may
+/// not pay for its drive within the time limit).
+fn scan_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::Explore(r), Params::Table(tb)) = (*t, *p) else { return Err(wrong_task()) };
+    scan(cx, r, tb)?;
+    cx.task(Task::Explore(r))
+}
+
+/// End exploration: the tables not scanned are left to the collection
+/// loop, which may still visit them on the belief's chance.
+fn end_exploration(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::Explore(r) = *t else { return Err(wrong_task()) };
+    if cx.state().arm == ArmPose::Transport {
+        return Ok(());
+    }
+    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+}
+
+/// The source tables not scanned yet where a tool not located may stand.
+fn to_scan(s: &State) -> impl Iterator<Item = TableId> + '_ {
+    s.table_ids()
+        .filter(|&tb| tb != s.target && s.scanned & (1 << tb.0) == 0)
+        .filter(|&tb| belief::discoverable(s, tb))
+}
+
 /// End the collection: only hunches are left (no tool located and not
 /// looked for in vain), and the planner finds no visit worth more. Every
 /// source table counts as left, so only a new sighting brings one back.
@@ -228,16 +254,37 @@ fn unload_box(cx: &mut Cx<'_>, r: Robot, b: ObjId, from: TableId, to: TableId) -
 }
 
 /// Every learning method, in the order their instances are enumerated.
-pub(super) fn all(layout: &Layout, perception: &Perception) -> Vec<Method<Mobipick>> {
+pub(super) fn all(
+    layout: &Layout,
+    perception: &Perception,
+    exploration: Exploration,
+) -> Vec<Method<Mobipick>> {
     let view = perception.default_view;
     let (looks, grasps) = (places(layout), places(layout));
     let front: Vec<Pose> = (0..layout.tables.len() as u8)
         .map(|t| layout.place(Place::Base(TableId(t)), perception))
         .collect();
     let d_max = perception.d_max;
-    vec![
-        Method::new("collect_all_objs", |t| matches!(t, Task::CollectAllObjs(_)), collect_all_objs),
-        Method::new("explore", |t| matches!(t, Task::Explore(_)), explore),
+    let explore = match exploration {
+        Exploration::Tour => {
+            vec![Method::new("explore", |t| matches!(t, Task::Explore(_)), explore)]
+        }
+        // The tables in layout order, then the end: taken first, the
+        // paper's tour (of the tables where something may yet be found).
+        Exploration::Planned => vec![
+            Method::new("scan_table", |t| matches!(t, Task::Explore(_)), scan_table)
+                .params(|_t, s: &State, out| out.extend(to_scan(s).map(Params::Table))),
+            Method::new("end_exploration", |t| matches!(t, Task::Explore(_)), end_exploration),
+        ],
+    };
+    vec![Method::new(
+        "collect_all_objs",
+        |t| matches!(t, Task::CollectAllObjs(_)),
+        collect_all_objs,
+    )]
+    .into_iter()
+    .chain(explore)
+    .chain([
         // First, so that it is taken when no visit is worth more (after
         // the utility's time limit, say); offered only once nothing located
         // waits, so that the no-planning actor keeps collecting.
@@ -260,8 +307,7 @@ pub(super) fn all(layout: &Layout, perception: &Perception) -> Vec<Method<Mobipi
             out.extend(s.table_ids().filter(worth).filter(|&t| located(t)).map(Params::Table));
             out.extend(s.table_ids().filter(worth).filter(|&t| !located(t)).map(Params::Table));
         }),
-    ]
-    .into_iter()
+    ])
     .chain(collect_one(|t| matches!(t, Task::AtTable(..))))
     .chain([
         // Leaving first: after the time limit every choice is worth the

@@ -19,6 +19,8 @@ pub(super) struct RawScenario {
     pub(super) seed: u64,
     #[serde(default)]
     pub(super) methods: crate::config::Methods,
+    #[serde(default)]
+    pub(super) explore: Option<Spanned<crate::config::Exploration>>,
     pub(super) utility: Spanned<RawUtility>,
     pub(super) limit: Spanned<f64>,
     #[serde(default)]
