@@ -137,9 +137,7 @@ pub struct State {
     /// side without finding what was not located yet: 2-bit counts (at most
     /// 3) for 8 cells by 4 sides (the learning belief; see `belief`).
     pub looked: [u64; MAX_TABLES],
-    /// Tables scanned (or tried) during exploration, one bit per table (a
-    /// file without the field has scanned none).
-    #[serde(default)]
+    /// Tables scanned (or tried) during exploration, one bit per table.
     pub scanned: u8,
 }
 
