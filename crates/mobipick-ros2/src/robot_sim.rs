@@ -183,7 +183,7 @@ fn dds<T, E: std::fmt::Debug>(what: &str, r: Result<T, E>) -> Result<T, Ros2Erro
 }
 
 /// Action servers, each with its name.
-type Servers<G, R, F> = Vec<(String, AsyncActionServer<G, R, F>)>;
+type Servers<G, R, F> = Vec<(serve::Endpoint, AsyncActionServer<G, R, F>)>;
 
 /// The servers of one kind, created on `ros`.
 fn servers<G, R, F>(
@@ -207,7 +207,7 @@ where
         let server =
             ros.node.create_action_server(ServiceMapping::Enhanced, &name, ty, action_server_qos());
         out.push((
-            s.name.clone(),
+            serve::Endpoint { name: s.name.clone(), gates: ros.action_gates(&s.name) },
             AsyncActionServer::new(dds(&format!("action server {}", s.name), server)?),
         ));
     }
@@ -255,8 +255,8 @@ pub fn serve_robot(
     )?;
     let names: Vec<String> = commands
         .iter()
-        .map(|(n, _)| n.clone())
-        .chain(navs.iter().map(|(n, _)| n.clone()))
+        .map(|(at, _)| at.name.clone())
+        .chain(navs.iter().map(|(at, _)| at.name.clone()))
         .collect();
     let clock_topic = dds(
         "topic /clock",
@@ -300,14 +300,14 @@ pub fn serve_robot(
     let mut estops = 0;
     std::thread::scope(|s| {
         let sim = &sim;
-        for (name, server) in commands {
+        for (at, server) in commands {
             s.spawn(move || {
-                futures::executor::block_on(serve::serve(sim, &server, &name, serve::CommandGoals))
+                futures::executor::block_on(serve::serve(sim, &server, &at, serve::CommandGoals))
             });
         }
-        for (name, server) in navs {
+        for (at, server) in navs {
             s.spawn(move || {
-                futures::executor::block_on(serve::serve(sim, &server, &name, serve::DriveGoals))
+                futures::executor::block_on(serve::serve(sim, &server, &at, serve::DriveGoals))
             });
         }
         // This thread keeps the clock and the world's own events.

@@ -26,6 +26,7 @@ pub mod msgs;
 pub mod names;
 pub mod node;
 mod platform;
+pub mod reply;
 mod serve;
 
 pub use bindings::{

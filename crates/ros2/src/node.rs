@@ -2,7 +2,9 @@
 //! thread of its own, the QoS profiles ROS 2 peers expect, and `/rosout`.
 
 use crate::error::Ros2Error;
+use crate::reply::{ActionGates, ReplyGate};
 use futures::{pin_mut, FutureExt};
+use ros2_client::dds::rustdds::DomainParticipant;
 use ros2_client::{
     action::{ActionClient, ActionClientQosPolicies, ActionServerQosPolicies},
     qos::{Durability, History, Reliability, WhenFull},
@@ -80,6 +82,8 @@ pub fn name(full: &str) -> Result<Name, Ros2Error> {
 pub struct RosNode {
     /// The node (create endpoints on it).
     pub node: Node,
+    /// The DDS participant under the node (its discovery tables).
+    participant: DomainParticipant,
     spinner: Option<JoinHandle<()>>,
 }
 
@@ -101,7 +105,17 @@ impl RosNode {
                 let _ = futures::executor::block_on(spinner.spin());
             })
             .map_err(|e| Ros2Error::Ros(format!("cannot start the spinner thread: {e}")))?;
-        Ok(RosNode { node, spinner: Some(handle) })
+        Ok(RosNode { node, participant: context.domain_participant(), spinner: Some(handle) })
+    }
+
+    /// The gates of the action server `full` (see [`crate::reply`]).
+    pub fn action_gates(&self, full: &str) -> ActionGates {
+        ActionGates::new(&self.participant, full)
+    }
+
+    /// The gate of the service server `full` (see [`crate::reply`]).
+    pub fn service_gate(&self, full: &str) -> ReplyGate {
+        ReplyGate::service(&self.participant, full)
     }
 
     /// A handle that logs to `/rosout` from any thread.

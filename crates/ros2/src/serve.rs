@@ -14,6 +14,7 @@ use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_server_qos, Logger};
 use crate::platform::{Ros2Platform, Waker};
+use crate::reply::{ActionGates, ReplyGate};
 use futures::channel::mpsc as amp;
 use futures::stream::FuturesUnordered;
 use futures::{select, FutureExt, StreamExt};
@@ -85,7 +86,10 @@ pub fn serve<D: Domain, B: Bindings<D>>(
     let logger = platform.logger();
     let waker = platform.waker();
     let ros_err = |what: &str, e: &dyn std::fmt::Debug| Ros2Error::Ros(format!("{what}: {e:?}"));
-    let node = &mut platform.node_mut().node;
+    let ros = platform.node_mut();
+    let gates = ros.action_gates(&format!("{ns}/run_task"));
+    let paused_gate = ros.service_gate(&format!("{ns}/set_paused"));
+    let node = &mut ros.node;
     let run_task = node
         .create_action_server::<RunTaskGoal, RunTaskResult, RunTaskFeedback>(
             ServiceMapping::Enhanced,
@@ -128,6 +132,8 @@ pub fn serve<D: Domain, B: Bindings<D>>(
                 domain,
                 server: &server,
                 paused: &paused,
+                gates,
+                paused_gate,
                 to_actor,
                 waker,
                 logger: logger.clone(),
@@ -154,6 +160,9 @@ struct RosSide<'a, D: Domain> {
     domain: &'a D,
     server: &'a AsyncActionServer<RunTaskGoal, RunTaskResult, RunTaskFeedback>,
     paused: &'a ros2_client::Server<SetPausedRequest, SetPausedResponse>,
+    /// Replies wait for the asker's reply readers (see `crate::reply`).
+    gates: ActionGates,
+    paused_gate: ReplyGate,
     to_actor: Sender<ToActor<D>>,
     waker: Waker<D>,
     logger: Logger,
@@ -184,6 +193,7 @@ impl<D: Domain> RosSide<'_, D> {
                     let task = names::join::<D::Task>("task", &goal.task, &goal.args_json)
                         .map_err(|e| e.to_string())
                         .and_then(|t| self.valid(t));
+                    self.gates.goal.wait().await;
                     match task {
                         Err(e) => {
                             self.logger.error(&format!("RunTask goal rejected: {e}"));
@@ -203,6 +213,7 @@ impl<D: Domain> RosSide<'_, D> {
                 c = self.server.receive_cancel_request().fuse() => {
                     let Ok(c) = c else { continue };
                     let ours: Vec<GoalId> = c.goals().filter(|g| handles.contains_key(g)).collect();
+                    self.gates.cancel.wait().await;
                     let _ = self.server.respond_to_cancel_requests(&c, ours.iter().copied()).await;
                     for id in ours {
                         self.logger.info(&format!("RunTask goal {} cancelled", hex(&id)));
@@ -217,6 +228,7 @@ impl<D: Domain> RosSide<'_, D> {
                     let _ = self.to_actor.send(ToActor::Pause(req.paused));
                     self.waker.wake();
                     let resp = SetPausedResponse { ok: true, message: format!("the actor is {what}") };
+                    self.paused_gate.wait().await;
                     let _ = self.paused.async_send_response(req_id, resp).await;
                 }
                 m = outbox.next() => match m {
@@ -227,6 +239,7 @@ impl<D: Domain> RosSide<'_, D> {
                     }
                     Some(ToRos::Result { id, status, result }) => {
                         if let Some(h) = handles.remove(&id) {
+                            self.gates.result.wait().await;
                             // Resolves when the client asks for the result.
                             ending.push(self.server.send_result_response(h, status, result));
                         }

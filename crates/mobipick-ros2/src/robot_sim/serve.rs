@@ -15,6 +15,7 @@ use rae_ros2::msgs::{
     CommandFeedback, CommandGoal, CommandResult, Duration as RosDuration, NavigateToPoseFeedback,
     NavigateToPoseGoal, NavigateToPoseResult, Time,
 };
+use rae_ros2::reply::ActionGates;
 use ros2_client::action::{AsyncActionServer, GoalEndStatus, NewGoalHandle};
 use ros2_client::action_msgs::GoalId;
 use ros2_client::Message;
@@ -175,13 +176,22 @@ fn lock(c: &Cancels) -> std::sync::MutexGuard<'_, BTreeMap<GoalId, oneshot::Send
     c.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// One action server's name and reply gates.
+pub(crate) struct Endpoint {
+    /// The full ROS name (`/mobipick/grasp`).
+    pub(crate) name: String,
+    /// Replies wait for the asker's reply readers (see `rae_ros2::reply`).
+    pub(crate) gates: ActionGates,
+}
+
 /// Serve `server` until the stop flag is set, then end its running goals.
 pub(crate) async fn serve<K: Goals>(
     sim: &Sim<'_>,
     server: &AsyncActionServer<K::G, K::R, K::F>,
-    name: &str,
+    at: &Endpoint,
     kind: K,
 ) {
+    let name = at.name.as_str();
     let cancels: Cancels = Mutex::new(BTreeMap::new());
     let mut running = FuturesUnordered::new();
     let new_goal = server.receive_new_goal().fuse();
@@ -208,11 +218,12 @@ pub(crate) async fn serve<K: Goals>(
                     Ok(command) => {
                         let (tx, rx) = oneshot::channel();
                         lock(&cancels).insert(h.goal_id(), tx);
-                        running.push(run_goal(sim, server, name, &kind, h, command, rx, &cancels));
+                        running.push(run_goal(sim, server, at, &kind, h, command, rx, &cancels));
                     }
                     Err((goal, why)) => {
                         sim.rejected.fetch_add(1, Ordering::AcqRel);
                         sim.logger.warn(&format!("{name}: rejected the goal {goal}: {why}"));
+                        at.gates.goal.wait().await;
                         if let Err(e) = server.reject_goal(h).await {
                             sim.logger.warn(&format!("{name}: the rejection was not sent: {e:?}"));
                         }
@@ -232,6 +243,7 @@ pub(crate) async fn serve<K: Goals>(
                     let map = lock(&cancels);
                     c.goals().filter(|g| map.contains_key(g)).collect()
                 };
+                at.gates.cancel.wait().await;
                 if let Err(e) = server.respond_to_cancel_requests(&c, ours.iter().copied()).await {
                     sim.logger.warn(&format!("{name}: the cancel response was not sent: {e:?}"));
                 }
@@ -288,14 +300,16 @@ async fn wait_end(sim: &Sim<'_>, until: Option<Instant>, cancel: oneshot::Receiv
 async fn run_goal<K: Goals>(
     sim: &Sim<'_>,
     server: &AsyncActionServer<K::G, K::R, K::F>,
-    name: &str,
+    at: &Endpoint,
     kind: &K,
     h: NewGoalHandle<K::G>,
     command: Command,
     cancel: oneshot::Receiver<()>,
     cancels: &Cancels,
 ) {
+    let name = at.name.as_str();
     let id = h.goal_id();
+    at.gates.goal.wait().await;
     let executing = match server.accept_goal(h).await {
         Ok(accepted) => server.start_executing_goal(accepted).await,
         Err(e) => Err(e),
@@ -336,6 +350,7 @@ async fn run_goal<K: Goals>(
     // there again: each try is short, and the next one looks first.
     let bound = if sim.stop.load(Ordering::Acquire) { STOP_RESULT_WAIT } else { RESULT_WAIT };
     let give_up = Instant::now() + bound;
+    at.gates.result.wait().await;
     loop {
         let send = server.send_result_response(executing.clone(), status, result.clone()).fuse();
         let slice = Delay::new(RESULT_TRY).fuse();
