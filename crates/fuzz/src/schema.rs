@@ -37,7 +37,7 @@ fn args(variant: &str) -> Option<&'static [Arg]> {
         "CollectObj" => &[Robot, Table],
         "Perceive" => &[Robot, Object],
         "Drive" => &[Robot, Place],
-        "GetObject" | "PutObject" | "Place" => &[Robot, Object, Table],
+        "GetObject" | "PutObject" | "DeliverBox" | "Place" => &[Robot, Object, Table],
         "MoveObject" => &[Robot, Object, Table, Table],
         "InsertObject" | "StoreObject" => &[Robot, Table, Object, Object],
         "Move" => &[Robot, Place, Place],

@@ -415,6 +415,9 @@ pub(crate) fn task(d: &Mobipick, t: &Task) -> Result<(), Invalid> {
         Task::PutObject(r, o, tb) => {
             variant(d, "PutObject", &[A::Robot(r), A::Obj(o), A::Table(tb)])
         }
+        Task::DeliverBox(r, b, tb) => {
+            variant(d, "DeliverBox", &[A::Robot(r), A::Obj(b), A::Table(tb)])
+        }
         Task::MoveObject(r, o, from, to) => {
             variant(d, "MoveObject", &[A::Robot(r), A::Obj(o), A::Table(from), A::Table(to)])
         }
@@ -456,9 +459,9 @@ pub(crate) fn command(d: &Mobipick, c: &Command) -> Result<(), Invalid> {
 pub(crate) fn params(d: &Mobipick, t: &Task, m: MethodId, p: &Params) -> Result<(), Invalid> {
     let name = d.method(m).map_or("", |m| m.name());
     let wants = match name {
-        "collect_objs_from_table" => "Table",
+        "collect_objs_from_table" | "scan_table" | "box_to_table" => "Table",
         "collect_obj" => "Obj",
-        "collect_obj_with_box" => "Box",
+        "collect_obj_with_box" | "fetch_box" => "Box",
         "perceive_method" => "View",
         "look_again" => "Look",
         "get_object" if d.learns() => "At",

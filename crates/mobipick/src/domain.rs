@@ -37,6 +37,9 @@ pub enum Task {
     /// At a table being collected, do the next thing: collect an object,
     /// look again, or leave (the learning methods).
     AtTable(Robot, TableId),
+    /// A loaded box on a table goes on: to the target, or to another source
+    /// table to be filled further (the learning methods).
+    DeliverBox(Robot, ObjId, TableId),
     /// Event: the emergency stop was engaged.
     EStopEngaged(Robot),
     /// Event: the operator released the emergency stop.
@@ -47,7 +50,10 @@ impl Task {
     /// The table a task works at, for those that work at one table.
     pub fn table(&self) -> Option<TableId> {
         match *self {
-            Task::CollectObj(_, tb) | Task::AtTable(_, tb) | Task::GetObject(_, _, tb) => Some(tb),
+            Task::CollectObj(_, tb)
+            | Task::AtTable(_, tb)
+            | Task::GetObject(_, _, tb)
+            | Task::DeliverBox(_, _, tb) => Some(tb),
             _ => None,
         }
     }
@@ -510,6 +516,7 @@ impl Domain for Mobipick {
             Task::EStopEngaged(_) => 10,
             Task::EStopReleased(_) => 11,
             Task::AtTable(..) => 12,
+            Task::DeliverBox(..) => 13,
         })
     }
 

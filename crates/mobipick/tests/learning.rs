@@ -364,3 +364,44 @@ fn bad_probabilities_in_a_state_are_refused_naming_the_field() {
     }
     d.check_state(&s).expect("the unbroken state is valid");
 }
+
+#[test]
+fn the_box_may_go_to_another_table_or_be_fetched_from_one() {
+    let mut sc = scenario();
+    sc.layout.objects[MULTIMETER.0 as usize].reward = 30.0;
+    let d = sc.domain();
+    let s = seen_from(&sc, &d, Place::Base(T2));
+    // The relay (14) in the box on table_2; the multimeter (30) waits on table_1.
+    let mut boxed = s.clone();
+    d.observe(&mut boxed, &Observation::Inside(RELAY, KLT));
+    let deliver = Task::DeliverBox(R, KLT, T2);
+    let on = offered(&d, deliver, &boxed);
+    assert_eq!(names(&on), ["box_to_target", "box_to_table"], "to the target first");
+    assert_eq!(on[1].1, Params::Table(T1));
+    // The drill (30) in it as well: the detour would delay more than it hurries.
+    let mut full = boxed.clone();
+    d.observe(&mut full, &Observation::Inside(DRILL, KLT));
+    assert_eq!(names(&offered(&d, deliver, &full)), ["box_to_target"]);
+    // The multimeter looked for in vain: nothing located waits there.
+    let (pan, lift) = seeing_view(&d, &seen_from(&sc, &d, Place::Base(T1)), MULTIMETER);
+    let mut missed = boxed.clone();
+    d.observe(
+        &mut missed,
+        &Observation::Base(d.place_pose(Place::Base(T1)), Some(Place::Base(T1))),
+    );
+    d.observe(&mut missed, &Observation::NotDetected(MULTIMETER, pan, lift));
+    assert_eq!(names(&offered(&d, deliver, &missed)), ["box_to_target"]);
+    // Two tools on table_1 and the box on table_2: it may be fetched, last.
+    let mut two = seen_from(&sc, &d, Place::Base(T1));
+    d.observe(
+        &mut two,
+        &Observation::Object(DRILL, d.layout.table(T1).local(0.1, 0.2, 0.0), false),
+    );
+    let at_t1 = offered(&d, Task::AtTable(R, T1), &two);
+    assert_eq!(names(&at_t1).last(), Some(&"fetch_box"));
+    assert_eq!(at_t1.last().map(|(_, p)| *p), Some(Params::Box(KLT)));
+    // Not where the box stands, nor for one tool.
+    assert!(!names(&offered(&d, Task::AtTable(R, T2), &two)).contains(&"fetch_box"));
+    let one = seen_from(&sc, &d, Place::Base(T1));
+    assert!(!names(&offered(&d, Task::AtTable(R, T1), &one)).contains(&"fetch_box"));
+}

@@ -97,6 +97,12 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     let (Task::CollectObjsFromTable(r), Params::Table(tb)) = (*t, *p) else {
         return Err(wrong_task());
     };
+    process_table(cx, r, tb)
+}
+
+/// Drive to `tb`, perceive it, and collect there until leaving; a loaded
+/// box then goes on (to the target or another table: `DeliverBox`).
+fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
     drive(cx, r, Place::Base(tb))?;
     let view = cx.domain().perception.default_view;
     arm(cx, Command::SetArmJoints(r, view.0, view.1))?;
@@ -122,12 +128,78 @@ fn collect_objs_from_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
             break;
         }
     }
-    let s = cx.state();
-    if let Some(b) = s.loaded_box_on(tb) {
-        let target = s.target;
-        cx.task(Task::MoveObject(r, b, tb, target))?;
+    if let Some(b) = cx.state().loaded_box_on(tb) {
+        cx.task(Task::DeliverBox(r, b, tb))?;
     }
     Ok(())
+}
+
+/// A loaded box goes to the target table.
+fn box_to_target(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
+    let Task::DeliverBox(r, b, tb) = *t else { return Err(wrong_task()) };
+    let target = cx.state().target;
+    cx.task(Task::MoveObject(r, b, tb, target))
+}
+
+/// A partly filled box goes to another source table where tools wait, and
+/// is filled there too: one trip to the target for both tables' tools.
+fn box_to_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::DeliverBox(r, b, tb), Params::Table(to)) = (*t, *p) else {
+        return Err(wrong_task());
+    };
+    cx.task(Task::MoveObject(r, b, tb, to))?;
+    cx.state_mut().left |= 1 << tb.0;
+    process_table(cx, r, to)
+}
+
+/// Tables the loaded box `b` on `from` may go on to: another source table
+/// with no box of its own, where tools located and not looked for in vain
+/// are worth at least what the box holds. The detour delays the box's
+/// tools to hurry those; where it mostly delays, it is not offered, which
+/// keeps the planner's tree narrow (measured: offered always, the extra
+/// branch drew trial 1.1's rollouts away from the box, 42.8 to 34.1).
+fn box_destinations<'s>(
+    s: &'s State,
+    b: ObjId,
+    from: TableId,
+    reward: &'s [f64],
+) -> impl Iterator<Item = TableId> + 's {
+    let worth = |o: ObjId| reward.get(o.0 as usize).copied().unwrap_or(0.0);
+    let carried: f64 = s.contents(b).map(worth).sum();
+    s.table_ids()
+        .filter(move |&tb| tb != from && tb != s.target && s.boxes_on(tb).next().is_none())
+        .filter(move |&tb| {
+            let waiting: f64 = s.collectable(tb).filter(|&o| !s.obj(o).missed).map(worth).sum();
+            waiting > 0.0 && waiting >= carried
+        })
+}
+
+/// Fetch a box from another source table to this one, where two tools or
+/// more wait, and fill it with them. Filling is part of the choice: left
+/// to later choices, the rollouts would weigh the fetch by continuations
+/// that leave the box unused (measured: it was then never chosen).
+fn fetch_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
+    let (Task::AtTable(r, tb), Params::Box(b)) = (*t, *p) else { return Err(wrong_task()) };
+    let Some(from) = cx.state().obj(b).on else {
+        return Err(Fail::because("the box is on no table"));
+    };
+    cx.task(Task::MoveObject(r, b, from, tb))?;
+    // Each round puts one tool in or fails: the loop ends.
+    loop {
+        let Some(o) = cx.state().collectable(tb).next() else { break };
+        cx.task(Task::GetObject(r, o, tb))?;
+        cx.task(Task::InsertObject(r, tb, o, b))?;
+    }
+    Ok(())
+}
+
+/// Boxes worth fetching to `tb`: none stands there, two tools or more wait
+/// there, and the box stands on another source table.
+fn boxes_to_fetch(s: &State, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
+    let wanted = s.boxes_on(tb).next().is_none() && s.collectable(tb).nth(1).is_some();
+    s.table_ids()
+        .filter(move |&from| wanted && from != tb && from != s.target)
+        .flat_map(move |from| s.boxes_on(from))
 }
 
 /// Perceive the table again from a base pose and view: finds what was
@@ -265,6 +337,7 @@ pub(super) fn all(
         .map(|t| layout.place(Place::Base(TableId(t)), perception))
         .collect();
     let d_max = perception.d_max;
+    let reward: Vec<f64> = layout.objects.iter().map(|o| o.reward).collect();
     let explore = match exploration {
         Exploration::Tour => {
             vec![Method::new("explore", |t| matches!(t, Task::Explore(_)), explore)]
@@ -347,5 +420,27 @@ pub(super) fn all(
         })
         .retries(1)])
     .chain(carry_and_estop(move_object))
+    // Appended, so that the ids of the methods above stay those saved
+    // decisions and logs name. A loaded box to the target first: the
+    // paper's way, and the no-planning actor's.
+    .chain([
+        Method::new("box_to_target", |t| matches!(t, Task::DeliverBox(..)), box_to_target),
+        Method::new("box_to_table", |t| matches!(t, Task::DeliverBox(..)), box_to_table).params(
+            move |t, s: &State, out| {
+                if let Task::DeliverBox(_, b, tb) = *t {
+                    out.extend(box_destinations(s, b, tb, &reward).map(Params::Table));
+                }
+            },
+        ),
+        // Last among the choices at a table: the no-planning actor keeps
+        // to the paper's.
+        Method::new("fetch_box", |t| matches!(t, Task::AtTable(..)), fetch_box).params(
+            |t, s: &State, out| {
+                if let Some(tb) = t.table() {
+                    out.extend(boxes_to_fetch(s, tb).map(Params::Box));
+                }
+            },
+        ),
+    ])
     .collect()
 }
