@@ -521,6 +521,17 @@ fn run(cli: Cli) -> Result<()> {
                     "trial 1.1 with 361 x 3 camera views, one run:    {:.2} s",
                     f.large_views_run_s
                 )?;
+                outln!("workers (medians of interleaved calls):")?;
+                for r in &f.workers {
+                    outln!(
+                        "  {:>6} rollouts, {:>3} calls: 1 worker {:>8.3} ms, 2 workers {:>8.3} ms, {:.2}x",
+                        r.rollouts,
+                        r.calls,
+                        r.one_ms,
+                        r.two_ms,
+                        r.speedup()
+                    )?;
+                }
             }
         }
         Cmd::SaveDecision { scenario, out } => {

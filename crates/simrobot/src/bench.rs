@@ -57,6 +57,65 @@ pub struct Figures {
     /// seed) with [`large_view_scenario`]'s 361 x 3 camera views, s.
     #[serde(default)]
     pub large_views_run_s: f64,
+    /// One and two workers per call size (medians of interleaved calls).
+    #[serde(default)]
+    pub workers: Vec<WorkersRow>,
+}
+
+/// One call size of the workers table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorkersRow {
+    /// Rollouts per call.
+    pub rollouts: u32,
+    /// Calls measured with each worker count (interleaved).
+    pub calls: u32,
+    /// Median wall time of a call with one worker, ms.
+    pub one_ms: f64,
+    /// Median wall time of a call with two workers, ms.
+    pub two_ms: f64,
+}
+
+impl WorkersRow {
+    /// How much faster two workers are (above 1: faster).
+    pub fn speedup(&self) -> f64 {
+        self.one_ms / self.two_ms
+    }
+}
+
+/// Call sizes of the workers table, and how many interleaved calls each.
+const WORKER_SIZES: [(u32, u32); 4] = [(10, 400), (100, 200), (1_000, 100), (10_000, 24)];
+
+/// The median of `v` (sorted in place).
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One and two workers at each of [`WORKER_SIZES`], interleaved call by
+/// call so that both see the same moments of a shared host's load.
+pub fn workers_table(
+    sc: &Scenario,
+    dec: &Decision<Mobipick>,
+) -> Result<Vec<WorkersRow>, BenchError> {
+    let (d, u) = (sc.domain(), sc.utility());
+    let mut rows = Vec::new();
+    for (rollouts, calls) in WORKER_SIZES {
+        let (mut one, mut two) = (Vec::new(), Vec::new());
+        for seed in 0..u64::from(calls) {
+            for (workers, times) in [(1, &mut one), (2, &mut two)] {
+                let s = Settings { seed, ..settings_of(sc, rollouts, workers) };
+                let (t, _) = timed(&d, &u, dec, &s)?;
+                times.push(t.as_secs_f64() * 1e3);
+            }
+        }
+        rows.push(WorkersRow {
+            rollouts,
+            calls,
+            one_ms: median(&mut one),
+            two_ms: median(&mut two),
+        });
+    }
+    Ok(rows)
 }
 
 /// Pan values of [`large_view_scenario`]: every degree, all the way round.
@@ -106,7 +165,7 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, BenchEr
         let (t, _) = timed(&d, &u, dec, &Settings { seed, ..settings_of(sc, 100, 1) })?;
         calls.push(t.as_secs_f64() * 1e3);
     }
-    calls.sort_by(f64::total_cmp);
+    let call_ms_nro100 = median(&mut calls);
     // Best of several, one and two workers interleaved so that both see the
     // same moments of a shared host's load.
     let (mut one, mut two) = (f64::INFINITY, f64::INFINITY);
@@ -131,7 +190,7 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, BenchEr
     )?;
     Ok(Figures {
         rollouts_per_s: 10_000.0 / one,
-        call_ms_nro100: calls[calls.len() / 2],
+        call_ms_nro100,
         parallel_speedup: one / two,
         tree_mb_100k: big.tree_bytes as f64 / 1e6,
         tree_nodes_100k: big.tree_nodes,
@@ -139,5 +198,6 @@ pub fn quick(sc: &Scenario, dec: &Decision<Mobipick>) -> Result<Figures, BenchEr
         record_entries: dec.record.entries.len(),
         expansion: sc.planner.expansion,
         large_views_run_s,
+        workers: workers_table(sc, dec)?,
     })
 }

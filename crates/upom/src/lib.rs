@@ -24,6 +24,7 @@
 
 mod decision;
 mod plan;
+mod pool;
 mod settings;
 mod sim;
 mod tree;
@@ -32,6 +33,7 @@ pub use decision::{json_path_at, Decision, MAX_DECISION_BYTES};
 pub use plan::{
     plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
 };
+pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
 pub use settings::{Expansion, Settings, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS};
 pub use sim::ucb;
 

@@ -151,11 +151,7 @@ pub fn plan_with_clock<D: Domain>(
     }
     let started = clock.now_s();
     let deadline = settings.deadline_s.map(|s| Deadline { clock, at: started + s });
-    // Never more workers than rollouts: an idle worker would see no candidate.
-    let workers = match settings.rollouts {
-        Some(n) => settings.workers.min(n as usize),
-        None => settings.workers,
-    };
+    let workers = crate::pool::effective_workers(settings.workers, settings.rollouts);
     let quota = |w: usize| {
         settings.rollouts.map(|n| {
             let (base, rem) = (n / workers as u32, n % workers as u32);
@@ -166,27 +162,23 @@ pub fn plan_with_clock<D: Domain>(
     let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
         vec![work(domain, utility, decision, settings, 0, quota(0), deadline)]
     } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..workers)
-                .map(|w| {
-                    let q = quota(w);
-                    std::thread::Builder::new()
-                        .name(format!("upom-worker-{w}"))
-                        .spawn_scoped(scope, move || {
-                            work(domain, utility, decision, settings, w, q, deadline)
-                        })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| match h {
-                    Ok(h) => h
-                        .join()
-                        .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into()))),
-                    Err(e) => Err(PlanError::Worker(format!("cannot start a worker thread: {e}"))),
-                })
-                .collect()
-        })
+        let pool = crate::pool::pool(workers).map_err(PlanError::Worker)?;
+        let mut outs: Vec<Result<WorkerOut<D::Params>, PlanError>> =
+            (0..workers).map(|_| Err(PlanError::Worker("worker did not run".into()))).collect();
+        pool.scope(|scope| {
+            for (w, slot) in outs.iter_mut().enumerate() {
+                let q = quota(w);
+                scope.spawn(move |_| {
+                    // Domain panics are caught inside `work`; this is for the planner's own.
+                    let run = std::panic::AssertUnwindSafe(|| {
+                        work(domain, utility, decision, settings, w, q, deadline)
+                    });
+                    *slot = std::panic::catch_unwind(run)
+                        .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())));
+                });
+            }
+        });
+        outs
     };
     let mut merged: Option<WorkerOut<D::Params>> = None;
     for out in outs {

@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Most parallel workers a call may use: each is a thread, and more threads
+/// Most parallel workers a call may use: each is a thread (kept in a pool
+/// per worker count for the process's life), and more threads
 /// than cores only share them (this bound keeps a typo from asking for
 /// thousands).
 pub const MAX_WORKERS: usize = 64;
@@ -31,7 +32,10 @@ pub struct Settings {
     /// Whether rollouts retry failed instances like the actor does; the
     /// reference lets the failure propagate (false).
     pub simulate_retries: bool,
-    /// Parallel workers (root parallelisation, merged in worker order).
+    /// Parallel workers (root parallelisation, merged in worker order), on
+    /// persistent threads; a call with fewer than
+    /// [`crate::MIN_ROLLOUTS_PER_WORKER`] rollouts per worker runs as one
+    /// worker, and answers as `workers = 1` would.
     pub workers: usize,
     /// Seed of the call's random generators.
     pub seed: u64,
