@@ -763,3 +763,14 @@ fn acting_with_the_planner_beats_taking_the_first_instance() {
     let first = mean(&|_| rae::Mode::First);
     assert!(planned > first + 0.3, "planned {planned:.3} vs first instance {first:.3}");
 }
+
+#[test]
+fn the_domain_keeps_the_replay_and_task_class_contracts() {
+    let d = Delivery::default();
+    let u = opmodel::Utility::success_ratio();
+    let roots = [(Task::Deliver(Package::Letter), scenario())];
+    let c =
+        opmodel::testkit::check_domain(&d, &u, &roots, 200, 3).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.runs, 200);
+    assert!(c.entries > 1_000 && c.tasks > 3, "the runs went somewhere: {c:?}");
+}

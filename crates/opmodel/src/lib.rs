@@ -53,6 +53,7 @@ pub mod record;
 pub mod refinement;
 pub mod rng;
 pub mod runner;
+pub mod testkit;
 pub mod time;
 pub mod utility;
 

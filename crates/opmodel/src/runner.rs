@@ -189,6 +189,12 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         self.frames.last().map(|f| &f.task)
     }
 
+    /// The name of the method running innermost, if one is.
+    pub fn innermost_method(&self) -> Option<String> {
+        let id = self.frames.last().and_then(|f| f.method)?;
+        Some(self.method_name(Some(id)))
+    }
+
     fn reset(&mut self) {
         self.pos = 0;
         self.live_mode = false;
