@@ -434,7 +434,10 @@ fn a_flat_battery_strands_the_robot() {
     let out = d.model(&Command::Move(Door::MailroomLobby), &mut s, &mut rng);
     assert!(!out.ok);
     assert_eq!(out.label, FLAT);
-    assert_eq!(d.heuristic(&Task::Deliver(Package::Letter), &s), 0.0);
+    assert_eq!(
+        d.heuristic(&Task::Deliver(Package::Letter), &Task::Deliver(Package::Letter), &s),
+        0.0
+    );
 }
 
 // ---------------------------------------------------------------------------
@@ -486,11 +489,14 @@ fn the_heuristic_credits_undelivered_parcels() {
     let d = Delivery::default();
     let task = Task::Deliver(Package::Letter);
     let mut s = scenario();
-    assert!((d.heuristic(&task, &s) - 1.0).abs() < 1e-12, "10 * 0.2 * half");
+    assert!(
+        (d.heuristic(&Task::Deliver(Package::Letter), &task, &s) - 1.0).abs() < 1e-12,
+        "10 * 0.2 * half"
+    );
     s.parcels[0].at = Place::Carried;
-    assert!((d.heuristic(&task, &s) - 2.0).abs() < 1e-12);
+    assert!((d.heuristic(&Task::Deliver(Package::Letter), &task, &s) - 2.0).abs() < 1e-12);
     s.parcels[0].at = Place::In(Room::Office);
-    assert_eq!(d.heuristic(&task, &s), 0.0);
+    assert_eq!(d.heuristic(&Task::Deliver(Package::Letter), &task, &s), 0.0);
 
     // A planner whose depth limit cuts every rollout after the first choice
     // scores each candidate with exactly the heuristic.

@@ -246,7 +246,7 @@ impl Domain for Bench {
         *state = seen.clone();
     }
 
-    fn heuristic(&self, task: &Task, state: &State) -> f64 {
+    fn heuristic(&self, _root: &Task, task: &Task, state: &State) -> f64 {
         match task {
             Task::Walk(level) if self.walk_heuristic => {
                 1000.0 + 10.0 * *level as f64 + state.steps as f64

@@ -496,7 +496,7 @@ impl Domain for Delivery {
     /// A rollout cut off at the depth limit is credited with the
     /// non-decaying share of every parcel still to deliver (half of it if the
     /// robot has not even picked it up); nothing if the battery is flat.
-    fn heuristic(&self, _task: &Task, s: &State) -> f64 {
+    fn heuristic(&self, _root: &Task, _task: &Task, s: &State) -> f64 {
         if s.battery <= 0.0 {
             return 0.0;
         }

@@ -751,7 +751,7 @@ impl Domain for Mobipick {
         }
     }
 
-    fn heuristic(&self, _task: &Task, s: &State) -> f64 {
+    fn heuristic(&self, _root: &Task, _task: &Task, s: &State) -> f64 {
         // An optimistic share of what is still known and not yet delivered:
         // half of each reward, weighted by the expert's success estimate.
         // The learning belief weighs each by the chance it is still there.

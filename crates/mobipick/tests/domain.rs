@@ -1003,21 +1003,25 @@ fn d_max_is_the_planar_distance_from_the_base() {
 fn heuristic_is_non_negative_and_zero_when_nothing_known_is_left() {
     let (sc, d, s0) = setup();
     let task = Task::CollectAllObjs(R);
-    assert_eq!(d.heuristic(&task, &s0), 0.0, "nothing known");
+    assert_eq!(d.heuristic(&Task::CollectAllObjs(R), &task, &s0), 0.0, "nothing known");
     let s = all_seen(&sc, &d, s0.clone());
     let want = 0.5 * (10.0 * 0.9 + 30.0 * 0.8 + 14.0 * 0.9 + 24.0 * 0.85);
-    assert!(close(d.heuristic(&task, &s), want), "{}", d.heuristic(&task, &s));
+    assert!(
+        close(d.heuristic(&Task::CollectAllObjs(R), &task, &s), want),
+        "{}",
+        d.heuristic(&Task::CollectAllObjs(R), &task, &s)
+    );
     // Every known object delivered: nothing left.
     let mut done = s.clone();
     for o in [MULTIMETER, DRILL, RELAY, KLT, MUSTARD] {
         d.observe(&mut done, &Observation::Holding(Some(o)));
         d.observe(&mut done, &Observation::Placed(o, GOAL));
     }
-    assert_eq!(d.heuristic(&task, &done), 0.0);
+    assert_eq!(d.heuristic(&Task::CollectAllObjs(R), &task, &done), 0.0);
     // Only the box left: it has no reward.
     let mut boxed = done.clone();
     boxed.obj_mut(KLT).delivered = false;
-    assert_eq!(d.heuristic(&task, &boxed), 0.0);
+    assert_eq!(d.heuristic(&Task::CollectAllObjs(R), &task, &boxed), 0.0);
 
     // Non-negative along random runs of the command models.
     let commands = |s: &State| {
@@ -1045,7 +1049,7 @@ fn heuristic_is_non_negative_and_zero_when_nothing_known_is_left() {
             assert!(out.cost.0 >= 0.0, "{c:?}");
             let r = d.reward(&c, out.ok, &s);
             assert!(r >= 0.0, "{c:?}");
-            let h = d.heuristic(&task, &s);
+            let h = d.heuristic(&Task::CollectAllObjs(R), &task, &s);
             assert!(h >= 0.0 && h.is_finite(), "run {run}: heuristic {h} after {c:?}");
         }
     }
@@ -1070,7 +1074,11 @@ fn the_shipped_scenarios_give_consistent_domains() {
         let name = path.display();
         assert_eq!(s0.target, sc.layout.target, "{name}");
         assert!(s0.table_ids().all(|tb| s0.is_unvisited(tb)), "{name}");
-        assert_eq!(d.heuristic(&Task::CollectAllObjs(R), &s0), 0.0, "{name}");
+        assert_eq!(
+            d.heuristic(&Task::CollectAllObjs(R), &Task::CollectAllObjs(R), &s0),
+            0.0,
+            "{name}"
+        );
         // Perceived at their true poses, objects are on their true tables,
         // and the unvisited source tables with tools are offered in order.
         let s = all_seen(&sc, &d, s0);

@@ -48,8 +48,9 @@ pub trait Domain: Send + Sync + Sized + 'static {
     /// Adopt a state change that the robot reported.
     fn observe(&self, state: &mut Self::State, observation: &Self::Observation);
 
-    /// Value added to a rollout cut off at the depth limit inside `task`.
-    fn heuristic(&self, _task: &Self::Task, _state: &Self::State) -> f64 {
+    /// Value added to a rollout of the root task `root` cut off at the
+    /// depth limit inside `task` (the innermost task then), in `state`.
+    fn heuristic(&self, _root: &Self::Task, _task: &Self::Task, _state: &Self::State) -> f64 {
         0.0
     }
 

@@ -272,7 +272,8 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         let Some(task) = self.frames.last().map(|f| &f.task) else { return 0.0 };
         let state = self.snapshot.unwrap_or(&self.state);
         let domain = self.domain;
-        match catch_unwind(AssertUnwindSafe(|| domain.heuristic(task, state))) {
+        let root = &self.record.root;
+        match catch_unwind(AssertUnwindSafe(|| domain.heuristic(root, task, state))) {
             Ok(h) => h,
             Err(p) => {
                 let name = format!("heuristic({task:?})");

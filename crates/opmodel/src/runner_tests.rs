@@ -54,8 +54,13 @@ impl Domain for Toy {
         }
     }
     fn observe(&self, _s: &mut S, _o: &()) {}
-    fn heuristic(&self, _t: &T, _s: &S) -> f64 {
-        100.0
+    fn heuristic(&self, root: &T, t: &T, _s: &S) -> f64 {
+        // Told the rollout's root and the innermost task at the cut.
+        match (root, t) {
+            (T::Root, T::Sub(2)) => 100.0,
+            (T::Sub(k), T::Sub(j)) if k == j => 50.0,
+            _ => 1.0,
+        }
     }
 }
 
@@ -213,6 +218,23 @@ fn depth_cut_off_adds_the_heuristic_and_is_not_a_failure() {
     // sub(2)'s choice; efficiency combines with the heuristic as e (+) h.
     let (e, h) = (1.0 / 11.0, 100.0);
     assert!((r.value(&ended) - e * h / (e + h)).abs() < 1e-9);
+}
+
+#[test]
+fn the_heuristic_is_told_the_root_task_and_the_task_at_the_cut() {
+    let d = toy();
+    let start = S::default();
+    assert_eq!(d.heuristic(&T::Root, &T::Sub(2), &start), 100.0);
+    // The same innermost task under another root: another value.
+    let u = Utility::success_ratio();
+    let fresh = Record::new(T::Sub(2), start.clone());
+    let mut r = Runner::new(&d, &u, &fresh, &start, Seconds::ZERO, sim(1, false));
+    let ended = r.run();
+    assert_eq!(ended, Ended::Aborted(AbortKind::Depth));
+    let whole = Record::new(T::Root, start.clone());
+    let mut root = Runner::new(&d, &u, &whole, &start, Seconds::ZERO, sim(3, false));
+    let cut_in_root = root.run();
+    assert!(r.value(&ended) != root.value(&cut_in_root), "the root changes the heuristic's value");
 }
 
 #[test]
