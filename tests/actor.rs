@@ -276,6 +276,20 @@ fn two_root_tasks_interleave_on_the_simulated_clock() {
 }
 
 #[test]
+fn the_world_is_told_each_command_id_even_for_identical_commands_at_one_time() {
+    // Two roots dispatch the same command at the same instant: start time and
+    // command cannot tell them apart, the id can.
+    let domain = jobs_domain();
+    let run = run_first(&domain, jobs_world(), &[Task::Job(1), Task::Job(1)]);
+    let dispatched: Vec<_> = run.report.commands.iter().map(|c| (c.id, c.command)).collect();
+    assert_eq!(dispatched.len(), 2);
+    assert_ne!(dispatched[0].0, dispatched[1].0, "two commands, two ids");
+    let told: Vec<_> = run.world.ids.iter().map(|&(id, finished)| (id, finished)).collect();
+    let want: Vec<_> = dispatched.iter().map(|&(id, c)| (id, Some(c))).collect();
+    assert_eq!(told, want, "each id started once and finished under the same id");
+}
+
+#[test]
 fn tasks_submitted_through_the_queue_from_another_thread_run() {
     let domain = jobs_domain();
     let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(jobs_world()));

@@ -669,7 +669,7 @@ struct ModelWorld {
     domain: Delivery,
     truth: State,
     rng: Rng,
-    running: Vec<(Seconds, Command, bool)>,
+    running: Vec<(rae::CommandId, bool)>,
 }
 
 impl ModelWorld {
@@ -684,15 +684,21 @@ impl ModelWorld {
 }
 
 impl rae::World<Delivery> for ModelWorld {
-    fn start(&mut self, command: &Command, now: Seconds) -> Option<Seconds> {
+    fn start(&mut self, id: rae::CommandId, command: &Command, _: Seconds) -> Option<Seconds> {
         let out = self.domain.model(command, &mut self.truth, &mut self.rng);
-        self.running.push((now, command.clone(), out.ok));
+        self.running.push((id, out.ok));
         Some(out.cost)
     }
 
-    fn finish(&mut self, command: &Command, started: Seconds, _: Seconds) -> rae::Report<Delivery> {
-        let i = self.running.iter().position(|(t, c, _)| *t == started && c == command);
-        let ok = i.is_some_and(|i| self.running.remove(i).2);
+    fn finish(
+        &mut self,
+        id: rae::CommandId,
+        _: &Command,
+        _: Seconds,
+        _: Seconds,
+    ) -> rae::Report<Delivery> {
+        let i = self.running.iter().position(|(c, _)| *c == id);
+        let ok = i.is_some_and(|i| self.running.remove(i).1);
         let t = &self.truth;
         let mut observations = vec![
             Observation::RobotIn(t.robot),

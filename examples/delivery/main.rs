@@ -22,7 +22,7 @@ use domain::{
     Observation, Package, Place, Room, State, Task,
 };
 use opmodel::{describe, Seconds};
-use rae::{Actor, ActorSettings, ChoiceBy, Mode, SimPlatform};
+use rae::{Actor, ActorSettings, ChoiceBy, CommandId, Mode, SimPlatform};
 use upom::{Decision, Settings};
 
 /// The planner's settings for every decision.
@@ -61,7 +61,7 @@ struct Building {
     rng: opmodel::Rng,
     /// Outcomes of the commands under way: decided when a command starts,
     /// reported when it ends.
-    running: Vec<(Seconds, Command, Outcome)>,
+    running: Vec<(CommandId, Outcome)>,
     /// One line per executed command, in execution order.
     notes: Vec<String>,
 }
@@ -213,23 +213,24 @@ impl Building {
 /// is decided when it starts (that says how long it takes) and reported when
 /// the platform's clock reaches its end.
 impl rae::World<Delivery> for Building {
-    fn start(&mut self, command: &Command, now: Seconds) -> Option<Seconds> {
+    fn start(&mut self, id: CommandId, command: &Command, _now: Seconds) -> Option<Seconds> {
         let out = self.execute(command);
         let seconds = Seconds(out.seconds);
         self.notes.push(out.note.clone());
-        self.running.push((now, command.clone(), out));
+        self.running.push((id, out));
         Some(seconds)
     }
 
     fn finish(
         &mut self,
-        command: &Command,
-        started: Seconds,
+        id: CommandId,
+        _command: &Command,
+        _started: Seconds,
         _now: Seconds,
     ) -> rae::Report<Delivery> {
-        match self.running.iter().position(|(t, c, _)| *t == started && c == command) {
+        match self.running.iter().position(|(i, _)| *i == id) {
             Some(i) => {
-                let (_, _, out) = self.running.remove(i);
+                let (_, out) = self.running.remove(i);
                 rae::Report { ok: out.ok, observations: out.seen }
             }
             None => rae::Report { ok: false, observations: Vec::new() },

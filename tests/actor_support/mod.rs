@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use opmodel::{Context, Domain, Entry, Fail, Instance, Method, Outcome, Rng, Sampled, Seconds};
-use rae::{Actor, ActorSettings, Mode, Platform, Report, RunReport, SimPlatform, World};
+use rae::{Actor, ActorSettings, CommandId, Mode, Platform, Report, RunReport, SimPlatform, World};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
@@ -216,6 +216,8 @@ pub struct ScriptWorld {
     pub started: Vec<(Cmd, f64)>,
     /// Every command finished, with its end time and outcome.
     pub finished: Vec<(Cmd, f64, bool)>,
+    /// The id of every command started, and the command finished under it.
+    pub ids: Vec<(CommandId, Option<Cmd>)>,
 }
 
 impl ScriptWorld {
@@ -269,15 +271,25 @@ impl ScriptWorld {
 }
 
 impl World<TestDomain> for ScriptWorld {
-    fn start(&mut self, command: &Cmd, now: Seconds) -> Option<Seconds> {
+    fn start(&mut self, id: CommandId, command: &Cmd, now: Seconds) -> Option<Seconds> {
         self.started.push((*command, now.0));
+        self.ids.push((id, None));
         if self.never.contains(command) {
             return None;
         }
         Some(Seconds(lookup(&self.durations, command).unwrap_or(1.0)))
     }
 
-    fn finish(&mut self, command: &Cmd, _started: Seconds, now: Seconds) -> Report<TestDomain> {
+    fn finish(
+        &mut self,
+        id: CommandId,
+        command: &Cmd,
+        _started: Seconds,
+        now: Seconds,
+    ) -> Report<TestDomain> {
+        if let Some(e) = self.ids.iter_mut().find(|(i, _)| *i == id) {
+            e.1 = Some(*command);
+        }
         let scripted = self.failures.iter_mut().find(|(c, n)| c == command && *n > 0);
         let ok = match scripted {
             Some((_, n)) => {

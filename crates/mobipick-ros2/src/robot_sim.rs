@@ -7,14 +7,14 @@ use crate::config::{ConfigError, ResolvedConfig, RobotConfig};
 use crate::decode::GoalDecoder;
 use mobipick::{Command, ObjId, Place, Scenario, Task};
 use opmodel::Seconds;
-use rae::{Report, World};
+use rae::{CommandId, Report, World};
 use rae_ros2::msgs::{EStop, Time};
 use rae_ros2::node::{self, action_server_qos};
 use rae_ros2::{Logger, Ros2Error, RosNode, ServerKind};
 use ros2_client::action::AsyncActionServer;
 use ros2_client::{ActionTypeName, Message, MessageTypeName, ServiceMapping};
 use simrobot::{Happening, SimWorld};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 use thiserror::Error;
@@ -121,6 +121,8 @@ pub(crate) struct Sim<'a> {
     pub(crate) accepted: AtomicUsize,
     pub(crate) rejected: AtomicUsize,
     pub(crate) canceled: AtomicUsize,
+    /// The next command id.
+    ids: AtomicU64,
 }
 
 impl Sim<'_> {
@@ -135,25 +137,33 @@ impl Sim<'_> {
         self.robot().at.unwrap_or(Place::Start)
     }
 
-    /// Start `command` now: its start time and how long it takes (`None`: for ever), sim s.
-    pub(crate) fn start(&self, command: &Command) -> (f64, Option<f64>) {
+    /// Start `command` now as command `id`: its start time and how long it
+    /// takes (`None`: for ever), sim s.
+    pub(crate) fn start(&self, id: CommandId, command: &Command) -> (f64, Option<f64>) {
         let mut r = self.robot();
         let now = self.clock.now();
-        let took = r.world.start(command, Seconds(now)).map(|d| if d.0 > 0.0 { d.0 } else { 0.0 });
+        let took =
+            r.world.start(id, command, Seconds(now)).map(|d| if d.0 > 0.0 { d.0 } else { 0.0 });
         (now, took)
+    }
+
+    /// A fresh command id (one per goal accepted).
+    pub(crate) fn next_id(&self) -> CommandId {
+        CommandId(self.ids.fetch_add(1, Ordering::AcqRel))
     }
 
     /// End `command` (started at `started`) at `ended`: the world's report
     /// and, if the world logged why, the last thing it logged.
     pub(crate) fn finish(
         &self,
+        id: CommandId,
         command: &Command,
         started: f64,
         ended: f64,
     ) -> (Report<mobipick::Mobipick>, Option<String>) {
         let mut r = self.robot();
         let before = r.world.log.len();
-        let report = r.world.finish(command, Seconds(started), Seconds(ended));
+        let report = r.world.finish(id, command, Seconds(started), Seconds(ended));
         if let Command::Move(_, _, to) = *command {
             r.at = if report.ok { Some(to) } else { None };
         }
@@ -290,6 +300,7 @@ pub fn serve_robot(
         accepted: AtomicUsize::new(0),
         rejected: AtomicUsize::new(0),
         canceled: AtomicUsize::new(0),
+        ids: AtomicU64::new(0),
     };
     let serving =
         format!("robot-sim: serving trial {} at {}x: {}", sc.trial, opts.speedup, names.join(", "));

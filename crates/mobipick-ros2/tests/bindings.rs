@@ -126,8 +126,16 @@ fn drive_results_are_what_the_simulator_reports() {
     let mv = Command::Move(r, Place::Start, to);
     let mut t = 0.0;
     let sim = loop {
-        let took = world.start(&mv, opmodel::Seconds(t)).expect("a drive ends").0;
-        let report = world.finish(&mv, opmodel::Seconds(t), opmodel::Seconds(t + took));
+        let took = world
+            .start(rae::CommandId(t as u64), &mv, opmodel::Seconds(t))
+            .expect("a drive ends")
+            .0;
+        let report = world.finish(
+            rae::CommandId(t as u64),
+            &mv,
+            opmodel::Seconds(t),
+            opmodel::Seconds(t + took),
+        );
         t += took;
         if report.ok {
             break report.observations;

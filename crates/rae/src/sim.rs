@@ -15,10 +15,16 @@ pub struct Report<D: Domain> {
 
 /// The simulated robot and world: the truth behind a [`SimPlatform`].
 pub trait World<D: Domain> {
-    /// A command starts at `now`: how long until it answers (`None`: never).
-    fn start(&mut self, command: &D::Command, now: Seconds) -> Option<Seconds>;
-    /// A command that started at `started` ends at `now`: its outcome.
-    fn finish(&mut self, command: &D::Command, started: Seconds, now: Seconds) -> Report<D>;
+    /// Command `id` starts at `now`: how long until it answers (`None`: never).
+    fn start(&mut self, id: CommandId, command: &D::Command, now: Seconds) -> Option<Seconds>;
+    /// Command `id`, started at `started`, ends at `now`: its outcome.
+    fn finish(
+        &mut self,
+        id: CommandId,
+        command: &D::Command,
+        started: Seconds,
+        now: Seconds,
+    ) -> Report<D>;
     /// When the world's next own event happens, if it has one. Once
     /// [`World::take_event`] has been called for it, this must move on.
     fn next_event(&self) -> Option<Seconds> {
@@ -65,7 +71,7 @@ impl<D: Domain, W: World<D>> Platform<D> for SimPlatform<D, W> {
     }
 
     fn dispatch(&mut self, id: CommandId, command: &D::Command) -> Result<(), PlatformError> {
-        let ends = match self.world.start(command, self.clock) {
+        let ends = match self.world.start(id, command, self.clock) {
             Some(d) => self.clock + d.max(Seconds::ZERO),
             None => Seconds::NEVER,
         };
@@ -105,7 +111,7 @@ impl<D: Domain, W: World<D>> Platform<D> for SimPlatform<D, W> {
             (Some((i, tc)), _) if tc.0 <= until.0 => {
                 self.clock = self.clock.max(tc);
                 let r = self.running.remove(i);
-                let report = self.world.finish(&r.command, r.started, self.clock);
+                let report = self.world.finish(r.id, &r.command, r.started, self.clock);
                 Ok(Some(Status::Done {
                     id: r.id,
                     ok: report.ok,

@@ -8,7 +8,7 @@ use mobipick::{
     Scenario, Surface, TableId, Task,
 };
 use opmodel::{Rng, Seconds};
-use rae::{Report, World};
+use rae::{CommandId, Report, World};
 
 mod changes;
 use serde::{Deserialize, Serialize};
@@ -336,7 +336,7 @@ impl SimWorld {
 }
 
 impl World<Mobipick> for SimWorld {
-    fn start(&mut self, command: &Command, now: Seconds) -> Option<Seconds> {
+    fn start(&mut self, _id: CommandId, command: &Command, now: Seconds) -> Option<Seconds> {
         self.apply_due(now);
         let t = self.sc.truth.clone();
         if command.uses_arm() && self.estop_overlaps(now, now) {
@@ -363,7 +363,13 @@ impl World<Mobipick> for SimWorld {
         Some(Seconds(self.jitter(base)))
     }
 
-    fn finish(&mut self, command: &Command, started: Seconds, now: Seconds) -> Report<Mobipick> {
+    fn finish(
+        &mut self,
+        _id: CommandId,
+        command: &Command,
+        started: Seconds,
+        now: Seconds,
+    ) -> Report<Mobipick> {
         self.apply_due(now);
         let report = self.outcome(command, started, now);
         if let (Command::PerceiveTable(_, tb, ..), true) = (command, report.ok) {

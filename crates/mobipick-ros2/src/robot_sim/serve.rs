@@ -323,7 +323,8 @@ async fn run_goal<K: Goals>(
         }
     };
     sim.accepted.fetch_add(1, Ordering::AcqRel);
-    let (started, took) = sim.start(&command);
+    let cmd_id = sim.next_id();
+    let (started, took) = sim.start(cmd_id, &command);
     sim.logger.info(&format!("{name}: {command:?} at {started:.1} s, takes {took:?} s"));
     let until = took.map(|d| sim.clock.at(started + d));
     let end = wait_end(sim, until, cancel).await;
@@ -331,7 +332,7 @@ async fn run_goal<K: Goals>(
     let (status, result, feedback) = match end {
         End::Done => {
             let took = took.unwrap_or(0.0);
-            let (report, note) = sim.finish(&command, started, started + took);
+            let (report, note) = sim.finish(cmd_id, &command, started, started + took);
             kind.done(sim, took, started + took, report, note)
         }
         End::Canceled => {
