@@ -290,6 +290,34 @@ fn the_world_is_told_each_command_id_even_for_identical_commands_at_one_time() {
 }
 
 #[test]
+fn root_tasks_arrive_at_their_times_on_the_simulated_clock() {
+    let domain = jobs_domain();
+    let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(jobs_world()));
+    actor.submit(Task::Job(1));
+    // Two arrivals at one time start in submission order; one from another
+    // thread through the queue; one already due starts at once.
+    actor.submit_at(Task::Job(2), Seconds(20.0));
+    actor.submit_at(Task::Job(1), Seconds(20.0));
+    let queue = actor.queue();
+    std::thread::spawn(move || queue.submit_at(Task::Job(2), Seconds(4.0)))
+        .join()
+        .expect("submitting thread");
+    assert_eq!(actor.pending_arrivals(), 2);
+    actor.run_until_idle().expect("simulated run");
+    assert_eq!(actor.pending_arrivals(), 0);
+    let report = actor.into_report();
+    let roots: Vec<(Task, f64)> =
+        report.roots.iter().map(|r| (r.record.root, r.started.0)).collect();
+    assert_eq!(
+        roots,
+        vec![(Task::Job(1), 0.0), (Task::Job(2), 4.0), (Task::Job(2), 20.0), (Task::Job(1), 20.0)]
+    );
+    assert!(report.roots.iter().all(|r| r.outcome == Some(Ok(()))));
+    // The last arrival's command runs from 20 s to 30 s; the run ends then.
+    assert_eq!(report.finished_at(), Seconds(30.0));
+}
+
+#[test]
 fn tasks_submitted_through_the_queue_from_another_thread_run() {
     let domain = jobs_domain();
     let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(jobs_world()));

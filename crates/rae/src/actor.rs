@@ -77,7 +77,7 @@ pub enum ActorError {
 
 /// Submit root tasks to a running actor (cloneable, usable from any thread).
 pub struct TaskQueue<D: Domain> {
-    tx: Sender<D::Task>,
+    tx: Sender<(D::Task, Option<Seconds>)>,
 }
 
 impl<D: Domain> Clone for TaskQueue<D> {
@@ -89,7 +89,13 @@ impl<D: Domain> Clone for TaskQueue<D> {
 impl<D: Domain> TaskQueue<D> {
     /// Put a task on the queue; false if the actor is gone.
     pub fn submit(&self, task: D::Task) -> bool {
-        self.tx.send(task).is_ok()
+        self.tx.send((task, None)).is_ok()
+    }
+
+    /// Put a task on the queue to arrive at platform time `at` (at once if
+    /// that has passed); false if the actor is gone.
+    pub fn submit_at(&self, task: D::Task, at: Seconds) -> bool {
+        self.tx.send((task, Some(at))).is_ok()
     }
 }
 
@@ -171,8 +177,11 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     platform: P,
     state: D::State,
     stacks: Vec<Stack<D>>,
-    tasks: Receiver<D::Task>,
-    queue: Sender<D::Task>,
+    tasks: Receiver<(D::Task, Option<Seconds>)>,
+    queue: Sender<(D::Task, Option<Seconds>)>,
+    /// Root tasks to start at a platform time, in time order (ties in the
+    /// order they were submitted).
+    arrivals: Vec<(Seconds, D::Task)>,
     rng: Rng,
     next_id: u64,
     report: RunReport<D>,
@@ -205,6 +214,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             stacks: Vec::new(),
             tasks,
             queue,
+            arrivals: Vec::new(),
             rng,
             next_id: 0,
             report: RunReport::default(),
@@ -229,6 +239,33 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     pub fn submit(&mut self, task: D::Task) -> usize {
         self.start_root(task, false);
         self.stacks.len() - 1
+    }
+
+    /// Submit a root task that arrives at platform time `at`: it starts in
+    /// the first round at or after `at` (at once if that has passed), and
+    /// the actor waits for it as for a command. Tasks due at one time start
+    /// in the order they were submitted.
+    pub fn submit_at(&mut self, task: D::Task, at: Seconds) {
+        if at.0 <= self.platform.now().0 {
+            self.start_root(task, false);
+            return;
+        }
+        let k = self.arrivals.iter().position(|(t, _)| t.0 > at.0).unwrap_or(self.arrivals.len());
+        self.arrivals.insert(k, (at, task));
+    }
+
+    /// Root tasks submitted to arrive later and not started yet.
+    pub fn pending_arrivals(&self) -> usize {
+        self.arrivals.len()
+    }
+
+    /// Start every arrival that is due.
+    fn start_arrivals(&mut self) {
+        let now = self.platform.now();
+        let due = self.arrivals.iter().take_while(|(t, _)| t.0 <= now.0).count();
+        for (_, task) in self.arrivals.drain(..due).collect::<Vec<_>>() {
+            self.start_root(task, false);
+        }
     }
 
     /// What the actor believes now.
@@ -310,9 +347,13 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     }
 
     fn round(&mut self, until: Seconds) -> Result<bool, PlatformError> {
-        while let Ok(task) = self.tasks.try_recv() {
-            self.start_root(task, false);
+        while let Ok((task, at)) = self.tasks.try_recv() {
+            match at {
+                Some(at) => self.submit_at(task, at),
+                None => self.start_root(task, false),
+            }
         }
+        self.start_arrivals();
         let finished = |stacks: &[Stack<D>]| {
             stacks.iter().filter(|s| matches!(s.state, StackState::Finished)).count()
         };
@@ -335,6 +376,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 deadline = deadline.min(d);
             }
         }
+        // An arrival to come is waited for like a command's answer.
+        if let Some(&(at, _)) = self.arrivals.first() {
+            waiting = true;
+            deadline = deadline.min(at);
+        }
         let runnable = self.stacks.iter().any(|s| matches!(s.state, StackState::Runnable));
         let can_advance = runnable && !self.paused;
         // Nothing to wait for: go on at once, or report idle (a caller with
@@ -347,7 +393,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             Err(e @ PlatformError::Disconnected(_)) => return Err(e),
             status => self.take(status, limit),
         }
-        Ok(self.stacks.iter().any(|s| !matches!(s.state, StackState::Finished)))
+        let open = self.stacks.iter().any(|s| !matches!(s.state, StackState::Finished));
+        Ok(open || !self.arrivals.is_empty())
     }
 
     /// Adopt what one wait for `limit` brought.

@@ -76,9 +76,13 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     }
 
     /// The robot link is lost: every open root task (and every task still
-    /// queued) ends failed, keeping what it did, and the report says why.
+    /// queued or due to arrive later) ends failed, keeping what it did, and
+    /// the report says why.
     pub(super) fn abandon(&mut self, error: &PlatformError) {
-        while let Ok(task) = self.tasks.try_recv() {
+        while let Ok((task, _)) = self.tasks.try_recv() {
+            self.start_root(task, false);
+        }
+        for (_, task) in std::mem::take(&mut self.arrivals) {
             self.start_root(task, false);
         }
         let now = self.platform.now();
