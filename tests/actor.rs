@@ -10,8 +10,8 @@ mod actor_support;
 use actor_support::*;
 use opmodel::{Fail, Method, Sampled, Seconds, Utility};
 use rae::{
-    Actor, ActorError, ChannelPlatform, ChoiceBy, CommandId, Mode, Platform, PlatformError,
-    Problem, RunReport, SimPlatform, Status,
+    ActingCost, Actor, ActorError, ActorSettings, ChannelPlatform, ChoiceBy, CommandId, Mode,
+    Platform, PlatformError, Problem, RunReport, SimPlatform, Status,
 };
 use std::collections::{BTreeSet, VecDeque};
 use Cmd::{Drive, Op};
@@ -315,6 +315,38 @@ fn root_tasks_arrive_at_their_times_on_the_simulated_clock() {
     assert!(report.roots.iter().all(|r| r.outcome == Some(Ok(()))));
     // The last arrival's command runs from 20 s to 30 s; the run ends then.
     assert_eq!(report.finished_at(), Seconds(30.0));
+}
+
+#[test]
+fn acting_cost_is_the_measured_time_or_the_domains_figure_and_a_failure_may_cost_more() {
+    // Job(2) runs Op(21) then Op(22), 3 s each; Op(22) fails once (no retry
+    // instance: the root fails) in the second world.
+    let domain = jobs_domain().with_cost(Op(21), 7.0);
+    let costs = |acting_cost, failure_cost, world: ScriptWorld| -> Vec<(bool, f64)> {
+        let s = ActorSettings { acting_cost, failure_cost, ..settings(Mode::First, 0) };
+        let mut actor = Actor::new(
+            &domain,
+            opmodel::Utility::efficiency(),
+            s,
+            SimPlatform::new(world),
+            State::default(),
+        )
+        .expect("valid settings");
+        actor.submit(Task::Job(2));
+        actor.run_until_idle().expect("simulated run");
+        let report = actor.into_report();
+        report.roots[0].record.commands().map(|c| (c.ok, c.cost.0)).collect()
+    };
+    assert_eq!(costs(ActingCost::Measured, None, jobs_world()), [(true, 3.0), (true, 3.0)]);
+    // The domain's figure where it has one, the measured time where not.
+    assert_eq!(costs(ActingCost::Model, None, jobs_world()), [(true, 7.0), (true, 3.0)]);
+    let failing = || jobs_world().fail(Op(22), 1);
+    assert_eq!(costs(ActingCost::Measured, None, failing()), [(true, 3.0), (false, 3.0)]);
+    assert_eq!(
+        costs(ActingCost::Model, Some(Seconds(20.0)), failing()),
+        [(true, 7.0), (false, 20.0)],
+        "a failed command books the failure cost"
+    );
 }
 
 #[test]

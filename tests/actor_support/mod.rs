@@ -76,6 +76,7 @@ pub struct TestDomain {
     timeout_panics: Option<Cmd>,
     default_timeout: f64,
     rewards: Vec<(Cmd, f64)>,
+    costs: Vec<(Cmd, f64)>,
 }
 
 impl TestDomain {
@@ -88,7 +89,14 @@ impl TestDomain {
             timeout_panics: None,
             default_timeout: 600.0,
             rewards: Vec::new(),
+            costs: Vec::new(),
         }
+    }
+
+    /// The fixed cost the domain books for `command` (`Domain::cost`).
+    pub fn with_cost(mut self, command: Cmd, cost: f64) -> Self {
+        self.costs.push((command, cost));
+        self
     }
 
     /// Another command model for the planner.
@@ -145,6 +153,10 @@ impl Domain for TestDomain {
             return 0.0;
         }
         lookup(&self.rewards, command).unwrap_or(0.0)
+    }
+
+    fn cost(&self, command: &Cmd, _ok: bool) -> Option<Seconds> {
+        lookup(&self.costs, command).map(Seconds)
     }
 
     fn observe(&self, state: &mut State, observation: &Obs) {

@@ -54,6 +54,13 @@ pub trait Domain: Send + Sync + Sized + 'static {
         0.0
     }
 
+    /// The cost the domain books for `command` when it ends (`ok` or not),
+    /// if it has a fixed one (the reference's cost table): the actor books
+    /// it instead of the measured time under `ActingCost::Model`.
+    fn cost(&self, _command: &Self::Command, _ok: bool) -> Option<Cost> {
+        None
+    }
+
     /// How long the actor waits for a command before it counts as failed.
     fn timeout(&self, _command: &Self::Command) -> crate::Seconds {
         crate::Seconds(600.0)

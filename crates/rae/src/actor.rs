@@ -49,6 +49,25 @@ pub struct ActorSettings {
     /// where planning takes no simulated time and runs stay deterministic.
     #[serde(default)]
     pub plan_beside: bool,
+    /// How a command's cost is booked (what the utility's efficiency counts).
+    #[serde(default)]
+    pub acting_cost: ActingCost,
+    /// The cost booked for a failed command instead (the reference books
+    /// 20), if set.
+    #[serde(default)]
+    pub failure_cost: Option<Seconds>,
+}
+
+/// How the actor books a command's cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActingCost {
+    /// The platform's time from dispatch to answer.
+    #[default]
+    Measured,
+    /// The domain's own figure ([`opmodel::Domain::cost`]), as its model
+    /// books it; the measured time for a command it gives none for.
+    Model,
 }
 
 impl ActorSettings {
@@ -60,6 +79,8 @@ impl ActorSettings {
             step_budget: 1_000_000,
             keep_decision_inputs: false,
             plan_beside: false,
+            acting_cost: ActingCost::Measured,
+            failure_cost: None,
         }
     }
 }
@@ -498,10 +519,23 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let state = &self.state;
         let reward =
             catch_unwind(AssertUnwindSafe(|| domain.reward(&command, ok, state))).unwrap_or(0.0);
+        let measured = now - dispatched;
+        let booked = match self.settings.acting_cost {
+            ActingCost::Measured => measured,
+            // A panic in the domain's figure counts as no figure.
+            ActingCost::Model => catch_unwind(AssertUnwindSafe(|| domain.cost(&command, ok)))
+                .ok()
+                .flatten()
+                .unwrap_or(measured),
+        };
+        let cost = match self.settings.failure_cost {
+            Some(c) if !ok => c,
+            _ => booked,
+        };
         stack.record.entries.push(Entry::Command(CommandRecord {
             command,
             ok,
-            cost: now - dispatched,
+            cost,
             reward,
             time_after: now - stack.started,
             state_after: Arc::new(self.state.clone()),

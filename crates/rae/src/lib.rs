@@ -27,7 +27,7 @@ mod platform;
 mod report;
 mod sim;
 
-pub use actor::{Actor, ActorError, ActorSettings, Mode, RolloutSink, TaskQueue};
+pub use actor::{ActingCost, Actor, ActorError, ActorSettings, Mode, RolloutSink, TaskQueue};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};
