@@ -841,8 +841,10 @@ fn busy_json(mode: Mode, seed: u64) -> (String, RunReport<TestDomain>) {
 
 #[test]
 fn the_same_seed_and_world_give_the_same_report() {
+    // Two workers of 60 rollouts each: above MIN_ROLLOUTS_PER_WORKER, so
+    // both really run.
     let plan = Mode::Plan(upom::Settings {
-        rollouts: Some(60),
+        rollouts: Some(2 * 60),
         workers: 2,
         record_rollouts: true,
         ..upom::Settings::default()

@@ -102,7 +102,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         }
     }
 
-    /// Write the events past the frontier as record entries (see [`Runner::tail`]).
+    /// Write the events past the frontier as record entries (see [`Runner::take_tail`]).
     pub fn recording(mut self, on: bool) -> Self {
         self.record_tail = on;
         self
