@@ -350,6 +350,52 @@ fn acting_cost_is_the_measured_time_or_the_domains_figure_and_a_failure_may_cost
 }
 
 #[test]
+fn a_wait_on_the_belief_ends_when_another_root_changes_it_or_at_its_timeout() {
+    // Job(1) waits (Op(99)) until 7 is seen, then runs Op(1); Job(2)'s
+    // Op(21) takes 3 s and, in the first world, reports seeing 7.
+    let domain = TestDomain::new(vec![
+        ops_method("job1", Task::Job(1), &[99, 1]),
+        ops_method("job2", Task::Job(2), &[21]),
+    ])
+    .with_wait(Op(99), 7)
+    .with_timeout(Op(99), 5.0);
+    let world = || ScriptWorld::new().duration(Op(21), 3.0).duration(Op(1), 1.0);
+    let seen = world().on_ok(Op(21), vec![Obs::Saw(7)]);
+    let run = run_first(&domain, seen, &[Task::Job(1), Task::Job(2)]);
+    let r = &run.report;
+    let log = |c: Cmd| r.commands.iter().find(|l| l.command == c).expect("logged");
+    let (wait, after) = (log(Op(99)), log(Op(1)));
+    assert_eq!(
+        (wait.dispatched, wait.ended, wait.ok),
+        (Seconds(0.0), Some(Seconds(3.0)), Some(true))
+    );
+    assert_eq!(after.dispatched, Seconds(3.0), "the body went on when 7 was seen");
+    assert!(!run.world.started.iter().any(|(c, _)| *c == Op(99)), "a wait never reaches the robot");
+    assert_eq!(r.roots[0].outcome, Some(Ok(())));
+    // Nobody reports 7: the wait fails at its 5 s timeout.
+    let run = run_first(&domain, world(), &[Task::Job(1), Task::Job(2)]);
+    let wait = run.report.commands.iter().find(|l| l.command == Op(99)).expect("logged");
+    assert_eq!((wait.ended, wait.ok, wait.timed_out), (Some(Seconds(5.0)), Some(false), true));
+    assert!(run.report.roots[0].outcome.as_ref().is_some_and(|o| o.is_err()));
+    // Already true when the body asks: it ends at once.
+    let mut known = State::default();
+    known.seen.push(7);
+    let run = run_sim(
+        &domain,
+        opmodel::Utility::efficiency(),
+        settings(Mode::First, 0),
+        world(),
+        known,
+        &[Task::Job(1)],
+    );
+    let wait = run.report.commands.iter().find(|l| l.command == Op(99)).expect("logged");
+    assert_eq!(
+        (wait.dispatched, wait.ended, wait.ok),
+        (Seconds(0.0), Some(Seconds(0.0)), Some(true))
+    );
+}
+
+#[test]
 fn tasks_submitted_through_the_queue_from_another_thread_run() {
     let domain = jobs_domain();
     let mut actor = actor_on(&domain, Mode::First, SimPlatform::new(jobs_world()));

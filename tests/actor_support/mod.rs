@@ -77,6 +77,7 @@ pub struct TestDomain {
     default_timeout: f64,
     rewards: Vec<(Cmd, f64)>,
     costs: Vec<(Cmd, f64)>,
+    waits: Vec<(Cmd, u8)>,
 }
 
 impl TestDomain {
@@ -90,7 +91,15 @@ impl TestDomain {
             default_timeout: 600.0,
             rewards: Vec::new(),
             costs: Vec::new(),
+            waits: Vec::new(),
         }
+    }
+
+    /// `command` is a wait on the belief: until the robot has reported
+    /// seeing `x` (`Domain::wait_condition`).
+    pub fn with_wait(mut self, command: Cmd, x: u8) -> Self {
+        self.waits.push((command, x));
+        self
     }
 
     /// The fixed cost the domain books for `command` (`Domain::cost`).
@@ -153,6 +162,11 @@ impl Domain for TestDomain {
             return 0.0;
         }
         lookup(&self.rewards, command).unwrap_or(0.0)
+    }
+
+    fn wait_condition(&self, command: &Cmd, state: &State) -> Option<bool> {
+        let x = self.waits.iter().find(|(c, _)| c == command)?.1;
+        Some(state.seen.contains(&x))
     }
 
     fn cost(&self, command: &Cmd, _ok: bool) -> Option<Seconds> {

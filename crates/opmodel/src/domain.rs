@@ -61,6 +61,18 @@ pub trait Domain: Send + Sync + Sized + 'static {
         None
     }
 
+    /// Whether `command` is a wait on the belief rather than a robot
+    /// routine: `Some(holds)` says whether its condition holds in `state`.
+    /// The actor never sends such a command to the robot: it ends it,
+    /// succeeded, in the first round its condition holds (another root task
+    /// or a robot report changed the belief), or failed at its timeout
+    /// ([`Domain::timeout`]). In rollouts, where no other root task runs, it
+    /// is sampled from [`Domain::model`] like any command: the model says
+    /// when it ends and how.
+    fn wait_condition(&self, _command: &Self::Command, _state: &Self::State) -> Option<bool> {
+        None
+    }
+
     /// How long the actor waits for a command before it counts as failed.
     fn timeout(&self, _command: &Self::Command) -> crate::Seconds {
         crate::Seconds(600.0)

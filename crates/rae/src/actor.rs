@@ -122,7 +122,15 @@ impl<D: Domain> TaskQueue<D> {
 
 enum StackState {
     Runnable,
-    Waiting { id: CommandId, dispatched: Seconds, deadline: Seconds, log: usize },
+    /// `on_belief`: a wait the actor ends itself (`Domain::wait_condition`),
+    /// never sent to the robot.
+    Waiting {
+        id: CommandId,
+        dispatched: Seconds,
+        deadline: Seconds,
+        log: usize,
+        on_belief: bool,
+    },
     Finished,
 }
 
@@ -375,6 +383,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             }
         }
         self.start_arrivals();
+        self.end_waits();
         let finished = |stacks: &[Stack<D>]| {
             stacks.iter().filter(|s| matches!(s.state, StackState::Finished)).count()
         };
@@ -500,11 +509,37 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     fn time_out(&mut self) {
         let now = self.platform.now();
         for i in 0..self.stacks.len() {
-            if let StackState::Waiting { id, deadline, .. } = self.stacks[i].state {
+            if let StackState::Waiting { id, deadline, on_belief, .. } = self.stacks[i].state {
                 if deadline.0 <= now.0 {
-                    self.platform.cancel(id);
+                    if !on_belief {
+                        self.platform.cancel(id);
+                    }
                     self.resume(i, false, true);
                 }
+            }
+        }
+    }
+
+    /// Whether `command` waits on the belief, and if so whether its
+    /// condition holds now (a panic in the domain's check: no wait).
+    fn holds(&self, command: &D::Command) -> Option<bool> {
+        let (domain, state) = (self.domain, &self.state);
+        catch_unwind(AssertUnwindSafe(|| domain.wait_condition(command, state))).ok().flatten()
+    }
+
+    /// Whether stack `i` waits on the belief and its condition holds now.
+    fn holds_for(&self, i: usize) -> bool {
+        let StackState::Waiting { log, on_belief: true, .. } = self.stacks[i].state else {
+            return false;
+        };
+        self.holds(&self.report.commands[log].command) == Some(true)
+    }
+
+    /// End every wait on the belief whose condition holds now.
+    fn end_waits(&mut self) {
+        for i in 0..self.stacks.len() {
+            if self.holds_for(i) {
+                self.resume(i, true, false);
             }
         }
     }
@@ -661,8 +696,10 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     ) -> Result<bool, PlatformError> {
         self.next_id += 1;
         let id = CommandId(self.next_id);
+        let on_belief = self.holds(&command).is_some();
         let (deadline, refused) = match self.timeout_of(i, &command) {
             Err(why) => (now, Some(why)),
+            Ok(timeout) if on_belief => (now + timeout, None),
             Ok(timeout) => match self.platform.dispatch(id, &command) {
                 Ok(()) => (now + timeout, None),
                 Err(PlatformError::Refused { why, .. }) => {
@@ -687,8 +724,14 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             refused: None,
         });
         let log = self.report.commands.len() - 1;
-        self.stacks[i].state = StackState::Waiting { id, dispatched: now, deadline, log };
+        self.stacks[i].state =
+            StackState::Waiting { id, dispatched: now, deadline, log, on_belief };
         match refused {
+            // A wait whose condition holds already ends at once.
+            None if on_belief && self.holds_for(i) => {
+                self.resume(i, true, false);
+                Ok(false)
+            }
             None => Ok(true),
             Some(why) => {
                 self.fail_at_once(i, why);
