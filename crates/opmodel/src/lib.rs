@@ -253,7 +253,7 @@ pub use context::{Context, Fail, Outcome};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
-pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Live};
+pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
 pub use record::{CommandRecord, Entry, Record};
 pub use refinement::{open_tasks, refinement_tree, render_text, AttemptNode, Step, TaskNode};
 pub use rng::Rng;

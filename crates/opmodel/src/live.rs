@@ -105,3 +105,21 @@ pub enum Ended {
     /// The run was stopped from outside.
     Aborted(AbortKind),
 }
+
+/// A live driver that stops at the record's frontier: a replay with it uses
+/// recorded entries only (validation, the test kit).
+pub struct Frontier;
+
+impl<D: Domain> Live<D> for Frontier {
+    fn retries_failures(&self) -> bool {
+        false
+    }
+
+    fn choose(&mut self, _: &D::Task, _: &[Instance<D>], _: &D::State) -> Result<usize, AbortKind> {
+        Err(AbortKind::Stop)
+    }
+
+    fn command(&mut self, _: &D, _: &D::Command, _: &mut D::State) -> Result<Executed, AbortKind> {
+        Err(AbortKind::Stop)
+    }
+}

@@ -33,7 +33,7 @@
 //! ```
 
 use crate::domain::{Domain, Instance};
-use crate::live::{AbortKind, Ended, Executed, Live};
+use crate::live::{AbortKind, Ended, Executed, Frontier, Live};
 use crate::record::{Entry, Record};
 use crate::rng::Rng;
 use crate::runner::Runner;
@@ -120,23 +120,6 @@ impl<D: Domain> Live<D> for Random {
     ) -> Result<Executed, AbortKind> {
         let s = domain.model(command, state, &mut self.rng);
         Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
-    }
-}
-
-/// Past the record nothing may run: a replay of a whole run ends inside it.
-struct Frontier;
-
-impl<D: Domain> Live<D> for Frontier {
-    fn retries_failures(&self) -> bool {
-        false
-    }
-
-    fn choose(&mut self, _: &D::Task, _: &[Instance<D>], _: &D::State) -> Result<usize, AbortKind> {
-        Err(AbortKind::Stop)
-    }
-
-    fn command(&mut self, _: &D, _: &D::Command, _: &mut D::State) -> Result<Executed, AbortKind> {
-        Err(AbortKind::Stop)
     }
 }
 

@@ -5,9 +5,7 @@
 
 use crate::PlanError;
 use opmodel::check::{within_range, MAX_SECONDS};
-use opmodel::{
-    AbortKind, Domain, Executed, Instance, Invalid, Live, Record, Runner, Seconds, Utility,
-};
+use opmodel::{Domain, Frontier, Invalid, Record, Runner, Seconds, Utility};
 use serde::{Deserialize, Serialize};
 use std::io::Read;
 use std::path::Path;
@@ -190,24 +188,6 @@ fn read(path: &Path) -> Result<(String, String), PlanError> {
                 format!("not UTF-8 text: byte 0x{:02x} cannot start a character", bytes[good]),
             ))
         }
-    }
-}
-
-/// The live driver of validation's replay: it stops at the record's
-/// frontier, so only recorded entries are ever used.
-struct Frontier;
-
-impl<D: Domain> Live<D> for Frontier {
-    fn retries_failures(&self) -> bool {
-        false
-    }
-
-    fn choose(&mut self, _: &D::Task, _: &[Instance<D>], _: &D::State) -> Result<usize, AbortKind> {
-        Err(AbortKind::Stop)
-    }
-
-    fn command(&mut self, _: &D, _: &D::Command, _: &mut D::State) -> Result<Executed, AbortKind> {
-        Err(AbortKind::Stop)
     }
 }
 
