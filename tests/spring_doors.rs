@@ -7,32 +7,9 @@ mod domain;
 
 use domain::*;
 use opmodel::{describe, instances, Domain, Rng};
-use rae::{Actor, ActorSettings, ChoiceBy, Mode, RunReport, SimPlatform};
-use upom::Settings;
+use rae::{ChoiceBy, Mode, RunReport};
 
 const SEEDS: u64 = 30;
-
-fn planner() -> Settings {
-    Settings {
-        rollouts: Some(200),
-        simulate_retries: true,
-        exploration: 4.0,
-        depth: 120,
-        ..Settings::default()
-    }
-}
-
-fn act(problem: &Problem, d: &SpringDoors, mode: Mode, seed: u64) -> RunReport<SpringDoors> {
-    let settings = ActorSettings { seed, ..ActorSettings::new(mode) };
-    let world = SimPlatform::new(Building::new(problem, seed));
-    let mut actor =
-        Actor::new(d, utility(), settings, world, problem.start.clone()).expect("valid settings");
-    for t in &problem.roots {
-        actor.submit(t.clone());
-    }
-    actor.run_until_idle().expect("the simulated platform does not fail");
-    actor.into_report()
-}
 
 /// The report as JSON, without the wall-clock figures.
 fn json(mut r: RunReport<SpringDoors>) -> String {
@@ -212,7 +189,7 @@ fn every_run_ends_is_reproducible_and_planning_does_at_least_as_well() {
         for seed in 0..SEEDS {
             for plan in [true, false] {
                 let mode = if plan { Mode::Plan(planner()) } else { Mode::First };
-                let r = act(&p, &d, mode, seed);
+                let r = run(&p, &d, mode, seed);
                 assert!(r.problems.is_empty(), "{} seed {seed}: {:?}", p.name, r.problems);
                 assert!(r.roots.iter().all(|x| x.outcome.is_some()), "{} seed {seed}", p.name);
                 if plan {
@@ -232,7 +209,7 @@ fn every_run_ends_is_reproducible_and_planning_does_at_least_as_well() {
                 }
                 if seed < 3 {
                     let again =
-                        act(&p, &d, if plan { Mode::Plan(planner()) } else { Mode::First }, seed);
+                        run(&p, &d, if plan { Mode::Plan(planner()) } else { Mode::First }, seed);
                     assert_eq!(json(r), json(again), "{} seed {seed}", p.name);
                 }
             }

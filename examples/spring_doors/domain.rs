@@ -311,6 +311,7 @@ impl SpringDoors {
         &self.layout
     }
     /// The estimates.
+    #[allow(dead_code)] // read by tests/spring_doors.rs, not by the example program
     pub fn estimates(&self) -> &Model {
         &self.model
     }

@@ -10,40 +10,8 @@
 
 mod domain;
 
-use domain::{problems, utility, Building, Problem, SpringDoors};
-use rae::{Actor, ActorSettings, Mode, RunReport, SimPlatform};
-use upom::Settings;
-
-/// The planner's settings (the seed is replaced per decision by the actor).
-pub fn planner() -> Settings {
-    Settings {
-        rollouts: Some(200),
-        // The actor retries failed doorway methods; let rollouts do so too.
-        simulate_retries: true,
-        // The decayed reward is on a scale of 10 per object (ours).
-        exploration: 4.0,
-        depth: 120,
-        ..Settings::default()
-    }
-}
-
-/// One run of `problem` with `mode` and `seed`.
-pub fn run(
-    problem: &Problem,
-    domain: &SpringDoors,
-    mode: Mode,
-    seed: u64,
-) -> RunReport<SpringDoors> {
-    let settings = ActorSettings { seed, ..ActorSettings::new(mode) };
-    let world = SimPlatform::new(Building::new(problem, seed));
-    let mut actor = Actor::new(domain, utility(), settings, world, problem.start.clone())
-        .expect("valid actor settings");
-    for t in &problem.roots {
-        actor.submit(t.clone());
-    }
-    actor.run_until_idle().expect("the simulated platform does not fail");
-    actor.into_report()
-}
+use domain::{planner, problems, run, Problem, SpringDoors};
+use rae::Mode;
 
 /// Success rate and mean utility over `seeds`.
 fn score(problem: &Problem, domain: &SpringDoors, plan: bool, seeds: u64) -> (f64, f64, usize) {

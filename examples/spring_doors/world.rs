@@ -6,11 +6,12 @@
 //! less, everything takes 10 % longer).
 
 use opmodel::{Rng, Seconds};
-use rae::CommandId;
+use rae::{Actor, ActorSettings, CommandId, Mode, RunReport, SimPlatform};
+use upom::Settings;
 
 use super::{
-    step, Command, DoorId, Kind, Layout, Model, Obj, Observation, Problem, Robot, SpringDoors,
-    State, Status,
+    step, utility, Command, DoorId, Kind, Layout, Model, Obj, Observation, Problem, Robot,
+    SpringDoors, State, Status,
 };
 
 /// The truth of one run.
@@ -104,4 +105,36 @@ impl rae::World<SpringDoors> for Building {
         }
         rae::Report { ok, observations }
     }
+}
+
+/// The planner's settings of the example and its test (the seed is
+/// replaced per decision by the actor).
+pub fn planner() -> Settings {
+    Settings {
+        rollouts: Some(200),
+        // The actor retries failed doorway methods; let rollouts do so too.
+        simulate_retries: true,
+        // The decayed reward is on a scale of 10 per object (ours).
+        exploration: 4.0,
+        depth: 120,
+        ..Settings::default()
+    }
+}
+
+/// One run of `problem`'s root tasks with `mode` and `seed` in its building.
+pub fn run(
+    problem: &Problem,
+    domain: &SpringDoors,
+    mode: Mode,
+    seed: u64,
+) -> RunReport<SpringDoors> {
+    let settings = ActorSettings { seed, ..ActorSettings::new(mode) };
+    let world = SimPlatform::new(Building::new(problem, seed));
+    let mut actor = Actor::new(domain, utility(), settings, world, problem.start.clone())
+        .expect("valid actor settings");
+    for t in &problem.roots {
+        actor.submit(t.clone());
+    }
+    actor.run_until_idle().expect("the simulated platform does not fail");
+    actor.into_report()
 }

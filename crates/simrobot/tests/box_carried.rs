@@ -13,7 +13,7 @@ use mobipick::{Command, Methods, ObjId, ObjectClass, Scenario};
 use simrobot::{run, Chooser, RunOptions, TrialRun};
 
 mod support;
-use support::{mirrored, shipped, turned};
+use support::{mean, mirrored, shipped, turned};
 
 /// In the block of object `name`, `from` replaced by `to` (once).
 fn edit(text: &str, name: &str, from: &str, to: &str) -> String {
@@ -90,10 +90,6 @@ fn box_relayed(sc: &Scenario, r: &TrialRun) -> bool {
         Command::Place(_, o, tb) => is_box(o) && tb != target && c.ok == Some(true),
         _ => false,
     })
-}
-
-fn mean(runs: &[TrialRun], f: impl Fn(&TrialRun) -> f64) -> f64 {
-    runs.iter().map(f).sum::<f64>() / runs.len() as f64
 }
 
 #[test]

@@ -10,7 +10,7 @@ use mobipick::{Command, Exploration, Place, Scenario, TableId};
 use simrobot::{run, RunOptions, TrialRun};
 
 mod support;
-use support::{mirrored, shipped, turned};
+use support::{mean, mirrored, shipped, turned};
 
 /// An empty table about 57 m from the lab's centre: some 180 s of driving
 /// each way at the robot's speed, against a utility horizon of 500 s.
@@ -50,10 +50,6 @@ const SEEDS: u64 = 10;
 
 fn go(sc: &Scenario, seed: u64) -> TrialRun {
     run(sc, &RunOptions { seed: Some(seed), ..RunOptions::default() }).expect("a run")
-}
-
-fn mean(runs: &[TrialRun], f: impl Fn(&TrialRun) -> f64) -> f64 {
-    runs.iter().map(f).sum::<f64>() / runs.len() as f64
 }
 
 /// Whether the robot drove to any pose of table `name`.

@@ -4,6 +4,7 @@
 #![allow(dead_code)] // each test file uses its own part
 
 use mobipick::{Pose, Scenario};
+use simrobot::TrialRun;
 
 /// The text of a shipped scenario file.
 pub fn shipped(file: &str) -> String {
@@ -32,4 +33,9 @@ pub fn mirrored(sc: Scenario) -> Scenario {
 /// The lab turned by 90 degrees about the origin.
 pub fn turned(sc: Scenario) -> Scenario {
     moved(sc, |p| Pose::new(-p.y, p.x, p.theta + std::f64::consts::FRAC_PI_2))
+}
+
+/// The mean of `f` over `runs`.
+pub fn mean(runs: &[TrialRun], f: impl Fn(&TrialRun) -> f64) -> f64 {
+    runs.iter().map(f).sum::<f64>() / runs.len() as f64
 }
