@@ -49,9 +49,13 @@ pub(crate) fn add_look(s: &mut State, tb: TableId, cover: u8, side: usize) {
 /// finds it with `table_detect`.
 fn cell_weights(s: &State, tb: TableId, side: usize, e: &Estimates) -> [(f32, f32); CELLS] {
     let (p, q) = (e.table_detect as f32, e.side_visible as f32);
+    // (1 - p)^k for the counts 0..=3, multiplied as `powi` does (the
+    // same bits), without its call in the rollouts' hottest loop.
+    let m = 1.0 - p;
+    let powers = [1.0, m, m * m, m * (m * m)];
     let mut out = [(0.0, 0.0); CELLS];
     for (c, w) in out.iter_mut().enumerate() {
-        let missed = |d: usize| (1.0 - p).powi(looks(s, tb, c, d));
+        let missed = |d: usize| powers[looks(s, tb, c, d) as usize];
         let mut others = 1.0;
         for d in (0..SIDES).filter(|&d| d != side) {
             others *= q * missed(d) + 1.0 - q;

@@ -11,7 +11,7 @@
 use crate::belief;
 use crate::domain::{Command, Mobipick, Observation, Params, Task};
 use crate::state::{Belief, Pose, State};
-use crate::types::{ObjId, ObjectClass, Place, Robot, Surface, TableId};
+use crate::types::{ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId};
 use opmodel::check::{index, within_range};
 use opmodel::{Domain, Invalid, MethodId};
 
@@ -518,14 +518,28 @@ pub(crate) fn observation(d: &Mobipick, o: &Observation) -> Result<(), Invalid> 
             variant(d, "NotDetected", &[A::Obj(obj), A::View(pan, lift, false), A::Any])
         }
         Observation::TablePerceived(tb, pan, lift, found) => {
-            if let Some(o) = found.iter().find(|o| o.0 as usize >= d.layout.objects.len()) {
-                return Err(Invalid::new(
-                    "TablePerceived[3]",
-                    format!("{o} is not one of the {} objects", d.layout.objects.len()),
-                ));
-            }
+            known_objects(d, "TablePerceived[3]", found)?;
             variant(d, "TablePerceived", &[A::Table(tb), A::View(pan, lift, true), A::Any, A::Any])
         }
+        Observation::ReadEnded(obj, tb, pan, lift, glimpsed) => {
+            known_objects(d, "ReadEnded[4]", glimpsed)?;
+            variant(
+                d,
+                "ReadEnded",
+                &[A::Obj(obj), A::Table(tb), A::View(pan, lift, false), A::Any, A::Any],
+            )
+        }
+    }
+}
+
+/// An error naming the first member of `set` that is not an object of `d`.
+fn known_objects(d: &Mobipick, field: &str, set: ObjSet) -> Result<(), Invalid> {
+    match set.iter().find(|o| o.0 as usize >= d.layout.objects.len()) {
+        Some(o) => Err(Invalid::new(
+            field,
+            format!("{o} is not one of the {} objects", d.layout.objects.len()),
+        )),
+        None => Ok(()),
     }
 }
 
@@ -550,7 +564,8 @@ mod tests {
         let box_id = d.layout.objects.iter().position(|o| o.class == ObjectClass::Box);
         let (tool, bx) = (ObjId(0), ObjId(box_id.expect("a box") as u8));
         let here = Pose::new(1.0, 2.0, 0.5);
-        let bad: [(&str, Observation); 8] = [
+        let beyond: ObjSet = [ObjId(9)].into_iter().collect();
+        let bad: [(&str, Observation); 11] = [
             ("Object[0]", Observation::Object(ObjId(16), here, false)),
             ("Object[1].x", Observation::Object(tool, Pose::new(f64::NAN, 0.0, 0.0), true)),
             ("Object[1].theta", Observation::Object(tool, Pose::new(0.0, 0.0, 1e4), true)),
@@ -559,6 +574,9 @@ mod tests {
             ("Arm[1]", Observation::Arm(0, -400, crate::ArmPose::Observe)),
             ("Base[1].Base", Observation::Base(here, Some(Place::Base(TableId(9))))),
             ("Placed[1]", Observation::Placed(tool, TableId(4))),
+            ("ReadEnded[4]", Observation::ReadEnded(tool, TableId(1), 0, -85, beyond)),
+            ("ReadEnded[1]", Observation::ReadEnded(tool, TableId(7), 0, -85, ObjSet::default())),
+            ("TablePerceived[3]", Observation::TablePerceived(TableId(1), 0, -85, beyond)),
         ];
         for (field, o) in bad {
             assert_eq!(d.check_observation(&o).expect_err("rejected").field, field, "{o:?}");
@@ -569,6 +587,7 @@ mod tests {
             Observation::Holding(None),
             Observation::Base(here, Some(Place::Scan(TableId(3)))),
             Observation::Arm(-360, 360, crate::ArmPose::Scan),
+            Observation::ReadEnded(tool, TableId(1), 0, -85, [bx].into_iter().collect()),
         ] {
             d.check_observation(&o).unwrap_or_else(|e| panic!("{o:?}: {e}"));
         }

@@ -5,7 +5,7 @@ use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::memo::Memo;
 use crate::state::{Pose, State};
-use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
+use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId};
 use crate::view::Viewer;
 use opmodel::{Decay, Domain, Invalid, Label, Method, MethodId, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
@@ -141,7 +141,11 @@ pub enum Observation {
     Glimpsed(ObjId, Pose),
     /// perceive_table of a table from (pan, lift) ended; these objects
     /// were reported (each also by an `Object` observation), the others not.
-    TablePerceived(TableId, i16, i16, crate::types::ObjSet),
+    TablePerceived(TableId, i16, i16, ObjSet),
+    /// read_current_pose of an object at a table from (pan, lift) ended;
+    /// these other objects were glimpsed in its view (each also by a
+    /// `Glimpsed` observation), the others not.
+    ReadEnded(ObjId, TableId, i16, i16, ObjSet),
 }
 
 /// The box the model's cell coverage checks stands for an object not
@@ -193,7 +197,7 @@ impl Mobipick {
     ) -> Mobipick {
         let viewer = Viewer::new(&perception);
         let (kind, exploration) = (Methods::default(), Exploration::default());
-        let methods = crate::methods::all(&layout, &perception, kind, exploration);
+        let methods = crate::methods::all(&layout, &perception, &estimates, kind, exploration);
         let seen = Memo::new();
         Mobipick {
             layout,
@@ -211,15 +215,26 @@ impl Mobipick {
 
     /// The same domain with the paper's or the learning methods and belief.
     pub fn with_methods(mut self, kind: Methods) -> Mobipick {
-        self.methods = crate::methods::all(&self.layout, &self.perception, kind, self.exploration);
+        self.methods = crate::methods::all(
+            &self.layout,
+            &self.perception,
+            &self.estimates,
+            kind,
+            self.exploration,
+        );
         self.methods_kind = kind;
         self
     }
 
     /// The same domain exploring as `exploration` says (learning methods).
     pub fn with_exploration(mut self, exploration: Exploration) -> Mobipick {
-        self.methods =
-            crate::methods::all(&self.layout, &self.perception, self.methods_kind, exploration);
+        self.methods = crate::methods::all(
+            &self.layout,
+            &self.perception,
+            &self.estimates,
+            self.methods_kind,
+            exploration,
+        );
         self.exploration = exploration;
         self
     }
@@ -339,23 +354,25 @@ impl Mobipick {
         let mut frustum = None;
         let mut cover = 0u8;
         for c in 0..belief::CELLS {
-            let centre = belief::cell_centre(table, c);
             // Tagged apart from the keys of `sees` by the all-ones last word.
+            // The table's pose and the cell's index name the cell, so its
+            // centre (a sine and a cosine) is worked out on a miss only.
             let key = [
                 s.base.x.to_bits(),
                 s.base.y.to_bits(),
                 s.base.theta.to_bits(),
-                centre.x.to_bits(),
-                centre.y.to_bits(),
+                table.center.x.to_bits(),
+                table.center.y.to_bits(),
                 table.height.to_bits(),
                 scan,
                 view,
                 c as u64,
                 u64::from(tb.0),
-                0,
+                table.center.theta.to_bits(),
                 u64::MAX,
             ];
             let visible = self.seen.get_or(&key, || {
+                let centre = belief::cell_centre(table, c);
                 let f =
                     frustum.get_or_insert_with(|| self.viewer.frustum(s.base, s.arm, pan, lift));
                 let obb = Viewer::obb(centre, CELL_PROBE, table.height);
@@ -426,16 +443,24 @@ impl Mobipick {
         })
     }
 
-    /// The learning model of perceive_table: each object is found with the
-    /// belief's chance that it stands there times the detection estimate.
-    fn sample_table(&self, s: &mut State, tb: TableId, pan: i16, lift: i16, rng: &mut Rng) {
+    /// The learning model of a look at `tb` from (pan, lift), by
+    /// perceive_table or by the view of a `read` of another object: each
+    /// object is found with the belief's chance that it stands there times
+    /// the detection estimate.
+    fn sample_look(
+        &self,
+        s: &mut State,
+        tb: TableId,
+        (pan, lift): (i16, i16),
+        read: Option<ObjId>,
+        rng: &mut Rng,
+    ) {
+        // Nothing to find or learn where the belief puts no chance.
+        let open = |o: ObjId| belief::chance_on(s, o, tb) > 0.0;
+        let objects: ObjSet = Self::loose(s).filter(|&o| Some(o) != read && open(o)).collect();
         let look = self.look(s, tb, pan, lift);
-        for o in Self::loose(s).collect::<crate::types::ObjSet>().iter() {
-            // Nothing to find or learn where the belief puts no chance.
+        for o in objects.iter() {
             let chance = belief::chance_on(s, o, tb);
-            if chance <= 0.0 {
-                continue;
-            }
             let pd = self.table_detect(s, o, tb, &look);
             let p = chance * pd;
             if p <= 0.0 {
@@ -454,10 +479,42 @@ impl Mobipick {
                         belief::cell_centre(self.layout.table(tb), c)
                     }
                 };
-                self.place_belief(s, o, pose, false);
+                if read.is_some() {
+                    self.glimpsed(s, o, pose);
+                } else {
+                    self.place_belief(s, o, pose, false);
+                }
             } else {
                 belief::missed(s, o, tb, pd, false);
             }
+        }
+        belief::add_look(s, tb, look.cover, look.side);
+    }
+
+    /// `o` seen in passing at `pose` by a read of another object.
+    fn glimpsed(&self, s: &mut State, o: ObjId, pose: Pose) {
+        let on = self.layout.table_at(pose.x, pose.y);
+        if s.obj(o).on == on && on.is_some() {
+            // Where it was believed: keep the (maybe fine) estimate, and
+            // a belief surer than a sighting's.
+            if s.obj(o).here < self.estimates.stays as f32 {
+                belief::seen(s, o, on, &self.estimates);
+            }
+            s.obj_mut(o).seen_from |= 1 << s.side();
+        } else {
+            self.place_belief(s, o, pose, false);
+        }
+    }
+
+    /// Bayes on every loose object outside `found` after a look at `tb`
+    /// from `view` (a table perception or a read's view) that did not
+    /// report it, and the look counted for objects not located yet.
+    fn not_seen(&self, s: &mut State, tb: TableId, view: (i16, i16), found: ObjSet) {
+        let look = self.look(s, tb, view.0, view.1);
+        let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
+        for o in missed {
+            let pd = self.table_detect(s, o, tb, &look);
+            belief::missed(s, o, tb, pd, false);
         }
         belief::add_look(s, tb, look.cover, look.side);
     }
@@ -552,7 +609,7 @@ impl Domain for Mobipick {
                 Sampled::success(e.arm_time)
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
-                self.sample_table(s, tb, pan, lift, rng);
+                self.sample_look(s, tb, (pan, lift), None, rng);
                 Sampled::success(e.perceive_time)
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
@@ -560,14 +617,21 @@ impl Domain for Mobipick {
             Command::ReadCurrentPose(_, o, pan, lift) if self.learns() => {
                 let pd = self.read_detect(s, o, pan, lift);
                 let here = s.obj(o).on.map_or(0.0, |tb| belief::chance_on(s, o, tb));
-                if here * pd > 0.0 && rng.chance(f64::from(here * pd)) {
+                let ok = here * pd > 0.0 && rng.chance(f64::from(here * pd));
+                if ok {
                     s.obj_mut(o).fine = true;
                     belief::certain(s, o);
+                } else if let Some(tb) = s.obj(o).on {
+                    belief::missed(s, o, tb, pd, true);
+                }
+                // The view also shows the others on the table in front, as
+                // the robot's `ReadEnded` report does.
+                if let Some(tb) = s.at.and_then(Place::beside) {
+                    self.sample_look(s, tb, (pan, lift), Some(o), rng);
+                }
+                if ok {
                     Sampled::success(e.read_time)
                 } else {
-                    if let Some(tb) = s.obj(o).on {
-                        belief::missed(s, o, tb, pd, true);
-                    }
                     Sampled::failure(e.read_time)
                 }
             }
@@ -681,20 +745,14 @@ impl Domain for Mobipick {
             // The paper's belief learns nothing from a miss or a glimpse.
             Observation::NotDetected(..)
             | Observation::TablePerceived(..)
+            | Observation::ReadEnded(..)
             | Observation::Glimpsed(..)
                 if !self.learns() => {}
             Observation::Glimpsed(o, pose) => {
                 if o.0 >= s.n_objects || s.holding == Some(o) || s.obj(o).inside.is_some() {
                     return;
                 }
-                let on = self.layout.table_at(pose.x, pose.y);
-                if s.obj(o).on == on && on.is_some() {
-                    // Where it was believed: keep the (maybe fine) estimate.
-                    belief::seen(s, o, on, &self.estimates);
-                    s.obj_mut(o).seen_from |= 1 << s.side();
-                } else {
-                    self.place_belief(s, o, pose, false);
-                }
+                self.glimpsed(s, o, pose);
             }
             Observation::NotDetected(o, pan, lift) => {
                 if let Some(tb) = (o.0 < s.n_objects).then(|| s.obj(o).on).flatten() {
@@ -703,16 +761,17 @@ impl Domain for Mobipick {
                 }
             }
             Observation::TablePerceived(tb, pan, lift, found) => {
-                if tb.0 >= s.n_tables {
-                    return;
+                if tb.0 < s.n_tables {
+                    self.not_seen(s, tb, (pan, lift), found);
                 }
-                let look = self.look(s, tb, pan, lift);
-                let missed: Vec<ObjId> = Self::loose(s).filter(|&o| !found.has(o)).collect();
-                for o in missed {
-                    let pd = self.table_detect(s, o, tb, &look);
-                    belief::missed(s, o, tb, pd, false);
+            }
+            Observation::ReadEnded(o, tb, pan, lift, glimpsed) => {
+                // The read's own object learnt from its `NotDetected`.
+                if tb.0 < s.n_tables && o.0 < s.n_objects {
+                    let mut found = glimpsed;
+                    found.insert(o);
+                    self.not_seen(s, tb, (pan, lift), found);
                 }
-                belief::add_look(s, tb, look.cover, look.side);
             }
             Observation::Inside(o, bx) => {
                 if (o.0) < s.n_objects && bx.0 < s.n_objects {

@@ -4,12 +4,15 @@
 //! pure function of its inputs, kept here under a 64-bit hash of them.
 //!
 //! The table is lock-free (one atomic word per slot, shared by the planner's
-//! workers) and lossy: a slot holds the latest answer that hashed to it, and
-//! a miss recomputes. Answers never depend on what is cached, so runs stay
-//! deterministic. The slot is chosen by a second hash, so a different check
-//! in the same slot gets a wrong answer only if its 62 tag bits agree too:
-//! odds of 2^-62 per such look-up, below 1e-13 for a whole planning call of
-//! a few hundred thousand checks.
+//! workers) and lossy: each key has a pair of slots, the newest
+//! answer goes into the first and the one it displaces into the second (so
+//! two checks that share a slot and come back in turn do not evict each
+//! other for ever, as they did with one slot each), and a miss recomputes.
+//! Answers never depend on what is cached, so runs stay deterministic. The
+//! slots are chosen by a second hash, so a different check in them gets a
+//! wrong answer only if its 62 tag bits agree too: odds of 2^-61 per such
+//! look-up, below 1e-12 for a whole planning call of a few hundred
+//! thousand checks.
 
 use opmodel::fxhash::FxHasher;
 use std::hash::Hasher;
@@ -37,13 +40,22 @@ impl Memo {
         // Bit 0 holds the answer; bit 1 is set so that no tag is 0 (empty).
         let h = hash(key);
         let tag = (h & !1) | 2;
-        let slot = &self.slots[(mix(h ^ SLOT_SALT) >> 52) as usize & (SLOTS - 1)];
-        let entry = slot.load(Ordering::Relaxed);
+        // The pair of slots: keys that share one share both.
+        let i = (mix(h ^ SLOT_SALT) >> 52) as usize & (SLOTS - 2);
+        let (first, second) = (&self.slots[i], &self.slots[i + 1]);
+        let entry = first.load(Ordering::Relaxed);
         if entry & !1 == tag {
             return entry & 1 == 1;
         }
+        let other = second.load(Ordering::Relaxed);
+        if other & !1 == tag {
+            return other & 1 == 1;
+        }
         let answer = compute();
-        slot.store(tag | u64::from(answer), Ordering::Relaxed);
+        // A race between workers may lose an entry, never mix two: each
+        // word is one tag with its answer.
+        second.store(entry, Ordering::Relaxed);
+        first.store(tag | u64::from(answer), Ordering::Relaxed);
         answer
     }
 }
@@ -97,6 +109,25 @@ mod tests {
         for k in 0..(4 * SLOTS as u64) {
             assert_eq!(f(k), k % 3 == 0);
         }
+    }
+
+    #[test]
+    fn two_keys_of_one_pair_both_stay() {
+        // Find two keys whose slot pair is the same, then use them in turn.
+        let m = Memo::new();
+        let key = |k: u64| -> Key { [k, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7] };
+        let pair = |k: u64| (mix(hash(&key(k)) ^ SLOT_SALT) >> 52) as usize & (SLOTS - 2);
+        let b = (1..100_000).find(|&k| pair(k) == pair(0)).expect("a pair is shared");
+        let calls = std::cell::Cell::new(0);
+        for _ in 0..10 {
+            for k in [0, b] {
+                m.get_or(&key(k), || {
+                    calls.set(calls.get() + 1);
+                    true
+                });
+            }
+        }
+        assert_eq!(calls.get(), 2, "each computed once");
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 mod learning;
 
-use crate::config::{Exploration, Layout, Methods, Perception};
+use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::State;
 use crate::types::{ArmPose, Place, Robot, Surface, TableId};
@@ -144,8 +144,12 @@ fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
         return Err(wrong_task());
     };
     // Everything in the box travels together, so the order does not matter:
-    // the box method takes the tools in id order (one instance per box).
-    let Some(o) = cx.state().collectable(tb).next() else {
+    // the box method takes the tools in id order (one instance per box),
+    // those looked for in vain (the learning belief) last, so that one the
+    // planner stopped looking for does not block the others.
+    let s = cx.state();
+    let first = s.collectable(tb).find(|&o| !s.obj(o).missed);
+    let Some(o) = first.or_else(|| s.collectable(tb).next()) else {
         return Err(Fail::because("nothing left to put in the box"));
     };
     cx.task(Task::GetObject(r, o, tb))?;
@@ -228,12 +232,13 @@ fn views(perception: &Perception) -> Vec<(i16, i16)> {
 pub(crate) fn all(
     layout: &Layout,
     perception: &Perception,
+    estimates: &Estimates,
     kind: Methods,
     exploration: Exploration,
 ) -> Vec<Method<Mobipick>> {
     match kind {
         Methods::Paper => paper(perception),
-        Methods::Learning => learning::all(layout, perception, exploration),
+        Methods::Learning => learning::all(layout, perception, estimates, exploration),
     }
 }
 

@@ -257,6 +257,7 @@ fn the_papers_belief_learns_nothing_from_misses_or_glimpses() {
         Observation::NotDetected(DRILL, 0, -85),
         Observation::TablePerceived(T2, 0, -85, ObjSet::default()),
         Observation::Glimpsed(DRILL, pose),
+        Observation::ReadEnded(RELAY, T2, 0, -85, ObjSet::default()),
     ] {
         d.observe(&mut t, &obs);
     }
@@ -404,4 +405,47 @@ fn the_box_may_go_to_another_table_or_be_fetched_from_one() {
     assert!(!names(&offered(&d, Task::AtTable(R, T2), &two)).contains(&"fetch_box"));
     let one = seen_from(&sc, &d, Place::Base(T1));
     assert!(!names(&offered(&d, Task::AtTable(R, T1), &one)).contains(&"fetch_box"));
+}
+
+#[test]
+fn a_read_teaches_about_the_others_in_its_view() {
+    let sc = scenario();
+    let d = sc.domain();
+    let mut s = seen_from(&sc, &d, Place::Base(T2));
+    d.observe(&mut s, &Observation::Arm(0, -85, mobipick::ArmPose::Observe));
+    let (pan, lift) = seeing_view(&d, &s, DRILL);
+    let before = s.obj(DRILL).here;
+    // A read of the relay whose view shows the drill's estimate: not
+    // glimpsed, the drill is in doubt, by the detection estimate.
+    let mut missed = s.clone();
+    d.observe(&mut missed, &Observation::ReadEnded(RELAY, T2, pan, lift, ObjSet::default()));
+    let (m, pd) = (before, d.estimates.table_detect as f32);
+    assert!(close(missed.obj(DRILL).here, m * (1.0 - pd) / (1.0 - m * pd)));
+    assert!(!missed.obj(DRILL).missed, "only a read of the drill itself marks it missed");
+    assert_eq!(
+        missed.obj(RELAY).here,
+        s.obj(RELAY).here,
+        "the read object learns from its own report"
+    );
+    // Glimpsed: nothing to doubt.
+    let mut glimpsed = s.clone();
+    let seen: ObjSet = [DRILL].into_iter().collect();
+    d.observe(&mut glimpsed, &Observation::ReadEnded(RELAY, T2, pan, lift, seen));
+    assert_eq!(glimpsed.obj(DRILL).here, before);
+    // In doubt, the drill no longer holds the robot at the table.
+    let at = Task::AtTable(R, T2);
+    assert!(!names(&offered(&d, at, &s)).contains(&"leave_table"));
+    assert!(names(&offered(&d, at, &missed)).contains(&"leave_table"));
+}
+
+#[test]
+fn a_glimpse_keeps_a_surer_belief() {
+    let sc = scenario();
+    let d = sc.domain();
+    let mut s = seen_from(&sc, &d, Place::Base(T2));
+    let pose = s.obj(DRILL).pose.expect("seen");
+    d.observe(&mut s, &Observation::Object(DRILL, pose, true));
+    assert_eq!(s.obj(DRILL).here, 1.0, "a fine read makes it certain");
+    d.observe(&mut s, &Observation::Glimpsed(DRILL, pose));
+    assert_eq!(s.obj(DRILL).here, 1.0, "a glimpse does not lower it to `stays`");
 }

@@ -235,11 +235,13 @@ impl SimWorld {
     }
 
     /// Objects other than `o` on the table in front of the base that the
-    /// detector reports in the current view, with coarse poses.
+    /// detector reports in the current view, with coarse poses, and the
+    /// read's end listing them (what it did not list, it did not see).
     fn glimpses(&mut self, o: ObjId) -> Vec<Observation> {
         let Some(tb) = self.at.and_then(Place::beside) else { return Vec::new() };
         let sd = self.sc.truth.fine_noise * 3.0;
         let mut seen = Vec::new();
+        let mut found = ObjSet::default();
         for i in 0..self.objects.len() {
             let x = ObjId(i as u8);
             let Whereabouts::On(t, truth) = self.objects[i] else { continue };
@@ -248,7 +250,9 @@ impl SimWorld {
             }
             let est = seen_at(self.base, self.believed, truth, sd, &mut self.glimpse_rng);
             seen.push(Observation::Glimpsed(x, est));
+            found.insert(x);
         }
+        seen.push(Observation::ReadEnded(o, tb, self.pan, self.lift, found));
         seen
     }
 

@@ -117,16 +117,20 @@ fn looking_again_or_moving_on_flips_with_the_reward_or_the_prior_alone() {
         v.layout.objects[relay.0 as usize].reward = r;
         v
     };
-    // Only the reward changes: a precious object is looked for again, a
-    // worthless one is not.
-    assert!(!stops(&reward(300.0), &decision), "a reward of 300 is worth another look");
-    assert!(stops(&reward(0.5), &decision), "a reward of 0.5 is not");
-    // Only the prior changes: the same reward, the belief that it is there.
     let prior = |here: f32| {
         let mut d = decision.clone();
         d.state.obj_mut(relay).here = here;
         d
     };
+    // Only the reward changes: a precious object is looked for again, a
+    // worthless one is not. (With the belief of the run, still sure after
+    // one miss, even a worthless relay gets another view here: stopping
+    // hands the search to the other base poses, a drive away; so the
+    // belief is set to an even chance.)
+    let even = prior(0.5);
+    assert!(!stops(&reward(300.0), &even), "a reward of 300 is worth another look");
+    assert!(stops(&reward(0.5), &even), "a reward of 0.5 is not");
+    // Only the prior changes: the same reward, the belief that it is there.
     let rich = reward(60.0);
     assert!(!stops(&rich, &prior(0.95)), "likely there: look again");
     assert!(stops(&rich, &prior(0.001)), "almost surely gone: move on");

@@ -42,23 +42,22 @@ fn mean_acting(sc: &Scenario) -> f64 {
 
 #[test]
 fn an_object_that_disappears_costs_little_acting_time() {
-    // The claim is under 30 s. It holds where the box is used; on
-    // 1.2 mirrored (no box) the robot drives back to table_2 for the relay
-    // (about 60 s): one perception that misses it takes its belief from
-    // `stays` (0.98) only to about 0.83, and each tool there is a trip of
-    // its own. That bound only keeps what holds from slipping.
-    let labs: [(&str, &str, &Layout, f64); 3] = [
-        ("1.1", "1.1-box-used.toml", &|s| s, 30.0),
-        ("1.1 turned", "1.1-box-used.toml", &turned, 30.0),
-        ("1.2 mirrored", "1.2-box-unavailable.toml", &mirrored, 75.0),
+    // The claim: under 30 s on each lab. It rests on what reads
+    // teach about the others in view (`ReadEnded`: not glimpsed where it
+    // was believed) and on the relay, once in doubt, no longer holding the
+    // robot at its table or bringing it back there.
+    let labs: [(&str, &str, &Layout); 3] = [
+        ("1.1", "1.1-box-used.toml", &|s| s),
+        ("1.1 turned", "1.1-box-used.toml", &turned),
+        ("1.2 mirrored", "1.2-box-unavailable.toml", &mirrored),
     ];
-    for (name, file, f, bound) in labs {
+    for (name, file, f) in labs {
         let text = shipped(file);
         let gone = f(Scenario::parse("gone.toml", &format!("{text}{GONE}")).expect("valid"));
         let known = f(Scenario::parse("known.toml", &without(&text, "relay")).expect("valid"));
         assert_eq!(known.objects.len() + 1, gone.objects.len(), "{name}: the relay is left out");
         let extra = mean_acting(&gone) - mean_acting(&known);
         eprintln!("{name}: {extra:.1} s more acting time");
-        assert!(extra < bound, "{name}: the vanished relay costs {extra:.1} s of acting time");
+        assert!(extra < 30.0, "{name}: the vanished relay costs {extra:.1} s of acting time");
     }
 }

@@ -8,7 +8,7 @@ use super::{
     arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, scan, wrong_task, Cx,
 };
 use crate::belief;
-use crate::config::{Exploration, Layout, Perception};
+use crate::config::{Estimates, Exploration, Layout, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
@@ -38,25 +38,44 @@ fn side_has_reason(s: &State, o: ObjId, side: Place, front: &[Pose], d_max: f64)
     b.missed || far || b.seen_from & (1 << side.approach()) != 0
 }
 
-/// Source tables worth a visit: a tool seen there and not looked for in
-/// vain since; or, unless the robot chose to leave the table and nothing was
+/// When a located object's whereabouts are in doubt: a look for it failed
+/// (`missed`), or a look that should have shown it did not, since it was
+/// seen (its chance there fell below `stays`, what a sighting gives).
+#[derive(Clone, Copy)]
+struct Doubt {
+    /// The chance a sighting gives, less a margin for the f32 round trip.
+    below: f32,
+}
+
+impl Doubt {
+    fn new(e: &Estimates) -> Doubt {
+        Doubt { below: e.stays as f32 - 1e-4 }
+    }
+
+    fn of(self, s: &State, o: ObjId) -> bool {
+        let b = s.obj(o);
+        b.missed || b.here < self.below
+    }
+}
+
+/// Source tables worth a visit: a tool seen there and in no doubt; or, unless the robot chose to leave the table and nothing was
 /// seen there since, a tool looked for in vain or a chance that a
 /// perception finds one. Each leaving is a planner choice, and only new
 /// evidence re-opens a table, so the search ends.
-fn worth_a_visit(s: &State, tb: TableId) -> bool {
+fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
     let left = s.left & (1 << tb.0) != 0;
-    let fresh = s.collectable(tb).any(|o| !s.obj(o).missed);
+    let fresh = s.collectable(tb).any(|o| !doubt.of(s, o));
     let doubtful = s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
     tb != s.target && (fresh || (!left && doubtful))
 }
 
 /// Whether leaving (or looking again) is an option at `t`'s table: nothing
-/// located is left to collect there, or a look for one of them failed since
-/// it was seen. While fresh objects wait, neither is: they can be had first.
-fn may_leave(t: &Task, s: &State) -> bool {
+/// located is left to collect there, or one of them is in doubt. While only
+/// objects in no doubt wait, neither is: they can be had first.
+fn may_leave(t: &Task, s: &State, doubt: Doubt) -> bool {
     let Task::AtTable(_, tb) = *t else { return false };
     let mut left = s.collectable(tb).peekable();
-    left.peek().is_none() || left.any(|o| s.obj(o).missed)
+    left.peek().is_none() || left.any(|o| doubt.of(s, o))
 }
 
 /// The names of the tools not delivered yet, comma-separated.
@@ -73,9 +92,10 @@ fn left_behind(cx: &Cx<'_>) -> String {
 fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::CollectAllObjs(r) = *t else { return Err(wrong_task()) };
     cx.task(Task::Explore(r))?;
+    let doubt = Doubt::new(&cx.domain().estimates);
     loop {
         let s = cx.state();
-        if !s.table_ids().any(|tb| worth_a_visit(s, tb)) {
+        if !s.table_ids().any(|tb| worth_a_visit(s, tb, doubt)) {
             break;
         }
         if cx.time() > cx.domain().limit {
@@ -109,9 +129,10 @@ fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
     cx.command(Command::PerceiveTable(r, tb, view.0, view.1))?;
     cx.state_mut().visit(tb);
     cx.state_mut().left &= !(1 << tb.0);
+    let doubt = Doubt::new(&cx.domain().estimates);
     while cx.time() <= cx.domain().limit {
         let s = cx.state();
-        if !worth_a_visit(s, tb) || s.left & (1 << tb.0) != 0 {
+        if !worth_a_visit(s, tb, doubt) || s.left & (1 << tb.0) != 0 {
             break;
         }
         // A filled box goes once nothing else goes in, and the robot leaves
@@ -253,8 +274,9 @@ fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 }
 
 /// Whether some source table holds a tool located and not looked for in vain.
-fn fresh_somewhere(s: &State) -> bool {
-    s.table_ids().filter(|&tb| tb != s.target).any(|tb| s.collectable(tb).any(|o| !s.obj(o).missed))
+fn fresh_somewhere(s: &State, doubt: Doubt) -> bool {
+    let fresh = |tb: TableId| s.collectable(tb).any(|o| !doubt.of(s, o));
+    s.table_ids().filter(|&tb| tb != s.target).any(fresh)
 }
 
 fn leave_table(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
@@ -329,9 +351,11 @@ fn unload_box(cx: &mut Cx<'_>, r: Robot, b: ObjId, from: TableId, to: TableId) -
 pub(super) fn all(
     layout: &Layout,
     perception: &Perception,
+    estimates: &Estimates,
     exploration: Exploration,
 ) -> Vec<Method<Mobipick>> {
     let view = perception.default_view;
+    let doubt = Doubt::new(estimates);
     let (looks, grasps) = (places(layout), places(layout));
     let front: Vec<Pose> = (0..layout.tables.len() as u8)
         .map(|t| layout.place(Place::Base(TableId(t)), perception))
@@ -366,7 +390,7 @@ pub(super) fn all(
             |t| matches!(t, Task::CollectObjsFromTable(_)),
             stop_collecting,
         )
-        .pre(|_t, _p, s: &State| !fresh_somewhere(s)),
+        .pre(move |_t, _p, s: &State| !fresh_somewhere(s, doubt)),
         Method::new(
             "collect_objs_from_table",
             |t| matches!(t, Task::CollectObjsFromTable(_)),
@@ -374,9 +398,9 @@ pub(super) fn all(
         )
         // Any source table worth a visit, processed before or not; those
         // with something located to collect first.
-        .params(|_t, s: &State, out| {
+        .params(move |_t, s: &State, out| {
             let located = |tb: TableId| s.collectable(tb).next().is_some();
-            let worth = |tb: &TableId| worth_a_visit(s, *tb);
+            let worth = |tb: &TableId| worth_a_visit(s, *tb, doubt);
             out.extend(s.table_ids().filter(worth).filter(|&t| located(t)).map(Params::Table));
             out.extend(s.table_ids().filter(worth).filter(|&t| !located(t)).map(Params::Table));
         }),
@@ -386,7 +410,7 @@ pub(super) fn all(
         // Leaving first: after the time limit every choice is worth the
         // same, and the first one is taken.
         Method::new("leave_table", |t| matches!(t, Task::AtTable(..)), leave_table)
-            .pre(|t, _p, s: &State| may_leave(t, s)),
+            .pre(move |t, _p, s: &State| may_leave(t, s, doubt)),
         Method::new("look_again", |t| matches!(t, Task::AtTable(..)), look_again)
             .params(move |t, _s, out| {
                 let Some(tb) = t.table() else { return };
@@ -396,7 +420,7 @@ pub(super) fn all(
                 let at = looks[tb.0 as usize].iter();
                 out.extend(at.map(|&place| Params::Look(place, view.0, view.1)));
             })
-            .pre(|t, _p, s: &State| may_leave(t, s)),
+            .pre(move |t, _p, s: &State| may_leave(t, s, doubt)),
         // Once a look has failed: before that there is nothing to weigh.
         // First, so that when nothing is to be gained any more it is taken.
         Method::new("stop_looking", |t| matches!(t, Task::Perceive(..)), stop_looking)
