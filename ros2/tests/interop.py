@@ -193,6 +193,8 @@ class Ros:
 
     def close(self):
         self.executor.shutdown(timeout_sec=5)
+        # The spin thread must have left rcl's wait before the node goes.
+        self.thread.join(timeout=5)
         self.node.destroy_node()
         rclpy.try_shutdown()
 
@@ -732,4 +734,11 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # Skip the interpreter's teardown: with the middleware's threads still
+    # winding down it can abort ("terminate called without an active
+    # exception", seen once in CI after a case had passed), and the verdict
+    # is already printed.
+    os._exit(code)
