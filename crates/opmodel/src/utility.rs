@@ -139,7 +139,8 @@ impl Utility {
 impl Utility {
     /// What a run cut off at the depth limit is worth with heuristic `h`:
     /// efficiency combines them as the reference does (`e (+) h = e h / (e + h)`,
-    /// `h` alone before any cost), the others add `h`.
+    /// `h` alone before any cost, and so 0 with a zero heuristic: a cut is
+    /// no success), the others add `h`.
     pub fn value_with_heuristic(&self, earned: &Earned, h: f64) -> f64 {
         match &self.kind {
             UtilityKind::Efficiency if h > 0.0 => {
@@ -150,6 +151,7 @@ impl Utility {
                     e * h / (e + h)
                 }
             }
+            UtilityKind::Efficiency => 0.0,
             _ => self.value(earned, true) + h,
         }
     }
@@ -172,6 +174,18 @@ mod tests {
 
     fn decay() -> Decay {
         Decay { c1: 0.4, c2: 0.6, k: 0.01, eta: Seconds(100.0) }
+    }
+
+    #[test]
+    fn a_cut_with_a_zero_heuristic_is_worth_nothing_under_efficiency() {
+        let u = Utility::efficiency();
+        let mut earned = Earned::default();
+        u.book(&mut earned, Seconds(10.0), 0.0, Seconds(10.0));
+        assert_eq!(u.value_with_heuristic(&earned, 0.0), 0.0, "e (+) 0 = 0, not 1/cost");
+        // 1/10 (+) 1/10 = 1/20: the heuristic stands for the rest's cost.
+        assert!((u.value_with_heuristic(&earned, 0.1) - 0.05).abs() < 1e-12);
+        assert_eq!(u.value_with_heuristic(&Earned::default(), 0.25), 0.25, "h alone");
+        assert_eq!(u.value(&earned, true), 0.1, "a finished run is still 1/cost");
     }
 
     #[test]

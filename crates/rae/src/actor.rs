@@ -760,7 +760,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         match planned {
             Ok(answer) => {
                 let stats: Vec<_> = answer.candidates.iter().map(|c| (c.q, c.visits)).collect();
-                let by = if answer.found_utility { ChoiceBy::Planner } else { ChoiceBy::Fallback };
+                let by = match (answer.found_utility, answer.tied) {
+                    (false, _) => ChoiceBy::Fallback,
+                    (true, true) => ChoiceBy::Tie,
+                    (true, false) => ChoiceBy::Planner,
+                };
                 for p in &answer.panics {
                     self.report.problems.push(Problem::Panic {
                         root: i,

@@ -14,6 +14,9 @@ pub enum ChoiceBy {
     Planner,
     /// UPOM found no utility; the first untried instance was taken.
     Fallback,
+    /// UPOM found every candidate worth the same (up to rounding, all
+    /// tried); the first was taken.
+    Tie,
     /// The no-planning baseline: first applicable instance.
     First,
     /// The random baseline.

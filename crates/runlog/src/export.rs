@@ -309,7 +309,7 @@ pub fn builtin_schema(topic: &str) -> Value {
                     "instance": {"type": "string"}, "q": number(),
                     "visits": {"type": "integer"}}}},
                 "chosen": {"type": "integer"},
-                "by": {"enum": ["planner", "fallback", "first", "random"]},
+                "by": {"enum": ["planner", "fallback", "tie", "first", "random"]},
                 "planning_s": number(), "rollouts": {"type": "integer"},
                 "recorded": {"type": "integer"}
             }),

@@ -95,6 +95,12 @@ pub struct Answer<D: Domain> {
     /// Whether any candidate earned utility; when not, the choice is the
     /// fallback (first untried instance), not a recommendation.
     pub found_utility: bool,
+    /// Whether every candidate was tried and their Q agree up to rounding:
+    /// none earns more than another, and the first is taken. (Once a prefix
+    /// earned something, every Q holds that much: such a choice found
+    /// utility but recommends nothing.)
+    #[serde(default)]
+    pub tied: bool,
     /// Every candidate, in enumeration order.
     pub candidates: Vec<Candidate<D>>,
     /// Rollouts run (over all workers).
@@ -208,6 +214,7 @@ pub fn plan_with_clock<D: Domain>(
     let best = first_best(&m.stats);
     let found_utility = m.stats[best].0 > 0.0;
     let chosen_index = if found_utility { best } else { 0 };
+    let tied = found_utility && m.stats.len() > 1 && all_tie(&m.stats);
     let candidates: Vec<Candidate<D>> = m
         .root
         .into_iter()
@@ -221,6 +228,7 @@ pub fn plan_with_clock<D: Domain>(
         chosen_index,
         q: candidates[chosen_index].q,
         found_utility,
+        tied,
         candidates,
         rollouts: m.rollouts,
         wall_s: clock.now_s() - started,
@@ -331,6 +339,12 @@ fn first_best(stats: &[(f64, u32)]) -> usize {
     best
 }
 
+/// Whether every candidate was visited and all Q tie with the first.
+fn all_tie(stats: &[(f64, u32)]) -> bool {
+    let q = stats[0].0;
+    stats.iter().all(|&(x, visits)| visits > 0 && (x - q).abs() <= TIE * q.abs().max(1.0))
+}
+
 fn classify(ended: &Ended) -> RolloutEnd {
     match ended {
         Ended::Done(Ok(())) => RolloutEnd::Success,
@@ -344,7 +358,15 @@ fn classify(ended: &Ended) -> RolloutEnd {
 
 #[cfg(test)]
 mod tests {
-    use super::first_best;
+    use super::{all_tie, first_best};
+
+    #[test]
+    fn a_tie_needs_every_candidate_tried_and_equal() {
+        let q = 33.754_397_005_574_7;
+        assert!(all_tie(&[(q, 67), (q + 1e-13, 66), (q, 67)]), "rounding is a tie");
+        assert!(!all_tie(&[(q, 67), (q + 0.01, 66)]), "a real difference is none");
+        assert!(!all_tie(&[(q, 67), (q, 0)]), "an untried candidate is unknown, not tied");
+    }
 
     #[test]
     fn equal_q_values_up_to_rounding_choose_the_first() {
