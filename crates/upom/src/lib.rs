@@ -34,7 +34,7 @@ pub use plan::{
     plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
 };
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
-pub use settings::{Expansion, Settings, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS};
+pub use settings::{Expansion, OutcomeKeys, Settings, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS};
 pub use sim::ucb;
 
 use thiserror::Error;

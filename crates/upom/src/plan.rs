@@ -256,7 +256,8 @@ fn work<D: Domain>(
         utility.time_limit(),
         settings.max_tree_nodes,
         settings.expansion,
-    );
+    )
+    .with_outcome_keys(settings.outcome_keys);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
             .step_budget(settings.step_budget);

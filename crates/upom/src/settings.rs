@@ -46,6 +46,25 @@ pub struct Settings {
     pub max_tree_nodes: u32,
     /// Which nodes a rollout adds to the tree.
     pub expansion: Expansion,
+    /// What tells a command's sampled outcomes apart in the tree.
+    pub outcome_keys: OutcomeKeys,
+}
+
+/// What keys a command's children in the search tree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OutcomeKeys {
+    /// The model's outcome label (the reference): every outcome sampled
+    /// under one label shares a node and its statistics, whatever state it
+    /// left; two outcomes of different value under one label are merged.
+    #[default]
+    Label,
+    /// The label and the resulting state (a hash of its serialised form):
+    /// outcomes that leave different states get nodes of their own. For
+    /// models that sample continuous values, whose states rarely repeat,
+    /// the tree then grows by a node per such outcome; serialising each
+    /// sampled state costs time.
+    State,
 }
 
 /// Which nodes a rollout adds to the search tree.
@@ -74,6 +93,7 @@ impl Default for Settings {
             record_rollouts: false,
             max_tree_nodes: 4_000_000,
             expansion: Expansion::All,
+            outcome_keys: OutcomeKeys::Label,
         }
     }
 }

@@ -1,9 +1,10 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
-use crate::settings::Expansion;
+use crate::settings::{Expansion, OutcomeKeys};
 use crate::tree::{Tree, NONE};
-use opmodel::{AbortKind, Domain, Executed, Instance, Live, MethodInstance, Rng, Seconds};
+use opmodel::{AbortKind, Domain, Executed, Instance, Label, Live, MethodInstance, Rng, Seconds};
+use std::hash::Hasher;
 
 /// What the first event past the record was.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +32,7 @@ pub(crate) struct Sim<P> {
     limit: Option<Seconds>,
     path: Vec<u32>,
     expansion: Expansion,
+    outcome_keys: OutcomeKeys,
     expanded: bool,
     /// The candidate index of each interned instance id at this choice
     /// (`NONE` for the others), filled and emptied by `match_by_id`.
@@ -41,6 +43,19 @@ pub(crate) struct Sim<P> {
 }
 
 const SIG_START: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// The tree key of an outcome under [`OutcomeKeys::State`]: its label and
+/// a hash of the state it left, in the 31 bits a label key holds.
+fn state_key<S: serde::Serialize>(label: Label, state: &S) -> Label {
+    let mut h = opmodel::fxhash::FxHasher::default();
+    h.write_u32(label.0);
+    // A state that cannot be serialised keys by its label alone.
+    if let Ok(bytes) = serde_json::to_vec(state) {
+        h.write(&bytes);
+    }
+    let x = h.finish();
+    Label(((x ^ (x >> 32)) as u32) & 0x7FFF_FFFF)
+}
 
 fn mix(sig: u64, word: u64) -> u64 {
     (sig ^ word).wrapping_mul(0x0000_0100_0000_01B3).rotate_left(5)
@@ -71,6 +86,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             limit,
             path: Vec::new(),
             expansion,
+            outcome_keys: OutcomeKeys::Label,
             expanded: false,
             slot: Vec::new(),
             keys: Vec::new(),
@@ -107,6 +123,12 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             .iter()
             .map(|i| self.tree.id_of(i).and_then(|id| by_id.get(&id).copied()).unwrap_or((0.0, 0)))
             .collect()
+    }
+
+    /// The same search, keying command outcomes by `keys`.
+    pub fn with_outcome_keys(mut self, keys: OutcomeKeys) -> Self {
+        self.outcome_keys = keys;
+        self
     }
 
     /// Whether this rollout may add a node: always when expanding every
@@ -268,15 +290,19 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         self.first.get_or_insert(First::Command);
         self.deeper()?;
         let s = domain.model(command, state, &mut self.rng);
+        let key = match self.outcome_keys {
+            OutcomeKeys::Label => s.label,
+            OutcomeKeys::State => state_key(s.label, state),
+        };
         let node = self.cursor;
         if node != NONE {
-            self.cursor = match self.tree.find_label(node, s.label) {
+            self.cursor = match self.tree.find_label(node, key) {
                 Some(e) => e,
-                None if self.may_expand() => self.tree.add_label(node, s.label).unwrap_or(NONE),
+                None if self.may_expand() => self.tree.add_label(node, key).unwrap_or(NONE),
                 None => NONE,
             };
         }
-        self.signature = mix(self.signature, 0x8000_0000 | s.label.0 as u64);
+        self.signature = mix(self.signature, 0x8000_0000 | key.0 as u64);
         Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
     }
 }
