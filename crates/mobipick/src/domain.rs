@@ -455,12 +455,13 @@ impl Mobipick {
         read: Option<ObjId>,
         rng: &mut Rng,
     ) {
-        // Nothing to find or learn where the belief puts no chance.
-        let open = |o: ObjId| belief::chance_on(s, o, tb) > 0.0;
-        let objects: ObjSet = Self::loose(s).filter(|&o| Some(o) != read && open(o)).collect();
         let look = self.look(s, tb, pan, lift);
-        for o in objects.iter() {
+        for o in Self::loose(s).filter(|&o| Some(o) != read).collect::<ObjSet>().iter() {
+            // Nothing to find or learn where the belief puts no chance.
             let chance = belief::chance_on(s, o, tb);
+            if chance <= 0.0 {
+                continue;
+            }
             let pd = self.table_detect(s, o, tb, &look);
             let p = chance * pd;
             if p <= 0.0 {

@@ -40,8 +40,7 @@ impl Memo {
         // Bit 0 holds the answer; bit 1 is set so that no tag is 0 (empty).
         let h = hash(key);
         let tag = (h & !1) | 2;
-        // The pair of slots: keys that share one share both.
-        let i = (mix(h ^ SLOT_SALT) >> 52) as usize & (SLOTS - 2);
+        let i = pair(h);
         let (first, second) = (&self.slots[i], &self.slots[i + 1]);
         let entry = first.load(Ordering::Relaxed);
         if entry & !1 == tag {
@@ -58,6 +57,12 @@ impl Memo {
         first.store(tag | u64::from(answer), Ordering::Relaxed);
         answer
     }
+}
+
+/// The first of the two slots of the key hashed to `h`: keys that share
+/// one share both.
+fn pair(h: u64) -> usize {
+    (mix(h ^ SLOT_SALT) >> 52) as usize & (SLOTS - 2)
 }
 
 /// Mixed into the hash before choosing a slot, so that the slot index and
@@ -116,8 +121,8 @@ mod tests {
         // Find two keys whose slot pair is the same, then use them in turn.
         let m = Memo::new();
         let key = |k: u64| -> Key { [k, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7] };
-        let pair = |k: u64| (mix(hash(&key(k)) ^ SLOT_SALT) >> 52) as usize & (SLOTS - 2);
-        let b = (1..100_000).find(|&k| pair(k) == pair(0)).expect("a pair is shared");
+        let of = |k: u64| pair(hash(&key(k)));
+        let b = (1..100_000).find(|&k| of(k) == of(0)).expect("a pair is shared");
         let calls = std::cell::Cell::new(0);
         for _ in 0..10 {
             for k in [0, b] {

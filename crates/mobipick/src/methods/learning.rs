@@ -58,9 +58,9 @@ impl Doubt {
     }
 }
 
-/// Source tables worth a visit: a tool seen there and in no doubt; or, unless the robot chose to leave the table and nothing was
-/// seen there since, a tool looked for in vain or a chance that a
-/// perception finds one. Each leaving is a planner choice, and only new
+/// Source tables worth a visit: a tool seen there and in no doubt; or,
+/// unless the robot chose to leave the table and nothing was seen there
+/// since, a tool in doubt or a chance that a perception finds one. Each leaving is a planner choice, and only new
 /// evidence re-opens a table, so the search ends.
 fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
     let left = s.left & (1 << tb.0) != 0;
@@ -273,7 +273,7 @@ fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     Ok(())
 }
 
-/// Whether some source table holds a tool located and not looked for in vain.
+/// Whether some source table holds a tool located and in no doubt.
 fn fresh_somewhere(s: &State, doubt: Doubt) -> bool {
     let fresh = |tb: TableId| s.collectable(tb).any(|o| !doubt.of(s, o));
     s.table_ids().filter(|&tb| tb != s.target).any(fresh)
