@@ -173,8 +173,14 @@ pub struct PlannerSpec {
     pub rollouts: u32,
     /// Depth limit.
     pub depth: u32,
-    /// UCB exploration constant.
+    /// UCB exploration constant, on the scale `ucb` puts Q on: utility
+    /// units for `raw`, the utility range seen for `normalised` (where
+    /// [`upom::NORMALISED_EXPLORATION`], sqrt 2, is the textbook value).
     pub exploration: f64,
+    /// How Q enters UCB: `raw` (the reference: C must match the utility
+    /// scale) or `normalised` (Q mapped into [0, 1] by the range of the
+    /// utilities the search has seen: C needs no tuning per domain).
+    pub ucb: upom::Ucb,
     /// Parallel workers (at most [`upom::MAX_WORKERS`]).
     pub workers: usize,
     /// Per-decision planning deadline, wall-clock seconds: the planner
@@ -196,6 +202,7 @@ impl Default for PlannerSpec {
             rollouts: 100,
             depth: 250,
             exploration: 2.0,
+            ucb: upom::Ucb::Raw,
             workers: 1,
             deadline_s: None,
             simulate_retries: true,

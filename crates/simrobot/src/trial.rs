@@ -106,6 +106,7 @@ pub fn planner_settings(sc: &Scenario, opts: &RunOptions) -> upom::Settings {
         rollouts: Some(opts.rollouts.unwrap_or(sc.planner.rollouts)),
         depth: sc.planner.depth,
         exploration: sc.planner.exploration,
+        ucb: sc.planner.ucb,
         workers: opts.workers.unwrap_or(sc.planner.workers),
         deadline_s: opts.deadline_s.or(sc.planner.deadline_s),
         record_rollouts: opts.record_rollouts,

@@ -11,7 +11,9 @@
 //! running mean of whole-rollout utilities at every task node on the path;
 //! statistics keyed by tree path (instances at task nodes, outcome labels at
 //! command nodes); a depth limit from the decision point with a per-task
-//! heuristic at the cut-off.
+//! heuristic at the cut-off. [`Settings::ucb`] can instead normalise Q by
+//! the range of utilities seen ([`Ucb::Normalised`]), so that the
+//! exploration constant needs no tuning to a domain's utility scale.
 //!
 //! A decision read from a file goes through [`Decision::load_for`] (or
 //! [`Decision::parse_for`]): it is parsed (errors give line, column and JSON
@@ -34,8 +36,11 @@ pub use plan::{
     plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
 };
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
-pub use settings::{Expansion, OutcomeKeys, Settings, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS};
-pub use sim::ucb;
+pub use settings::{
+    Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
+    NORMALISED_EXPLORATION,
+};
+pub use sim::{ucb, ucb_normalised};
 
 use thiserror::Error;
 

@@ -257,7 +257,8 @@ fn work<D: Domain>(
         settings.max_tree_nodes,
         settings.expansion,
     )
-    .with_outcome_keys(settings.outcome_keys);
+    .with_outcome_keys(settings.outcome_keys)
+    .with_ucb(settings.ucb);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
             .step_budget(settings.step_budget);

@@ -23,7 +23,10 @@ pub struct Settings {
     pub rollouts: Option<u32>,
     /// Wall-clock budget per call in seconds; on it the best so far is returned.
     pub deadline_s: Option<f64>,
-    /// UCB1 exploration constant C (the reference uses 2, Q not normalised).
+    /// UCB1 exploration constant C, on the scale [`Settings::ucb`] puts Q
+    /// on: utility units for [`Ucb::Raw`] (the reference uses 2), the
+    /// search's utility range for [`Ucb::Normalised`] (see
+    /// [`Ucb::default_exploration`]).
     pub exploration: f64,
     /// Depth limit over tasks and commands, counted from the decision point.
     pub depth: u32,
@@ -48,6 +51,43 @@ pub struct Settings {
     pub expansion: Expansion,
     /// What tells a command's sampled outcomes apart in the tree.
     pub outcome_keys: OutcomeKeys,
+    /// How Q enters UCB1 at a task node: as it is, or scaled by the utility
+    /// range seen.
+    pub ucb: Ucb,
+}
+
+/// The exploration constant [`Ucb::Normalised`] is meant to be used with:
+/// UCB1's own `sqrt(2)` for rewards in [0, 1] (Auer et al. 2002; UCT's
+/// `2 C_p` with `C_p = 1/sqrt(2)`).
+pub const NORMALISED_EXPLORATION: f64 = std::f64::consts::SQRT_2;
+
+/// How a task node's Q values enter UCB1 `Q_i + C sqrt(ln N / n_i)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ucb {
+    /// Q as it is, in utility units (the reference): C must be tuned to
+    /// each domain's utility scale.
+    #[default]
+    Raw,
+    /// Q mapped into [0, 1] by the lowest and highest rollout utility this
+    /// worker's search has seen so far: `(Q - min) / (max - min)`. Any
+    /// positive scaling or shift of the utility leaves every choice as it
+    /// was, so one C (such as [`NORMALISED_EXPLORATION`]) suits every
+    /// domain. While every utility seen is the same, Q carries no
+    /// information and the rule explores as UCB1 with C does.
+    Normalised,
+}
+
+impl Ucb {
+    /// The exploration constant this rule is meant to be used with: the
+    /// reference's 2 for [`Ucb::Raw`] (tune it to the utility), and
+    /// [`NORMALISED_EXPLORATION`] for [`Ucb::Normalised`].
+    pub fn default_exploration(self) -> f64 {
+        match self {
+            Ucb::Raw => 2.0,
+            Ucb::Normalised => NORMALISED_EXPLORATION,
+        }
+    }
 }
 
 /// What keys a command's children in the search tree.
@@ -84,7 +124,7 @@ impl Default for Settings {
         Settings {
             rollouts: Some(100),
             deadline_s: None,
-            exploration: 2.0,
+            exploration: Ucb::Raw.default_exploration(),
             depth: 50,
             step_budget: 100_000,
             simulate_retries: false,
@@ -94,6 +134,7 @@ impl Default for Settings {
             max_tree_nodes: 4_000_000,
             expansion: Expansion::All,
             outcome_keys: OutcomeKeys::Label,
+            ucb: Ucb::Raw,
         }
     }
 }
@@ -102,6 +143,14 @@ impl Settings {
     /// These settings with `n` rollouts.
     pub fn with_rollouts(mut self, n: u32) -> Self {
         self.rollouts = Some(n);
+        self
+    }
+
+    /// These settings with UCB rule `ucb` at its own default constant
+    /// ([`Ucb::default_exploration`]).
+    pub fn with_ucb(mut self, ucb: Ucb) -> Self {
+        self.ucb = ucb;
+        self.exploration = ucb.default_exploration();
         self
     }
 

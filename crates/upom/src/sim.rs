@@ -1,7 +1,7 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
-use crate::settings::{Expansion, OutcomeKeys};
+use crate::settings::{Expansion, OutcomeKeys, Ucb};
 use crate::tree::{Tree, NONE};
 use opmodel::{AbortKind, Domain, Executed, Instance, Label, Live, MethodInstance, Rng, Seconds};
 use std::hash::Hasher;
@@ -33,6 +33,11 @@ pub(crate) struct Sim<P> {
     path: Vec<u32>,
     expansion: Expansion,
     outcome_keys: OutcomeKeys,
+    ucb: Ucb,
+    /// Lowest and highest rollout utility so far (`+inf`, `-inf` before
+    /// the first): the range [`Ucb::Normalised`] maps Q by.
+    lo: f64,
+    hi: f64,
     expanded: bool,
     /// The candidate index of each interned instance id at this choice
     /// (`NONE` for the others), filled and emptied by `match_by_id`.
@@ -87,6 +92,9 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             path: Vec::new(),
             expansion,
             outcome_keys: OutcomeKeys::Label,
+            ucb: Ucb::Raw,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
             expanded: false,
             slot: Vec::new(),
             keys: Vec::new(),
@@ -97,6 +105,13 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
 
     /// End a rollout: average its utility into every choice on its path.
     pub fn finish(&mut self, utility: f64) {
+        // A NaN compares false both ways and leaves the range as it was.
+        if utility < self.lo {
+            self.lo = utility;
+        }
+        if utility > self.hi {
+            self.hi = utility;
+        }
         for &e in &self.path {
             self.tree.back_up(e, utility);
         }
@@ -129,6 +144,48 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     pub fn with_outcome_keys(mut self, keys: OutcomeKeys) -> Self {
         self.outcome_keys = keys;
         self
+    }
+
+    /// The same search, with UCB rule `ucb`.
+    pub fn with_ucb(mut self, ucb: Ucb) -> Self {
+        self.ucb = ucb;
+        self
+    }
+
+    /// The constant raw UCB1 uses now. Normalised UCB1,
+    /// `(Q - lo) / (hi - lo) + C sqrt(ln N / n)`, is raw UCB1 with
+    /// `C (hi - lo)` scaled by `1 / (hi - lo)` and shifted by `lo`, which
+    /// keeps its argmax: so the hot loop stays the raw one and the rule
+    /// costs one multiplication per choice. An empty or zero range (every
+    /// utility so far the same, so every Q is too) leaves C as it is, as
+    /// does an infinite one.
+    fn exploration_now(&self) -> f64 {
+        match self.ucb {
+            Ucb::Raw => self.exploration,
+            Ucb::Normalised => {
+                let span = self.hi - self.lo;
+                if span > 0.0 && span.is_finite() {
+                    self.exploration * span
+                } else {
+                    self.exploration
+                }
+            }
+        }
+    }
+
+    /// The UCB1 pick among the children in `map` (all tried, `total`
+    /// visits between them) with constant `c`; the first of equals wins.
+    fn ucb_pick(&self, c: f64, total: u64) -> usize {
+        let mut best = (0, f64::NEG_INFINITY);
+        let ln_total = (total as f64).ln();
+        for (i, &e) in self.map.iter().enumerate() {
+            let edge = self.tree.get(e);
+            let v = ucb_ln(edge.q, edge.n, ln_total, c);
+            if v > best.1 {
+                best = (i, v);
+            }
+        }
+        best.0
     }
 
     /// Whether this rollout may add a node: always when expanding every
@@ -199,6 +256,16 @@ pub fn ucb(q: f64, n: u32, total: u64, c: f64) -> f64 {
     ucb_ln(q, n, (total as f64).ln(), c)
 }
 
+/// Normalised UCB1: Q mapped into [0, 1] by the utility range `[lo, hi]`,
+/// `(Q_i - lo) / (hi - lo) + C * sqrt(ln N / n_i)`; with `hi <= lo` every
+/// Q counts as 0. The planner makes the same choices without computing it
+/// (see [`crate::Ucb::Normalised`]).
+pub fn ucb_normalised(q: f64, n: u32, total: u64, c: f64, lo: f64, hi: f64) -> f64 {
+    let span = hi - lo;
+    let q01 = if span > 0.0 { (q - lo) / span } else { 0.0 };
+    ucb(q01, n, total, c)
+}
+
 /// [`ucb`] with `ln N` computed once per choice.
 fn ucb_ln(q: f64, n: u32, ln_total: f64, c: f64) -> f64 {
     q + c * (ln_total / n as f64).sqrt()
@@ -251,16 +318,7 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         } else if !self.untried.is_empty() {
             self.untried[self.rng.below(self.untried.len())]
         } else {
-            let mut best = (0, f64::NEG_INFINITY);
-            let ln_total = (total as f64).ln();
-            for (i, &e) in self.map.iter().enumerate() {
-                let edge = self.tree.get(e);
-                let v = ucb_ln(edge.q, edge.n, ln_total, self.exploration);
-                if v > best.1 {
-                    best = (i, v);
-                }
-            }
-            best.0
+            self.ucb_pick(self.exploration_now(), total)
         };
         if node == 0 {
             self.root_pick = Some(pick);
@@ -310,10 +368,109 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::settings::NORMALISED_EXPLORATION as NORMALISED;
     use opmodel::MethodId;
 
     fn inst(p: u8) -> MethodInstance<u8> {
         MethodInstance { method: MethodId(0), params: p }
+    }
+
+    /// A root with one child per `(q, n)`, every child tried, the search
+    /// having seen utilities in `[lo, hi]`; the rule's pick among them.
+    fn pick(stats: &[(f64, u32)], ucb: Ucb, c: f64, lo: f64, hi: f64) -> usize {
+        let mut sim =
+            Sim::<u8>::new(Rng::seed(1), 10, c, false, None, 100, Expansion::All).with_ucb(ucb);
+        for (i, &(q, n)) in stats.iter().enumerate() {
+            let e = sim.tree.add_instance(0, &inst(i as u8), i).expect("room");
+            sim.tree.set_stats(e, q, n);
+            sim.map.push(e);
+        }
+        sim.finish(lo);
+        sim.finish(hi);
+        let total = stats.iter().map(|&(_, n)| n as u64).sum();
+        sim.ucb_pick(sim.exploration_now(), total)
+    }
+
+    /// Random choices: 2 to 6 children, Q within `[lo, hi]`, 1 to 40 visits.
+    fn cases(seed: u64, lo: f64, hi: f64) -> Vec<Vec<(f64, u32)>> {
+        let mut rng = Rng::seed(seed);
+        (0..2000)
+            .map(|_| {
+                let k = 2 + rng.below(5);
+                (0..k).map(|_| (rng.uniform(lo, hi), 1 + rng.below(40) as u32)).collect()
+            })
+            .collect()
+    }
+
+    fn scaled(stats: &[(f64, u32)], by: f64) -> Vec<(f64, u32)> {
+        stats.iter().map(|&(q, n)| (q * by, n)).collect()
+    }
+
+    #[test]
+    fn normalised_on_a_unit_range_picks_as_raw_and_on_any_range_as_raw_with_c_scaled() {
+        for stats in cases(3, 0.0, 1.0) {
+            let raw = pick(&stats, Ucb::Raw, 0.7, 0.0, 1.0);
+            assert_eq!(pick(&stats, Ucb::Normalised, 0.7, 0.0, 1.0), raw, "{stats:?}");
+        }
+        // Utilities in [-50, 250]: normalised C is raw C times the range.
+        for stats in cases(4, -50.0, 250.0) {
+            let raw = pick(&stats, Ucb::Raw, 0.7 * 300.0, -50.0, 250.0);
+            assert_eq!(pick(&stats, Ucb::Normalised, 0.7, -50.0, 250.0), raw, "{stats:?}");
+        }
+    }
+
+    #[test]
+    fn the_pick_is_the_argmax_of_ucb_normalised() {
+        for (lo, hi) in [(0.0, 1.0), (3.0, 47.5), (-1e4, -2.0)] {
+            for stats in cases(5, lo, hi) {
+                let total: u64 = stats.iter().map(|&(_, n)| n as u64).sum();
+                let v: Vec<f64> = stats
+                    .iter()
+                    .map(|&(q, n)| ucb_normalised(q, n, total, NORMALISED, lo, hi))
+                    .collect();
+                let got = pick(&stats, Ucb::Normalised, NORMALISED, lo, hi);
+                let best = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                // Up to rounding: the two forms may order near-ties apart.
+                assert!(best - v[got] <= 1e-12, "{stats:?}: picked {got}, values {v:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn scaling_every_utility_by_1000_leaves_normalised_choices_and_changes_raw_ones() {
+        let mut raw_changed = 0;
+        for stats in cases(6, 0.0, 1.0) {
+            let big = scaled(&stats, 1000.0);
+            assert_eq!(
+                pick(&big, Ucb::Normalised, NORMALISED, 0.0, 1000.0),
+                pick(&stats, Ucb::Normalised, NORMALISED, 0.0, 1.0),
+                "{stats:?}"
+            );
+            if pick(&big, Ucb::Raw, NORMALISED, 0.0, 1000.0)
+                != pick(&stats, Ucb::Raw, NORMALISED, 0.0, 1.0)
+            {
+                raw_changed += 1;
+            }
+        }
+        // At Q's scale raw UCB1 explores; 1000 times larger Q, it is greedy.
+        assert!(raw_changed > 200, "raw changed {raw_changed} of 2000 choices");
+    }
+
+    #[test]
+    fn a_zero_range_explores_the_least_visited_child() {
+        let stats = [(7.0, 5), (7.0, 2), (7.0, 9)];
+        assert_eq!(pick(&stats, Ucb::Normalised, NORMALISED, 7.0, 7.0), 1);
+        assert_eq!(pick(&stats, Ucb::Raw, 2.0, 7.0, 7.0), 1);
+    }
+
+    #[test]
+    fn raw_is_the_reference_rule_whatever_the_utilities_seen() {
+        // Q 0.5 visited 10 times beats Q 0.6 visited 40 times at C = 2.
+        let stats = [(0.6, 40), (0.5, 10)];
+        assert!(ucb(0.5, 10, 50, 2.0) > ucb(0.6, 40, 50, 2.0));
+        assert_eq!(pick(&stats, Ucb::Raw, 2.0, 0.0, 1.0), 1);
+        assert_eq!(pick(&stats, Ucb::Raw, 2.0, 0.0, 1e6), 1, "the range is not read");
+        assert_eq!(pick(&stats, Ucb::Raw, 0.0, 0.0, 1.0), 0, "C = 0 is greedy");
     }
 
     #[test]

@@ -199,6 +199,15 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         self.add(node, LABEL_BIT | (label.0 & !LABEL_BIT))
     }
 
+    #[cfg(test)]
+    /// Set the statistics of the edge into `node` (for tests of the rules
+    /// that read them).
+    pub fn set_stats(&mut self, node: u32, q: f64, n: u32) {
+        let e = self.get_mut(node);
+        e.q = q;
+        e.n = n;
+    }
+
     /// Average `utility` into the edge into `node` (a running mean).
     pub fn back_up(&mut self, node: u32, utility: f64) {
         let e = self.get_mut(node);

@@ -497,3 +497,35 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Scenario, ScenarioError};
+
+    const TRIAL_1_1: &str = include_str!("../../../../scenarios/1.1-box-used.toml");
+
+    /// Trial 1.1 with `line` added at the top of its `[planner]` section.
+    fn with_planner_line(line: &str) -> String {
+        assert!(TRIAL_1_1.contains("\n[planner]\n"), "trial 1.1 has a planner section");
+        TRIAL_1_1.replacen("\n[planner]\n", &format!("\n[planner]\n{line}\n"), 1)
+    }
+
+    #[test]
+    fn the_ucb_rule_is_raw_unless_the_file_names_another() {
+        let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
+        assert_eq!((sc.planner.ucb, sc.planner.exploration), (upom::Ucb::Raw, 15.0));
+        let text = with_planner_line(r#"ucb = "normalised""#);
+        let sc = Scenario::parse("1.1.toml", &text).expect("a named rule parses");
+        assert_eq!(sc.planner.ucb, upom::Ucb::Normalised);
+        let text = with_planner_line(r#"ucb = "normalized""#);
+        let err = Scenario::parse("1.1.toml", &text).expect_err("only the two names");
+        let line = text.lines().position(|l| l.starts_with("ucb")).map(|i| i + 1);
+        match &err {
+            ScenarioError::Parse { line: at, message, .. } => {
+                assert_eq!(Some(*at), line, "{err}");
+                assert!(message.contains("raw") && message.contains("normalised"), "{err}");
+            }
+            other => panic!("not a parse error: {other}"),
+        }
+    }
+}
