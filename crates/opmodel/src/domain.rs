@@ -3,6 +3,7 @@
 
 use crate::check::Invalid;
 use crate::context::{Context, Outcome};
+use crate::outcomes::Branch;
 use crate::rng::Rng;
 use crate::time::Cost;
 use serde::de::DeserializeOwned;
@@ -37,6 +38,23 @@ pub trait Domain: Send + Sync + Sized + 'static {
     /// The planner's model of a command: check its preconditions on `state`,
     /// sample an outcome, apply its effects and say what it cost.
     fn model(&self, command: &Self::Command, state: &mut Self::State, rng: &mut Rng) -> Sampled;
+
+    /// Every outcome [`Domain::model`] can sample for `command` in `state`,
+    /// each with its probability and the state it leaves, if the model's
+    /// draws are discrete and few: what the exact optimum of a small
+    /// decision is computed from (`upom::exact`), by expectation instead of
+    /// sampling. The list must be exactly the model's distribution (the
+    /// same outcomes, costs, labels and states, probabilities in [0, 1]
+    /// adding up to 1: [`crate::outcomes::checked`] checks the sum and
+    /// [`crate::outcomes::check_against_model`] the agreement). The default,
+    /// `None`, says the command cannot be enumerated (a continuous draw).
+    fn outcomes(
+        &self,
+        _command: &Self::Command,
+        _state: &Self::State,
+    ) -> Option<Vec<Branch<Self::State>>> {
+        None
+    }
 
     /// Reward earned by a command that ended (`ok` or not) in state `after`
     /// (e.g. an object put on the target table); the same function serves

@@ -3,7 +3,9 @@
 //! This room is for what a robot's skills *are*: a [`Domain`] with typed
 //! tasks, commands, state and method parameters; its refinement
 //! [`Method`]s in the paper's four parts (task, pre, body, params); command
-//! models for the planner ([`Domain::model`]); the [`Context`] a body calls;
+//! models for the planner ([`Domain::model`], and where they are discrete
+//! their enumeration with probabilities, [`Domain::outcomes`], checked by
+//! [`outcomes`]); the [`Context`] a body calls;
 //! [`Utility`] functions; the [`Record`] of what a root task did; and the
 //! [`Runner`] that executes bodies, replaying a record up to its frontier and
 //! handing everything after it to a [`Live`] driver.
@@ -240,6 +242,7 @@ pub mod domain;
 mod enumerate;
 pub mod fxhash;
 pub mod live;
+pub mod outcomes;
 pub mod record;
 pub mod refinement;
 pub mod rng;
@@ -254,6 +257,7 @@ pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
 pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
+pub use outcomes::{Branch, OutcomesError};
 pub use record::{CommandRecord, Entry, Record};
 pub use refinement::{open_tasks, refinement_tree, render_text, AttemptNode, Step, TaskNode};
 pub use rng::Rng;

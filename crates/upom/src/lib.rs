@@ -22,9 +22,15 @@
 //! instance, command and state, finite times, and a replay of the record),
 //! so that no id out of range or impossible value reaches a body.
 //!
+//! On decisions small enough to enumerate (commands that list their
+//! outcomes, [`opmodel::Domain::outcomes`]), [`exact::best`] computes every
+//! candidate's exact value by expectation, and [`exact::regret`] how much
+//! a planner answer gives away.
+//!
 //! It must not know about the actor, robots, queues or any concrete domain.
 
 mod decision;
+pub mod exact;
 mod plan;
 mod pool;
 mod settings;
