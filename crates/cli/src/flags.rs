@@ -48,7 +48,17 @@ pub const FLAG_RANGES: &[FieldRange] = &[
         max: Bound::Closed(MAX_JOBS as f64),
         unit: "runs",
     },
+    FieldRange {
+        field: "--speed",
+        kind: Kind::Real,
+        min: Bound::Closed(0.01),
+        max: Bound::Closed(MAX_SPEED),
+        unit: "simulated s per s",
+    },
 ];
+
+/// The fastest live view: beyond it pacing makes no difference.
+pub const MAX_SPEED: f64 = 1e6;
 
 /// Check a flag's value against its listed range.
 pub fn check(flag: &str, value: f64) -> Result<(), BadInput> {

@@ -1,8 +1,11 @@
 //! `--log FILE` and `--mcap FILE`: the run's JSON-lines log and its MCAP
-//! export, with Mobipick's pose and object-estimate channels.
+//! export, with Mobipick's pose and object-estimate channels and the
+//! Foxglove scene, frames, log and utility (with the simulator's truth).
 
 use anyhow::{Context, Result};
 use mobipick::{Mobipick, ObjectClass, Scenario, State};
+use mobipick_foxglove::{LineFeed, Truth, TruthLog};
+use rae::Platform;
 use runlog::{JsonlFile, LogError, McapWriter, RunHeader, Spill, StateChannel};
 use serde_json::{json, Value};
 use simrobot::{RunOptions, SimActor, TrialRun};
@@ -49,18 +52,31 @@ impl LogFiles {
         let channels = channels(sc);
         let out = self.open(&channels)?;
         let mut spill = Spill::new().context("logging the run")?;
-        let run = TrialRun::streamed(sc, opts, observe, &mut |k, records| spill.push(k, &records))?;
-        out.write(sc, opts, &run, Some(&mut spill))?;
+        let mut truth = TruthLog::default();
+        let mut observe = |actor: &SimActor<'_>| {
+            note_truth(&mut truth, actor);
+            observe(actor);
+        };
+        let run =
+            TrialRun::streamed(sc, opts, &mut observe, &mut |k, records| spill.push(k, &records))?;
+        out.write(sc, opts, &run, Some(&mut spill), Some(&truth))?;
         Ok(run)
     }
 
-    /// Write the logs of a finished run whose report holds its rollouts.
-    pub fn write(&self, sc: &Scenario, opts: &RunOptions, run: &TrialRun) -> Result<()> {
+    /// Write the logs of a finished run whose report holds its rollouts,
+    /// with the truth noted during it.
+    pub fn write(
+        &self,
+        sc: &Scenario,
+        opts: &RunOptions,
+        run: &TrialRun,
+        truth: Option<&TruthLog>,
+    ) -> Result<()> {
         if !self.any() {
             return Ok(());
         }
         let channels = channels(sc);
-        self.open(&channels)?.write(sc, opts, run, None)
+        self.open(&channels)?.write(sc, opts, run, None, truth)
     }
 
     /// Create the files asked for.
@@ -70,7 +86,8 @@ impl LogFiles {
             Some(path) => {
                 let file = File::create(path)
                     .map_err(|cause| LogError::File { path: path.clone(), cause })?;
-                Some((path.clone(), McapWriter::new(BufWriter::new(file), channels)?))
+                let raw = mobipick_foxglove::raw_channels();
+                Some((path.clone(), McapWriter::with_raw(BufWriter::new(file), channels, raw)?))
             }
             None => None,
         };
@@ -92,6 +109,7 @@ impl Outputs<'_> {
         opts: &RunOptions,
         run: &TrialRun,
         spill: Option<&mut Spill>,
+        truth: Option<&TruthLog>,
     ) -> Result<()> {
         let header = RunHeader {
             trial: sc.trial.clone(),
@@ -102,17 +120,35 @@ impl Outputs<'_> {
         };
         // Whether a failure was the MCAP writer's, so that the message names its file.
         let mut writing_mcap = false;
+        let mut feed = LineFeed::new(sc, truth);
+        let mut scratch = Vec::new();
+        // The scene's own errors (a payload that is not Mobipick's) stop the
+        // stream with the first, kept here: the stream's error type is the log's.
+        let mut scene_error = None;
         let streamed = runlog::for_each_line(&header, &run.report, spill, &mut |line| {
             if let Some(f) = &mut self.jsonl {
                 f.write(&line)?;
             }
             if let Some((_, m)) = &mut self.mcap {
                 writing_mcap = true;
-                m.write(&line)?;
+                match mobipick_foxglove::write_line(m, &mut feed, &line, &mut scratch) {
+                    Ok(()) => {}
+                    Err(mobipick_foxglove::ViewError::Log(e)) => return Err(e),
+                    Err(e) => {
+                        scene_error = Some(e);
+                        return Err(LogError::Report("the Foxglove scene".into()));
+                    }
+                }
                 writing_mcap = false;
             }
             Ok(())
         });
+        if let Some(e) = scene_error {
+            let path = self.mcap.as_ref().map(|(p, _)| p.display().to_string());
+            return Err(
+                anyhow::Error::new(e).context(format!("writing {}", path.unwrap_or_default()))
+            );
+        }
         let mcap_path = self.mcap.as_ref().map(|(p, _)| p.display().to_string());
         let mcap_context = || format!("writing {}", mcap_path.as_deref().unwrap_or_default());
         match streamed {
@@ -127,6 +163,11 @@ impl Outputs<'_> {
         }
         Ok(())
     }
+}
+
+/// Note the simulator's truth after an actor step.
+pub fn note_truth(log: &mut TruthLog, actor: &SimActor<'_>) {
+    log.note(actor.platform().now().0, Truth::of(&actor.platform().world));
 }
 
 /// `/robot/pose` (the believed base pose) and `/objects/estimates` (the

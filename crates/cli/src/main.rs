@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod foxglove;
 mod live;
 mod logs;
 mod paper;
@@ -10,6 +11,7 @@ mod sweep;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mobipick::Scenario;
+use rae::Platform;
 use rae_cli::exit::BadInput;
 use rae_cli::{flags, outln};
 use simrobot::{Chooser, RunOptions, TrialResult};
@@ -226,6 +228,8 @@ enum Cmd {
         /// s (default: the configuration's, 10; 0: do not wait).
         #[arg(long, value_name = "SECONDS")]
         wait_robot: Option<f64>,
+        #[command(flatten)]
+        fox: foxglove::FoxgloveArgs,
     },
     /// The simulated Mobipick as a ROS 2 node: serves every command of the
     /// scenario's domain (drives as nav2 NavigateToPose, the rest as
@@ -348,9 +352,12 @@ fn run(cli: Cli) -> Result<()> {
                 let logs = logfiles.for_trial(&sc.trial);
                 let run = if report.is_some() {
                     // The report's heatmap needs the rollouts in the report.
-                    let run = simrobot::run(&sc, &opts)
-                        .with_context(|| format!("running {}", f.display()))?;
-                    logs.write(&sc, &opts, &run)
+                    let mut truth = mobipick_foxglove::TruthLog::default();
+                    let run = simrobot::run_observed(&sc, &opts, &mut |a| {
+                        logs::note_truth(&mut truth, a)
+                    })
+                    .with_context(|| format!("running {}", f.display()))?;
+                    logs.write(&sc, &opts, &run, Some(&truth))
                         .with_context(|| format!("logging {}", f.display()))?;
                     run
                 } else {
@@ -554,18 +561,29 @@ fn run(cli: Cli) -> Result<()> {
             let sc = load_scenario(&file, &opts)?;
             ros2cmd::serve(&sc, &opts, &ros, wait_robot, max_goals)?;
         }
-        Cmd::Run { file, run: args, json, ros, wait_robot, .. } if ros.ros2 => {
+        Cmd::Run { file, run: args, json, ros, wait_robot, fox, .. } if ros.ros2 => {
             check_wait(wait_robot)?;
+            fox.check()?;
             let opts = args.options(false)?;
             let sc = load_scenario(&file, &opts)?;
-            let result = ros2cmd::run(&sc, &opts, &ros, wait_robot)?;
+            let mut live = foxglove::Live::start(&fox, &sc)?;
+            // The robot's truth is in its own process: the scene shows the belief.
+            let result = ros2cmd::run(&sc, &opts, &ros, wait_robot, &mut |report, s, now, u| {
+                if let Some(l) = &mut live {
+                    l.observe(report, s, now, u, None);
+                }
+            })?;
+            if let Some(l) = live {
+                l.stop();
+            }
             if json {
                 outln!("{}", serde_json::to_string_pretty(&result)?)?;
             } else {
                 print_table(&[result])?;
             }
         }
-        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, .. } => {
+        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, fox, .. } => {
+            fox.check()?;
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
@@ -573,11 +591,27 @@ fn run(cli: Cli) -> Result<()> {
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
             let mut closed = None;
+            let mut fox = foxglove::Live::start(&fox, &sc)?;
             let run = logfiles.run(&sc, &opts, &mut |actor| {
                 if live && closed.is_none() {
                     closed = view.update(actor, &domain).err();
                 }
+                if let Some(f) = &mut fox {
+                    let truth = mobipick_foxglove::Truth::of(&actor.platform().world);
+                    let roots = actor.report().roots.len();
+                    let u = (0..roots).map(|r| actor.utility_so_far(r)).sum();
+                    f.observe(
+                        actor.report(),
+                        actor.state(),
+                        actor.platform().now().0,
+                        u,
+                        Some(&truth),
+                    );
+                }
             })?;
+            if let Some(f) = fox {
+                f.stop();
+            }
             if let Some(e) = closed {
                 return Err(e);
             }

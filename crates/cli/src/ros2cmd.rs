@@ -163,12 +163,17 @@ pub fn serve(
     Ok(())
 }
 
+/// Shown the run after each step: the report, the belief, the robot's
+/// clock and the utility so far.
+pub type Observer<'a> = dyn FnMut(&RunReport<Mobipick>, &State, f64, f64) + 'a;
+
 /// `rae run SCENARIO --ros2`: the trial's root task on a robot already serving.
 pub fn run(
     sc: &Scenario,
     opts: &RunOptions,
     ros: &RosArgs,
     wait_robot: Option<f64>,
+    observe: &mut Observer<'_>,
 ) -> Result<TrialResult> {
     let cfg = ros.config()?;
     let domain = sc.domain();
@@ -178,7 +183,20 @@ pub fn run(
     let mut actor = Actor::new(&domain, sc.utility(), settings, platform, domain.initial_state())?;
     let start = actor.platform().now();
     actor.submit(Task::CollectAllObjs(domain.robot));
-    while actor.step()? {}
+    // On the robot's clock, as the report's times are.
+    let mut look = |a: &Actor<'_, Mobipick, Ros2Platform<Mobipick, MobipickBindings>>| {
+        let u = (0..a.report().roots.len()).map(|r| a.utility_so_far(r)).sum();
+        observe(a.report(), a.state(), a.platform().now().0, u);
+    };
+    look(&actor);
+    // Observed after every step, the last too: it ends the root task.
+    loop {
+        let more = actor.step()?;
+        look(&actor);
+        if !more {
+            break;
+        }
+    }
     let acting_s = (actor.platform().now() - start).0;
     let state = actor.state().clone();
     Ok(summarise(sc, seed, actor.report(), &state, acting_s))

@@ -284,6 +284,14 @@ fn every_flag_is_walked_at_both_ends() {
         let args = |v: &str| -> Vec<String> {
             match r.field {
                 "--seeds" | "--jobs" => vec!["sweep".into(), "--dir".into(), empty_s.clone()],
+                // Checked before the modes are: an unknown mode shows it passed.
+                "--scenarios" => vec!["eval".into(), "--modes=none".into()],
+                // Checked before the scenario is read: a missing file shows it passed.
+                "--speed" => vec![
+                    "run".into(),
+                    "no-such-scenario.toml".into(),
+                    "--foxglove=127.0.0.1:0".into(),
+                ],
                 _ => vec!["check".into(), "scenarios/1.1-box-used.toml".into()],
             }
             .into_iter()
@@ -300,7 +308,21 @@ fn every_flag_is_walked_at_both_ends() {
             if err.contains(r.field) {
                 wrong.push(format!("{} {}: inside, but refused: {err}", r.field, show(x)));
             }
-            if r.field.starts_with("--s") || r.field == "--jobs" {
+            if r.field == "--scenarios" {
+                if code != 2 || !err.contains("unknown mode") {
+                    wrong.push(format!(
+                        "--scenarios {}: wanted the unknown-mode error, got {code}: {err}",
+                        show(x)
+                    ));
+                }
+            } else if r.field == "--speed" {
+                if code != 2 || !err.contains("no-such-scenario") {
+                    wrong.push(format!(
+                        "--speed {}: wanted the missing-file error, got {code}: {err}",
+                        show(x)
+                    ));
+                }
+            } else if r.field.starts_with("--s") || r.field == "--jobs" {
                 if code != 2 || !err.contains("no scenario files") {
                     wrong.push(format!(
                         "{} {}: wanted the empty-folder error, got {code}: {err}",

@@ -43,4 +43,6 @@ pub use observe::{
     SCAN_JOINTS_DEG,
 };
 pub use trig::sin_cos;
-pub use ur5::{joints_from_deg, ur5_fk, Joint, JointLimits, Joints, A2, A3, D1, D4, D5, D6};
+pub use ur5::{
+    joints_from_deg, ur5_fk, ur5_link_frames, Joint, JointLimits, Joints, A2, A3, D1, D4, D5, D6,
+};

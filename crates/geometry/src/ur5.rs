@@ -89,6 +89,16 @@ pub fn ur5_fk(q: &Joints) -> Iso3 {
     (0..6).fold(Iso3::IDENTITY, |t, i| t.compose(&Iso3::dh(q[i], D[i], A[i], ALPHA[i])))
 }
 
+/// The frames along the arm in the UR base frame: the base itself, then
+/// the frame after each joint (the last is `tool0`): where to draw links.
+pub fn ur5_link_frames(q: &Joints) -> [Iso3; 7] {
+    let mut out = [Iso3::IDENTITY; 7];
+    for i in 0..6 {
+        out[i + 1] = out[i].compose(&Iso3::dh(q[i], D[i], A[i], ALPHA[i]));
+    }
+    out
+}
+
 /// Converts degrees to radians for all six joints.
 pub fn joints_from_deg(deg: [f64; 6]) -> Joints {
     deg.map(f64::to_radians)
@@ -160,6 +170,16 @@ mod tests {
     use super::*;
     use crate::math::tests::{close, Lcg};
     use crate::math::Vec3;
+
+    #[test]
+    fn link_frames_end_at_tool0() {
+        let q = [0.3, -1.2, 0.8, -0.5, 1.1, 0.2];
+        let f = ur5_link_frames(&q);
+        assert!(close(f[0].translation(), Vec3::ZERO, 1e-12));
+        assert!(close(f[6].translation(), ur5_fk(&q).translation(), 1e-12));
+        // The shoulder sits d1 above the base whatever the joints.
+        assert!(close(f[1].translation(), Vec3::new(0.0, 0.0, D1), 1e-12));
+    }
 
     #[test]
     fn fk_all_zero_by_hand() {

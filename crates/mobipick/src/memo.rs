@@ -99,7 +99,7 @@ mod tests {
             let key: Key = [k, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
             m.get_or(&key, || {
                 calls.set(calls.get() + 1);
-                k % 3 == 0
+                k.is_multiple_of(3)
             })
         };
         for k in 0..100 {

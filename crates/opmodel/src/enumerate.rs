@@ -122,7 +122,7 @@ impl<D: Domain> Enumerator<D> {
             return false;
         }
         self.hits = self.hits.wrapping_add(1);
-        self.hits % VERIFY_EVERY == 0
+        self.hits.is_multiple_of(VERIFY_EVERY)
     }
 
     /// Put the ids of the methods refining `task` in `asked`; whether no

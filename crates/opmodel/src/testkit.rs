@@ -289,8 +289,11 @@ mod tests {
 
     /// Reads a global counter: replayed, it takes the other branch.
     fn by_counter(cx: &mut dyn Context<Kit>, _: &Task, _: &()) -> Outcome {
-        let cmd =
-            if CALLS.fetch_add(1, Ordering::Relaxed) % 2 == 0 { Cmd::Left } else { Cmd::Right };
+        let cmd = if CALLS.fetch_add(1, Ordering::Relaxed).is_multiple_of(2) {
+            Cmd::Left
+        } else {
+            Cmd::Right
+        };
         cx.command(cmd)
     }
 

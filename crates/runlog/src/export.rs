@@ -85,6 +85,23 @@ impl<'a, D: Domain> StateChannel<'a, D> {
     }
 }
 
+/// A channel whose messages the caller encodes itself (any schema and
+/// message encoding, such as a viewer's protobuf schemas), written with
+/// [`McapWriter::write_raw`] between the log's lines.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RawChannel {
+    /// Its topic.
+    pub topic: String,
+    /// The schema's name (`foxglove.SceneUpdate`).
+    pub schema_name: String,
+    /// The schema's encoding (`protobuf`, `jsonschema`).
+    pub schema_encoding: String,
+    /// The schema itself, as that encoding has it.
+    pub schema: Vec<u8>,
+    /// The messages' encoding (`protobuf`, `json`).
+    pub message_encoding: String,
+}
+
 /// What an export wrote: messages per topic (every channel listed).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct McapSummary {
@@ -113,6 +130,7 @@ fn mcap_err(e: mcap::McapError) -> LogError {
 pub struct McapWriter<'c, 'a, D: Domain, W: Write + Seek> {
     w: mcap::Writer<W>,
     extra: &'c [StateChannel<'a, D>],
+    raw: Vec<RawChannel>,
     /// (topic, channel id, last sequence number); empty until the first line.
     channels: Vec<(String, u16, u32)>,
     buf: Vec<u8>,
@@ -121,12 +139,26 @@ pub struct McapWriter<'c, 'a, D: Domain, W: Write + Seek> {
 impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
     /// A writer to `out`, with the built-in channels and `extra`.
     pub fn new(out: W, extra: &'c [StateChannel<'a, D>]) -> Result<Self, LogError> {
-        for (k, c) in extra.iter().enumerate() {
-            let taken = BUILTIN_TOPICS.contains(&c.topic.as_str())
-                || extra[..k].iter().any(|o| o.topic == c.topic);
-            if taken || c.topic.is_empty() {
+        McapWriter::with_raw(out, extra, Vec::new())
+    }
+
+    /// A writer with the built-in channels, `extra`, and `raw` channels
+    /// (numbered in order for [`McapWriter::write_raw`]).
+    pub fn with_raw(
+        out: W,
+        extra: &'c [StateChannel<'a, D>],
+        raw: Vec<RawChannel>,
+    ) -> Result<Self, LogError> {
+        let topics: Vec<&str> = extra
+            .iter()
+            .map(|c| c.topic.as_str())
+            .chain(raw.iter().map(|c| c.topic.as_str()))
+            .collect();
+        for (k, topic) in topics.iter().enumerate() {
+            let taken = BUILTIN_TOPICS.contains(topic) || topics[..k].contains(topic);
+            if taken || topic.is_empty() {
                 let what = if taken { "the topic is taken" } else { "the topic is empty" };
-                return Err(LogError::Channel { topic: c.topic.clone(), what: what.into() });
+                return Err(LogError::Channel { topic: topic.to_string(), what: what.into() });
             }
         }
         let options = mcap::WriteOptions::new()
@@ -134,7 +166,7 @@ impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
             .profile("")
             .library(format!("{PRODUCER} ({})", mcap::LIBRARY_IDENTIFIER));
         let w = options.create(out).map_err(mcap_err)?;
-        Ok(McapWriter { w, extra, channels: Vec::new(), buf: Vec::with_capacity(512) })
+        Ok(McapWriter { w, extra, raw, channels: Vec::new(), buf: Vec::with_capacity(512) })
     }
 
     /// The metadata (from the header, if the log opens with one) and the
@@ -163,7 +195,35 @@ impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
             let id = add(&mut self.w, &c.topic, &c.schema_name, &c.schema)?;
             self.channels.push((c.topic.clone(), id, 0u32));
         }
+        for c in &self.raw {
+            let schema_id = self
+                .w
+                .add_schema(&c.schema_name, &c.schema_encoding, &c.schema)
+                .map_err(mcap_err)?;
+            let id = self
+                .w
+                .add_channel(schema_id, &c.topic, &c.message_encoding, &BTreeMap::new())
+                .map_err(mcap_err)?;
+            self.channels.push((c.topic.clone(), id, 0u32));
+        }
         Ok(())
+    }
+
+    /// Write one message, already encoded, on raw channel `k` (in the order
+    /// given to [`McapWriter::with_raw`]) at simulated time `t`. Messages
+    /// go in the order written: write them in time order with the lines.
+    pub fn write_raw(&mut self, k: usize, t: f64, data: &[u8]) -> Result<(), LogError> {
+        if k >= self.raw.len() {
+            let what = format!("no raw channel {k} (there are {})", self.raw.len());
+            return Err(LogError::Channel { topic: String::new(), what });
+        }
+        if self.channels.is_empty() {
+            self.start(None)?;
+        }
+        let k = BUILTIN_TOPICS.len() + self.extra.len() + k;
+        self.buf.clear();
+        self.buf.extend_from_slice(data);
+        self.send(k, t)
     }
 
     fn send(&mut self, k: usize, t: f64) -> Result<(), LogError> {

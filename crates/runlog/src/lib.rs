@@ -59,9 +59,9 @@ pub use collect::{events, for_each_line, PRODUCER};
 pub use error::LogError;
 pub use event::{Candidate, Event, LogLine, RunHeader, Signature, Wall, EVENT_TYPES};
 pub use export::{
-    builtin_schema, log_time, save_mcap, topic, write_mcap, McapSummary, McapWriter, StateChannel,
-    BUILTIN_TOPICS, TOPIC_COMMANDS, TOPIC_DECISIONS, TOPIC_ROLLOUTS, TOPIC_ROOTS, TOPIC_RUN,
-    TOPIC_STATE,
+    builtin_schema, log_time, save_mcap, topic, write_mcap, McapSummary, McapWriter, RawChannel,
+    StateChannel, BUILTIN_TOPICS, TOPIC_COMMANDS, TOPIC_DECISIONS, TOPIC_ROLLOUTS, TOPIC_ROOTS,
+    TOPIC_RUN, TOPIC_STATE,
 };
 pub use jsonl::{
     load_jsonl, open_jsonl, read_jsonl, save_jsonl, write_jsonl, JsonlFile, JsonlWriter, LineReader,

@@ -121,8 +121,9 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
     run_observed(sc, opts, &mut |_| {})
 }
 
-/// Run a scenario once, calling `observe` after every step of the actor
-/// (for a live view: the report, the stacks and the world can be read).
+/// Run a scenario once, calling `observe` before the first step and after
+/// every step of the actor, the last one included (for a live view: the
+/// report, the stacks and the world can be read).
 pub fn run_observed(
     sc: &Scenario,
     opts: &RunOptions,
@@ -172,8 +173,13 @@ fn run_with(
     }
     actor.submit(Task::CollectAllObjs(domain.robot));
     observe(&actor);
-    while actor.step()? {
+    // Observed after every step, the last too: it ends the root task.
+    loop {
+        let more = actor.step()?;
         observe(&actor);
+        if !more {
+            break;
+        }
     }
     let acting_s = actor.platform().now().0;
     let (report, platform) = actor.into_parts();
