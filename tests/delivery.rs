@@ -136,6 +136,8 @@ fn expert(d: &Delivery, cands: &[Instance<Delivery>]) -> usize {
 
 #[test]
 fn routes_are_simple_connected_and_shortest_first() {
+    let map = Map::shipped();
+    let routes = |from, to| map.routes(from, to);
     assert_eq!(
         routes(Room::Mailroom, Room::Office),
         vec![SHORTCUT.to_vec(), CORRIDOR.to_vec(), LAB.to_vec()]
@@ -147,13 +149,16 @@ fn routes_are_simple_connected_and_shortest_first() {
             let rs = routes(from, to);
             assert!(!rs.is_empty(), "{from:?} -> {to:?} has no route");
             for w in rs.windows(2) {
-                assert!(route_seconds(&w[0]) <= route_seconds(&w[1]), "not sorted: {rs:?}");
+                let (a, b) = (map.route_seconds(&w[0]), map.route_seconds(&w[1]));
+                assert!(a <= b, "not sorted: {rs:?}");
             }
             for r in &rs {
                 let mut at = from;
                 let mut seen = vec![from];
                 for door in r {
-                    at = door.other_side(at).expect("each door is in the room the route reached");
+                    at = map
+                        .other_side(*door, at)
+                        .expect("each door is in the room the route reached");
                     assert!(!seen.contains(&at), "{r:?} visits {at:?} twice");
                     seen.push(at);
                 }
@@ -218,23 +223,23 @@ fn trips_to_a_dock_need_no_reserve_and_never_recharge_first() {
 fn known_locked_doors_are_excluded() {
     let d = Delivery::default();
     let mut s = scenario();
-    s.set_door(Door::Shortcut, DoorState::Locked);
+    s.set_door(d.map(), Door::Shortcut, DoorState::Locked);
     assert_eq!(
         names(&d, Task::GoTo(Room::Office), &s),
         vec![route_name(&CORRIDOR), route_name(&LAB)]
     );
     // No reader at the shortcut: once it is known locked, no way through.
     assert!(names(&d, Task::Pass(Door::Shortcut), &s).is_empty());
-    s.set_door(Door::CorridorOffice, DoorState::Locked);
+    s.set_door(d.map(), Door::CorridorOffice, DoorState::Locked);
     assert_eq!(names(&d, Task::GoTo(Room::Office), &s), vec![route_name(&LAB)]);
 
     // The lab door has a reader: badge when it is locked, push when it is
     // open, either when it has not been seen.
     s.robot = Room::Lobby;
     assert_eq!(names(&d, Task::Pass(Door::LobbyLab), &s), vec!["push_through", "badge_through"]);
-    s.set_door(Door::LobbyLab, DoorState::Locked);
+    s.set_door(d.map(), Door::LobbyLab, DoorState::Locked);
     assert_eq!(names(&d, Task::Pass(Door::LobbyLab), &s), vec!["badge_through"]);
-    s.set_door(Door::LobbyLab, DoorState::Open);
+    s.set_door(d.map(), Door::LobbyLab, DoorState::Open);
     assert_eq!(names(&d, Task::Pass(Door::LobbyLab), &s), vec!["push_through"]);
     // And a door elsewhere cannot be passed from here.
     assert!(names(&d, Task::Pass(Door::LabOffice), &s).is_empty());
@@ -279,7 +284,7 @@ fn moving_through_an_unseen_door_finds_it_locked_as_often_as_estimated() {
             assert_eq!(out.cost, Seconds(20.0));
             assert_eq!(out.label, Label::OK);
             assert_eq!(s.robot, Room::Office);
-            assert_eq!(s.door(Door::Shortcut), DoorState::Open);
+            assert_eq!(s.door(d.map(), Door::Shortcut), DoorState::Open);
             let drain = 45.0 - s.battery;
             assert!((9.0..=13.0).contains(&drain), "drain {drain}");
             drains.push(drain);
@@ -288,7 +293,7 @@ fn moving_through_an_unseen_door_finds_it_locked_as_often_as_estimated() {
             assert_eq!(out.cost, Seconds(m.locked_s));
             assert_eq!(out.label, LOCKED);
             assert_eq!(s.robot, Room::Mailroom, "a locked door keeps the robot here");
-            assert_eq!(s.door(Door::Shortcut), DoorState::Locked);
+            assert_eq!(s.door(d.map(), Door::Shortcut), DoorState::Locked);
             assert_eq!(s.battery, 45.0);
         }
     }
@@ -299,12 +304,12 @@ fn moving_through_an_unseen_door_finds_it_locked_as_often_as_estimated() {
 
     // A door seen open is never locked; one known locked always is.
     let mut s = scenario();
-    s.set_door(Door::Shortcut, DoorState::Open);
+    s.set_door(d.map(), Door::Shortcut, DoorState::Open);
     for _ in 0..100 {
         let mut t = s.clone();
         assert!(d.model(&Command::Move(Door::Shortcut), &mut t, &mut rng).ok);
     }
-    s.set_door(Door::Shortcut, DoorState::Locked);
+    s.set_door(d.map(), Door::Shortcut, DoorState::Locked);
     for _ in 0..100 {
         assert!(!d.model(&Command::Move(Door::Shortcut), &mut s.clone(), &mut rng).ok);
     }
@@ -330,10 +335,10 @@ fn the_card_reader_works_as_estimated() {
             assert_eq!(out.cost, Seconds(d.estimates().unlock_s));
             if out.ok {
                 ok += 1;
-                assert_eq!(s.door(Door::LobbyLab), DoorState::Open);
+                assert_eq!(s.door(d.map(), Door::LobbyLab), DoorState::Open);
             } else {
                 assert_eq!(out.label, LOCKED);
-                assert_eq!(s.door(Door::LobbyLab), DoorState::Locked);
+                assert_eq!(s.door(d.map(), Door::LobbyLab), DoorState::Locked);
             }
             assert_eq!(s.robot, Room::Lobby);
         }
@@ -342,7 +347,7 @@ fn the_card_reader_works_as_estimated() {
     // Unseen: open anyway (40%), or locked and the card works (60% * 70%).
     let p = rate(&lobby, &mut rng);
     assert!((p - 0.82).abs() < 0.015, "P(unlock | unseen) = {p}");
-    lobby.set_door(Door::LobbyLab, DoorState::Locked);
+    lobby.set_door(d.map(), Door::LobbyLab, DoorState::Locked);
     let p = rate(&lobby, &mut rng);
     assert!((p - 0.7).abs() < 0.015, "P(unlock | locked) = {p}");
     // No reader: nothing to swipe.
@@ -381,7 +386,7 @@ fn pick_drop_dock_and_charge_have_their_costs_odds_and_effects() {
     assert_eq!(out.cost, Seconds(55.0 / m.charge_per_s));
     assert_eq!(s.battery, 100.0);
     // Driving off undocks.
-    s.set_door(Door::MailroomLobby, DoorState::Open);
+    s.set_door(d.map(), Door::MailroomLobby, DoorState::Open);
     assert!(d.model(&Command::Move(Door::MailroomLobby), &mut s, &mut rng).ok);
     assert_eq!(s.docked, None);
 
@@ -425,7 +430,7 @@ fn a_flat_battery_strands_the_robot() {
     let mut rng = Rng::seed(14);
     let mut s = scenario();
     s.battery = 1.0;
-    s.set_door(Door::MailroomLobby, DoorState::Open);
+    s.set_door(d.map(), Door::MailroomLobby, DoorState::Open);
     let out = d.model(&Command::Move(Door::MailroomLobby), &mut s, &mut rng);
     assert!(!out.ok);
     assert_eq!(out.label, FLAT);
@@ -479,7 +484,7 @@ fn observations_update_the_state() {
     want.robot = Room::Corridor;
     want.battery = 100.0; // clamped
     want.docked = Some(Charger::CorridorDock);
-    want.set_door(Door::CorridorOffice, DoorState::Locked);
+    want.set_door(d.map(), Door::CorridorOffice, DoorState::Locked);
     want.parcels[0].at = Place::Carried;
     assert_eq!(s, want);
 }
@@ -619,9 +624,9 @@ fn a_decision_survives_a_save_and_load() {
 /// the robot is in the corridor and `GoTo(Office)` needs another instance.
 fn after_a_locked_door(seed: u64) -> Decision<Delivery> {
     // Record the run in a world where that door is surely locked ...
-    let mut model = Model::default();
-    model.p_locked[Door::CorridorOffice.index()] = 1.0;
-    let surely_locked = Delivery::new(model);
+    let mut map = Map::shipped();
+    map.door_mut(Door::CorridorOffice).expect("a door of the shipped map").p_locked = 1.0;
+    let surely_locked = Delivery::new(map, Model::default());
     let d = &surely_locked;
     let mut decision = route_decision(d, seed);
     let mut first = true;
@@ -637,7 +642,7 @@ fn after_a_locked_door(seed: u64) -> Decision<Delivery> {
     // ... which the default domain replays just the same: bodies only see
     // what the record answers.
     assert_eq!(decision.state.robot, Room::Corridor);
-    assert_eq!(decision.state.door(Door::CorridorOffice), DoorState::Locked);
+    assert_eq!(decision.state.door(d.map(), Door::CorridorOffice), DoorState::Locked);
     assert!(matches!(decision.record.entries.last(), Some(Entry::AttemptEnd { ok: false })));
     decision
 }
@@ -705,7 +710,9 @@ impl rae::World<Delivery> for ModelWorld {
             Observation::Battery(t.battery),
             Observation::Docked(t.docked),
         ];
-        observations.extend(Door::ALL.map(|d| Observation::Door(d, t.door(d))));
+        let map = self.domain.map();
+        observations
+            .extend(map.doors.iter().map(|d| Observation::Door(d.name, t.door(map, d.name))));
         observations.extend(t.parcels.iter().map(|p| Observation::Parcel(p.package, p.at)));
         rae::Report { ok, observations }
     }

@@ -35,17 +35,24 @@
 //! before the robot gives up on it; the corridor is the best bet, which is
 //! what the planner finds and an actor taking the first instance misses.
 //!
+//! The building is data, a [`Map`]; the drawing is [`Map::shipped`]. The
+//! scenario generator (`generate.rs`) draws others, with 3 to 8 rooms.
+//!
 //! How to read this domain (the order a newcomer would write it in; this
 //! file holds 2-4 and 6, `world.rs` holds 1 and 7, `methods.rs` holds 5,
-//! `check.rs` what data from files and the robot may say):
+//! `check.rs` what data from files and the robot may say; `sim.rs` holds
+//! scenario files and the simulated building, `generate.rs` the
+//! generator):
 //!
-//! 1. the world's vocabulary: [`Room`], [`Door`], [`Charger`], [`Package`];
+//! 1. the world's vocabulary and the building: [`Room`], [`Door`],
+//!    [`Charger`], [`Package`], [`Map`];
 //! 2. the state variables ([`State`]): where the robot is, its battery,
 //!    what it believes about each door, where each parcel is;
 //! 3. tasks ([`Task`]), commands ([`Command`]), method arguments ([`Params`])
 //!    and what the robot reports ([`Observation`]);
-//! 4. the expert's estimates ([`Model`]): costs and probabilities that the
-//!    planner's command models sample from;
+//! 4. the expert's estimates ([`Model`], and each door's odds in its
+//!    [`DoorSpec`]): costs and probabilities that the planner's command
+//!    models sample from;
 //! 5. the refinement methods ([`Delivery::new`]) and their bodies: plain Rust
 //!    functions over a [`Context`](opmodel::Context), the same code for acting
 //!    and planning;
@@ -59,9 +66,20 @@ pub mod check;
 mod methods;
 #[path = "world.rs"]
 mod world;
+// Scenario files, the simulated building and the generator: the example
+// program and tests/generated_domains.rs use them, the other files that
+// include this one (tests, the bench) do not.
+#[allow(dead_code)]
+#[path = "generate.rs"]
+pub mod generate;
+#[allow(dead_code)]
+#[path = "sim.rs"]
+pub mod sim;
 
 // The building, the utility and the scenario (parts 1 and 7) are part of this API.
 pub use world::*;
+
+use std::sync::Arc;
 
 use opmodel::{Domain, Invalid, Label, Method, MethodId, Rng, Sampled};
 use serde::{Deserialize, Serialize};
@@ -73,7 +91,7 @@ use serde::{Deserialize, Serialize};
 /// What the robot knows about a door.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum DoorState {
-    /// Not seen yet: the planner samples it from [`Model::p_locked`].
+    /// Not seen yet: the planner samples it from [`DoorSpec::p_locked`].
     Unknown,
     /// Seen open (or unlocked by the robot).
     Open,
@@ -104,10 +122,10 @@ pub struct Parcel {
 }
 
 impl Parcel {
-    /// Whether it lies at its destination (or was left at the reception
+    /// Whether it lies at its destination (or was left at the `reception`
     /// desk, where a human takes over).
-    pub fn done(&self) -> bool {
-        matches!(self.at, Place::In(room) if room == self.destination || room == RECEPTION)
+    pub fn done(&self, reception: Room) -> bool {
+        matches!(self.at, Place::In(room) if room == self.destination || room == reception)
     }
 }
 
@@ -121,21 +139,25 @@ pub struct State {
     pub battery: f64,
     /// The dock the robot is plugged into, if any.
     pub docked: Option<Charger>,
-    /// What the robot knows about each door (indexed by [`Door::index`]).
-    pub doors: [DoorState; Door::COUNT],
+    /// What the robot knows about each door, in the order of [`Map::doors`].
+    pub doors: Vec<DoorState>,
     /// The parcels.
     pub parcels: Vec<Parcel>,
 }
 
 impl State {
-    /// What the robot knows about `door`.
-    pub fn door(&self, door: Door) -> DoorState {
-        self.doors[door.index()]
+    /// What the robot knows about `door` of `map` (`Unknown` for a door
+    /// that is not on it).
+    pub fn door(&self, map: &Map, door: Door) -> DoorState {
+        map.index(door).and_then(|i| self.doors.get(i)).copied().unwrap_or(DoorState::Unknown)
     }
 
-    /// Record what the robot learnt about `door`.
-    pub fn set_door(&mut self, door: Door, state: DoorState) {
-        self.doors[door.index()] = state;
+    /// Record what the robot learnt about `door` of `map` (nothing for a
+    /// door that is not on it).
+    pub fn set_door(&mut self, map: &Map, door: Door, state: DoorState) {
+        if let Some(d) = map.index(door).and_then(|i| self.doors.get_mut(i)) {
+            *d = state;
+        }
     }
 
     /// The parcel `package`, if it is part of this scenario.
@@ -227,15 +249,13 @@ pub const FLAT: Label = Label(3);
 // 4. The expert's estimates
 // ---------------------------------------------------------------------------
 
-/// The planner's model of the robot and the building: costs in seconds,
-/// success probabilities, battery use. These are estimates; the real (or
-/// simulated) world may differ, which is the point of acting with a planner.
+/// The planner's model of the robot: costs in seconds, success
+/// probabilities, battery use (the doors' odds are the [`Map`]'s). These are
+/// estimates; the real (or simulated) world may differ, which is the point
+/// of acting with a planner.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Model {
-    /// Chance that a door the robot has not seen yet is locked.
-    pub p_locked: [f64; Door::COUNT],
-    /// Chance that the card reader of a (locked) door accepts the card.
-    pub p_unlock: [f64; Door::COUNT],
     /// Chance that a grasp works.
     pub p_pick: f64,
     /// Chance that docking finds the contacts.
@@ -271,15 +291,7 @@ pub struct Model {
 
 impl Default for Model {
     fn default() -> Self {
-        let mut p_locked = [0.0; Door::COUNT];
-        p_locked[Door::Shortcut.index()] = 0.8; // locked after hours, mostly
-        p_locked[Door::LobbyLab.index()] = 0.6; // the lab is kept locked
-        p_locked[Door::CorridorOffice.index()] = 0.05; // hardly ever
-        let mut p_unlock = [0.0; Door::COUNT];
-        p_unlock[Door::LobbyLab.index()] = 0.7; // an old, fussy reader
         Model {
-            p_locked,
-            p_unlock,
             p_pick: 0.95,
             p_dock: 0.9,
             locked_s: 30.0,
@@ -299,30 +311,31 @@ impl Default for Model {
 }
 
 impl Model {
-    /// Nominal battery use of a route (what preconditions reason with).
-    pub fn drain(&self, route: &[Door]) -> f64 {
-        route_seconds(route) * self.drain_per_s
+    /// Nominal battery use of a route on `map` (what preconditions reason with).
+    pub fn drain(&self, map: &Map, route: &[Door]) -> f64 {
+        map.route_seconds(route) * self.drain_per_s
     }
 
     /// Charge needed to set out on `route` towards `target`: its drain plus
     /// the reserve, unless the route ends at a dock (then no reserve).
-    pub fn needed(&self, route: &[Door], target: Room) -> f64 {
-        let reserve = if target.charger().is_some() { 0.0 } else { self.reserve };
-        self.drain(route) + reserve
+    pub fn needed(&self, map: &Map, route: &[Door], target: Room) -> f64 {
+        let reserve = if map.charger_in(target).is_some() { 0.0 } else { self.reserve };
+        self.drain(map, route) + reserve
     }
 }
 
 /// Whether `route` avoids every door known to be locked.
-pub fn usable(route: &[Door], state: &State) -> bool {
-    route.iter().all(|&d| state.door(d) != DoorState::Locked)
+pub fn usable(map: &Map, route: &[Door], state: &State) -> bool {
+    route.iter().all(|&d| state.door(map, d) != DoorState::Locked)
 }
 
 // ---------------------------------------------------------------------------
 // 5. Refinement methods (the type here; the methods and bodies in `methods.rs`)
 // ---------------------------------------------------------------------------
 
-/// The domain: the expert's model and the methods built from it.
+/// The domain: the building, the expert's model and the methods built from them.
 pub struct Delivery {
+    map: Arc<Map>,
     model: Model,
     methods: Vec<Method<Delivery>>,
 }
@@ -359,23 +372,24 @@ impl Domain for Delivery {
     /// state (a command that cannot run fails at once, costing nothing),
     /// sample an outcome, apply its effects, say what it cost.
     fn model(&self, command: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
-        let m = &self.model;
+        let (m, map) = (&self.model, &*self.map);
         match *command {
             Command::Move(door) => {
-                let Some(to) = door.other_side(s.robot) else { return Sampled::failure(0.0) };
+                let Some(spec) = map.door(door) else { return Sampled::failure(0.0) };
+                let Some(to) = spec.other_side(s.robot) else { return Sampled::failure(0.0) };
                 if s.battery <= 0.0 {
                     return Sampled::failure(0.0).labelled(FLAT);
                 }
                 // An unseen door is sampled now: this is where the planner
                 // weighs a short route against a probably locked door.
-                if s.door(door) == DoorState::Unknown {
-                    let locked = rng.chance(m.p_locked[door.index()]);
-                    s.set_door(door, if locked { DoorState::Locked } else { DoorState::Open });
+                if s.door(map, door) == DoorState::Unknown {
+                    let locked = rng.chance(spec.p_locked);
+                    s.set_door(map, door, if locked { DoorState::Locked } else { DoorState::Open });
                 }
-                if s.door(door) == DoorState::Locked {
+                if s.door(map, door) == DoorState::Locked {
                     return Sampled::failure(m.locked_s).labelled(LOCKED);
                 }
-                let seconds = door.spec().seconds;
+                let seconds = spec.seconds;
                 let drain =
                     seconds * m.drain_per_s * rng.uniform(m.drain_spread.0, m.drain_spread.1);
                 s.docked = None;
@@ -389,15 +403,16 @@ impl Domain for Delivery {
                 Sampled::success(seconds)
             }
             Command::Unlock(door) => {
-                if door.other_side(s.robot).is_none() || !door.spec().card_reader {
+                let Some(spec) = map.door(door) else { return Sampled::failure(0.0) };
+                if spec.other_side(s.robot).is_none() || !spec.card_reader {
                     return Sampled::failure(0.0);
                 }
-                if s.door(door) == DoorState::Unknown {
-                    let locked = rng.chance(m.p_locked[door.index()]);
-                    s.set_door(door, if locked { DoorState::Locked } else { DoorState::Open });
+                if s.door(map, door) == DoorState::Unknown {
+                    let locked = rng.chance(spec.p_locked);
+                    s.set_door(map, door, if locked { DoorState::Locked } else { DoorState::Open });
                 }
-                if s.door(door) == DoorState::Open || rng.chance(m.p_unlock[door.index()]) {
-                    s.set_door(door, DoorState::Open);
+                if s.door(map, door) == DoorState::Open || rng.chance(spec.p_unlock) {
+                    s.set_door(map, door, DoorState::Open);
                     Sampled::success(m.unlock_s)
                 } else {
                     Sampled::failure(m.unlock_s).labelled(LOCKED)
@@ -427,7 +442,7 @@ impl Domain for Delivery {
                 Sampled::success(m.drop_s)
             }
             Command::Dock(dock) => {
-                if s.robot != dock.room() {
+                if map.dock_room(dock) != Some(s.robot) {
                     return Sampled::failure(0.0);
                 }
                 if s.docked == Some(dock) {
@@ -458,7 +473,7 @@ impl Domain for Delivery {
         let Some(p) = after.parcel(*package).filter(|_| ok) else { return 0.0 };
         match p.at {
             Place::In(room) if room == p.destination => p.reward,
-            Place::In(room) if room == RECEPTION => p.reward * self.model.reception_share,
+            Place::In(room) if room == self.map.reception => p.reward * self.model.reception_share,
             _ => 0.0,
         }
     }
@@ -468,7 +483,7 @@ impl Domain for Delivery {
             Observation::RobotIn(room) => s.robot = room,
             Observation::Battery(b) => s.battery = b.clamp(0.0, 100.0),
             Observation::Docked(d) => s.docked = d,
-            Observation::Door(door, state) => s.set_door(door, state),
+            Observation::Door(door, state) => s.set_door(&self.map, door, state),
             Observation::Parcel(package, at) => {
                 if let Some(p) = s.parcel_mut(package) {
                     p.at = at;
@@ -477,10 +492,21 @@ impl Domain for Delivery {
         }
     }
 
-    /// Battery in [0, 100] %, a dock in the robot's room, each parcel once
-    /// (one carried at most), rewards in [0, [`check::MAX_PARCEL_REWARD`]].
+    /// Rooms, doors and docks of the map, battery in [0, 100] %, a dock in
+    /// the robot's room, each parcel once (one carried at most), rewards in
+    /// [0, [`check::MAX_PARCEL_REWARD`]].
     fn check_state(&self, state: &State) -> Result<(), Invalid> {
-        check::state(state)
+        check::state(&self.map, state)
+    }
+
+    /// A room or door of the map.
+    fn check_task(&self, task: &Task) -> Result<(), Invalid> {
+        check::task(&self.map, task)
+    }
+
+    /// A door or dock of the map.
+    fn check_command(&self, command: &Command) -> Result<(), Invalid> {
+        check::command(&self.map, command)
     }
 
     /// A `via` route leads to its task's room; `charge_at` takes a dock.
@@ -488,9 +514,9 @@ impl Domain for Delivery {
         check::params(self, task, method, params)
     }
 
-    /// A battery report in [0, 100] %.
+    /// A battery report in [0, 100] %; rooms, doors and docks of the map.
     fn check_observation(&self, observation: &Observation) -> Result<(), Invalid> {
-        check::observation(observation)
+        check::observation(&self.map, observation)
     }
 
     /// A rollout cut off at the depth limit is credited with the
@@ -502,7 +528,7 @@ impl Domain for Delivery {
         }
         s.parcels
             .iter()
-            .filter(|p| !p.done())
+            .filter(|p| !p.done(self.map.reception))
             .map(|p| {
                 let progress = if p.at == Place::Carried { 1.0 } else { 0.5 };
                 p.reward * self.model.heuristic_share * progress

@@ -5,9 +5,10 @@
 //!
 //! 1. builds the default scenario, and asks UPOM for the first decision of
 //!    the `Deliver` task, printing every candidate with its Q and visits;
-//! 2. builds a simulated building with its own truth ([`Building`]: which
-//!    doors are really locked today, how well the card reader works, how
-//!    fast the battery really drains), which the planner never sees;
+//! 2. builds a simulated building with its own truth (`sim::Building`
+//!    over `sim::Truth::today`: which doors are really locked today, how
+//!    well the card reader works, how fast the battery really drains),
+//!    which the planner never sees;
 //! 3. hands the task to the RAE actor (`rae::Actor`) on a simulated platform
 //!    (`rae::SimPlatform`) over that building: the actor runs the very same
 //!    method bodies, sends every command to the building, adopts what the
@@ -17,12 +18,10 @@
 
 mod domain;
 
-use domain::{
-    route_seconds, routes, scenario, utility, Charger, Command, Delivery, Door, DoorState,
-    Observation, Package, Place, Room, State, Task,
-};
-use opmodel::{describe, Seconds};
-use rae::{Actor, ActorSettings, ChoiceBy, CommandId, Mode, SimPlatform};
+use domain::sim::{Building, Scenario};
+use domain::{utility, Delivery, Package, Room, Task};
+use opmodel::describe;
+use rae::{Actor, ActorSettings, ChoiceBy, Mode, SimPlatform};
 use upom::{Decision, Settings};
 
 /// The planner's settings for every decision.
@@ -36,205 +35,6 @@ fn planner(seed: u64) -> Settings {
         simulate_retries: true,
         seed,
         ..Settings::default()
-    }
-}
-
-// ---------------------------------------------------------------------------
-// The simulated building: the truth behind the platform
-// ---------------------------------------------------------------------------
-
-/// The ground truth of the simulated building. The planner reasons with the
-/// domain's estimates; this is what the robot actually meets.
-struct Building {
-    robot: Room,
-    battery: f64,
-    docked: Option<Charger>,
-    /// Which doors are really locked today.
-    locked: [bool; Door::COUNT],
-    /// How often each card reader really accepts the card.
-    reader: [f64; Door::COUNT],
-    /// Real battery use per second of driving (percent).
-    drain_per_s: f64,
-    /// Real driving takes this much longer than the map says.
-    slowness: f64,
-    parcels: Vec<(Package, Place)>,
-    rng: opmodel::Rng,
-    /// Outcomes of the commands under way: decided when a command starts,
-    /// reported when it ends.
-    running: Vec<(CommandId, Outcome)>,
-    /// One line per executed command, in execution order.
-    notes: Vec<String>,
-}
-
-/// How a command turns out in the building.
-struct Outcome {
-    ok: bool,
-    seconds: f64,
-    seen: Vec<Observation>,
-    note: String,
-}
-
-impl Outcome {
-    fn done(seconds: f64, note: impl Into<String>) -> Outcome {
-        Outcome { ok: true, seconds, seen: Vec::new(), note: note.into() }
-    }
-
-    fn failed(seconds: f64, note: impl Into<String>) -> Outcome {
-        Outcome { ok: false, seconds, seen: Vec::new(), note: note.into() }
-    }
-
-    fn seeing(mut self, o: Observation) -> Outcome {
-        self.seen.push(o);
-        self
-    }
-}
-
-impl Building {
-    /// Today's building: the shortcut is locked (as feared), so is the lab,
-    /// and, unexpectedly, so is the corridor's office door (the estimates
-    /// give that 5%). The battery drains 10% faster than estimated, and the
-    /// lab's reader works a bit better than feared.
-    fn today(start: &State, seed: u64) -> Building {
-        let mut locked = [false; Door::COUNT];
-        for d in [Door::Shortcut, Door::LobbyLab, Door::CorridorOffice] {
-            locked[d.index()] = true;
-        }
-        let mut reader = [0.0; Door::COUNT];
-        reader[Door::LobbyLab.index()] = 0.8;
-        Building {
-            robot: start.robot,
-            battery: start.battery,
-            docked: start.docked,
-            locked,
-            reader,
-            drain_per_s: 0.55,
-            slowness: 1.1,
-            parcels: start.parcels.iter().map(|p| (p.package, p.at)).collect(),
-            rng: opmodel::Rng::stream(seed, 1),
-            running: Vec::new(),
-            notes: Vec::new(),
-        }
-    }
-
-    fn parcel(&mut self, package: Package) -> Option<&mut Place> {
-        self.parcels.iter_mut().find(|(p, _)| *p == package).map(|(_, at)| at)
-    }
-
-    /// Run a command in the building.
-    fn execute(&mut self, command: &Command) -> Outcome {
-        let mut out = match *command {
-            Command::Move(door) => self.drive(door),
-            Command::Unlock(door) => {
-                if door.other_side(self.robot).is_none() || !door.spec().card_reader {
-                    Outcome::failed(0.0, "no reader here")
-                } else if !self.locked[door.index()] || self.rng.chance(self.reader[door.index()]) {
-                    self.locked[door.index()] = false;
-                    Outcome::done(4.0, "reader green")
-                        .seeing(Observation::Door(door, DoorState::Open))
-                } else {
-                    Outcome::failed(4.0, "reader red")
-                        .seeing(Observation::Door(door, DoorState::Locked))
-                }
-            }
-            Command::Pick(package) => {
-                let robot = self.robot;
-                let free = !self.parcels.iter().any(|(_, at)| *at == Place::Carried);
-                match self.parcel(package) {
-                    Some(at) if *at == Place::In(robot) && free => {
-                        *at = Place::Carried;
-                        Outcome::done(8.0, "grasped")
-                            .seeing(Observation::Parcel(package, Place::Carried))
-                    }
-                    _ => Outcome::failed(0.0, "nothing to pick here"),
-                }
-            }
-            Command::Drop(package) => {
-                let robot = self.robot;
-                match self.parcel(package) {
-                    Some(at) if *at == Place::Carried => {
-                        *at = Place::In(robot);
-                        Outcome::done(5.0, format!("put down in the {robot:?}"))
-                            .seeing(Observation::Parcel(package, Place::In(robot)))
-                    }
-                    _ => Outcome::failed(0.0, "not carrying it"),
-                }
-            }
-            Command::Dock(dock) => {
-                if self.robot != dock.room() {
-                    Outcome::failed(0.0, "no dock here")
-                } else {
-                    self.docked = Some(dock);
-                    Outcome::done(12.0, "plugged in")
-                }
-            }
-            Command::Charge(dock) => {
-                if self.docked != Some(dock) {
-                    Outcome::failed(0.0, "not docked")
-                } else {
-                    let seconds = (100.0 - self.battery) / 2.0;
-                    self.battery = 100.0;
-                    Outcome::done(seconds, "full")
-                }
-            }
-        };
-        // The robot always reports where it is, its charge and its dock.
-        out.seen.extend([
-            Observation::RobotIn(self.robot),
-            Observation::Battery(self.battery),
-            Observation::Docked(self.docked),
-        ]);
-        out.note = format!("{} (battery {:.0}%)", out.note, self.battery);
-        out
-    }
-
-    fn drive(&mut self, door: Door) -> Outcome {
-        let Some(to) = door.other_side(self.robot) else {
-            return Outcome::failed(0.0, "that door is not here");
-        };
-        if self.locked[door.index()] {
-            return Outcome::failed(30.0, "the door is locked")
-                .seeing(Observation::Door(door, DoorState::Locked));
-        }
-        let seconds = door.spec().seconds * self.slowness;
-        let drain = seconds * self.drain_per_s;
-        self.docked = None;
-        if drain > self.battery {
-            self.battery = 0.0;
-            return Outcome::failed(seconds / 2.0, "battery flat");
-        }
-        self.battery -= drain;
-        self.robot = to;
-        Outcome::done(seconds, format!("now in the {to:?}"))
-            .seeing(Observation::Door(door, DoorState::Open))
-    }
-}
-
-/// The building behind `rae`'s discrete-event platform: a command's outcome
-/// is decided when it starts (that says how long it takes) and reported when
-/// the platform's clock reaches its end.
-impl rae::World<Delivery> for Building {
-    fn start(&mut self, id: CommandId, command: &Command, _now: Seconds) -> Option<Seconds> {
-        let out = self.execute(command);
-        let seconds = Seconds(out.seconds);
-        self.notes.push(out.note.clone());
-        self.running.push((id, out));
-        Some(seconds)
-    }
-
-    fn finish(
-        &mut self,
-        id: CommandId,
-        _command: &Command,
-        _started: Seconds,
-        _now: Seconds,
-    ) -> rae::Report<Delivery> {
-        match self.running.iter().position(|(i, _)| *i == id) {
-            Some(i) => {
-                let (_, out) = self.running.remove(i);
-                rae::Report { ok: out.ok, observations: out.seen }
-            }
-            None => rae::Report { ok: false, observations: Vec::new() },
-        }
     }
 }
 
@@ -267,10 +67,11 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let domain = Delivery::default();
+    let shipped = Scenario::shipped();
+    let domain = shipped.domain();
     let u = utility();
-    let start = scenario();
-    let m = domain.estimates();
+    let start = shipped.start.clone();
+    let map = domain.map();
     let root = Task::Deliver(Package::Letter);
 
     println!("Delivery robot, seed {seed}");
@@ -279,9 +80,9 @@ fn main() {
         start.robot, start.battery
     );
     println!("  routes to the Office, in enumeration order (the planner's estimates):");
-    for r in routes(Room::Mailroom, Room::Office) {
-        let p_open: f64 = r.iter().map(|d| 1.0 - m.p_locked[d.index()]).product();
-        println!("    {:>3.0} s  P(no door locked) {p_open:.2}  {r:?}", route_seconds(&r));
+    for r in map.routes(Room::Mailroom, Room::Office) {
+        let p_open: f64 = r.iter().filter_map(|&d| map.door(d)).map(|d| 1.0 - d.p_locked).product();
+        println!("    {:>3.0} s  P(no door locked) {p_open:.2}  {r:?}", map.route_seconds(&r));
     }
 
     // 1. The first decision, planned on its own.
@@ -306,8 +107,8 @@ fn main() {
     println!("  UPOM chooses {}", describe(&domain, &answer.chosen));
 
     // 2.-3. Act in today's building.
-    let building = Building::today(&start, seed);
-    let truth: Vec<Door> = Door::ALL.into_iter().filter(|d| building.locked[d.index()]).collect();
+    let building = Building::new(map, &shipped.truth, &start, seed);
+    let truth = shipped.truth.locked();
     println!("\nacting (rae::Actor, planning every choice again with its own seeds);");
     println!("today (unknown to the planner) these doors are locked: {truth:?}");
     let settings = ActorSettings { seed, ..ActorSettings::new(Mode::Plan(planner(seed))) };

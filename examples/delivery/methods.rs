@@ -3,11 +3,13 @@
 //! over a [`Context`], the same code for acting and planning. Part 5 of the
 //! walk-through in `domain.rs`.
 
+use std::sync::Arc;
+
 use opmodel::{Context, Fail, Method, Outcome};
 
 use super::{
-    routes, usable, Charger, Command, Delivery, Door, DoorState, Model, Package, Params, Parcel,
-    Place, Room, State, Task, RECEPTION, TRIES,
+    usable, Command, Delivery, Door, DoorState, Map, Model, Package, Params, Parcel, Place, Room,
+    Routes, State, Task, TRIES,
 };
 
 // ---------------------------------------------------------------------------
@@ -15,7 +17,7 @@ use super::{
 // ---------------------------------------------------------------------------
 
 impl Delivery {
-    /// The domain with the expert's estimates `model`.
+    /// The domain for the building `map`, with the expert's estimates `model`.
     ///
     /// The methods, in the order their instances are enumerated (the order
     /// matters: it is what an actor without a planner would try first):
@@ -30,47 +32,69 @@ impl Delivery {
     /// | `Recharge`    | `charge_at`          | every dock    | the dock is reachable on the current battery     |
     /// | `Pass(d)`     | `push_through`       |               | `d` is here and not known locked                 |
     /// | `Pass(d)`     | `badge_through`      |               | `d` is here, has a reader, not known open; retried twice |
-    pub fn new(model: Model) -> Delivery {
+    pub fn new(map: Map, model: Model) -> Delivery {
         // `params` and `pre` closures see the task, the parameters and the
-        // state, not the domain: those that need the estimates capture a copy.
+        // state, not the domain: those that need the map or the estimates
+        // capture a share of the map or a copy of the estimates.
+        let routes = Arc::new(Routes::new(&map));
+        let (r1, r2) = (routes.clone(), routes);
+        let map = Arc::new(map);
         let (for_via, for_recharge, for_docks) = (model.clone(), model.clone(), model.clone());
+        let share = || Arc::clone(&map);
+        let (m1, m2, m4, m5, m6, m7, m8, m9) =
+            (share(), share(), share(), share(), share(), share(), share(), share());
         let methods: Vec<Method<Delivery>> = vec![
-            Method::new("deliver", is_deliver, deliver).pre(|t, _, s| pending(t, s).is_some()),
-            Method::new("leave_at_reception", is_deliver, leave_at_reception)
-                .pre(|t, _, s| pending(t, s).is_some_and(|parcel| parcel.destination != RECEPTION)),
+            Method::new("deliver", is_deliver, deliver)
+                .pre(move |t, _, s| pending(&m1, t, s).is_some()),
+            Method::new("leave_at_reception", is_deliver, leave_at_reception).pre(
+                move |t, _, s| {
+                    pending(&m2, t, s).is_some_and(|parcel| parcel.destination != m2.reception)
+                },
+            ),
             Method::new("already_there", is_goto, already_there)
                 .pre(|t, _, s| target(t) == Some(s.robot)),
             Method::new("via", is_goto, via)
-                .params(route_params)
-                .pre(move |t, p, s| via_pre(&for_via, t, p, s)),
+                .params(move |t, s, out| route_params(&r1, t, s, out))
+                .pre(move |t, p, s| via_pre(&m4, &for_via, t, p, s)),
             Method::new("recharge_first", is_goto, recharge_first)
-                .pre(move |t, _, s| recharge_first_pre(&for_recharge, t, s)),
+                .pre(move |t, _, s| recharge_first_pre(&m5, &for_recharge, t, s)),
             Method::new("charge_at", |t| *t == Task::Recharge, charge_at)
-                .params(|_, _, out| out.extend(Charger::ALL.map(Params::Charger)))
-                .pre(move |_, p, s| charge_at_pre(&for_docks, p, s)),
-            Method::new("push_through", is_pass, push_through)
-                .pre(|t, _, s| door_here(t, s).is_some_and(|d| s.door(d) != DoorState::Locked)),
+                .params(move |_, _, out| {
+                    out.extend(m6.docks.iter().map(|d| Params::Charger(d.name)))
+                })
+                .pre(move |_, p, s| charge_at_pre(&m7, &r2, &for_docks, p, s)),
+            Method::new("push_through", is_pass, push_through).pre(move |t, _, s| {
+                door_here(&m8, t, s).is_some_and(|d| s.door(&m8, d) != DoorState::Locked)
+            }),
             Method::new("badge_through", is_pass, badge_through)
-                .pre(|t, _, s| {
-                    door_here(t, s)
-                        .is_some_and(|d| d.spec().card_reader && s.door(d) != DoorState::Open)
+                .pre(move |t, _, s| {
+                    door_here(&m9, t, s).is_some_and(|d| {
+                        m9.door(d).is_some_and(|spec| spec.card_reader)
+                            && s.door(&m9, d) != DoorState::Open
+                    })
                 })
                 // A rejected card is often accepted on the next swipe: the
                 // actor tries the same instance up to twice more.
                 .retries(2),
         ];
-        Delivery { model, methods }
+        Delivery { map, model, methods }
     }
 
     /// The expert's estimates this domain was built with.
     pub fn estimates(&self) -> &Model {
         &self.model
     }
+
+    /// The building this domain was built for.
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
 }
 
+/// The shipped building with the default estimates.
 impl Default for Delivery {
     fn default() -> Self {
-        Delivery::new(Model::default())
+        Delivery::new(Map::shipped(), Model::default())
     }
 }
 
@@ -94,49 +118,52 @@ fn target(task: &Task) -> Option<Room> {
 }
 
 /// The door of a `Pass` task, if it is in the robot's room.
-fn door_here(task: &Task, s: &State) -> Option<Door> {
+fn door_here(map: &Map, task: &Task, s: &State) -> Option<Door> {
     match task {
-        Task::Pass(d) if d.other_side(s.robot).is_some() => Some(*d),
+        Task::Pass(d) if map.other_side(*d, s.robot).is_some() => Some(*d),
         _ => None,
     }
 }
 
 /// `via`'s params: every simple route from the robot's room, shortest first.
-fn route_params(task: &Task, s: &State, out: &mut Vec<Params>) {
+fn route_params(routes: &Routes, task: &Task, s: &State, out: &mut Vec<Params>) {
     if let Some(to) = target(task) {
-        out.extend(routes(s.robot, to).into_iter().map(Params::Route));
+        out.extend(routes.between(s.robot, to).iter().cloned().map(Params::Route));
     }
 }
 
 /// `via`'s pre: the route avoids the doors known to be locked, and the
 /// battery covers it (plus the reserve, unless it ends at a dock).
-fn via_pre(m: &Model, task: &Task, p: &Params, s: &State) -> bool {
+fn via_pre(map: &Map, m: &Model, task: &Task, p: &Params, s: &State) -> bool {
     match (target(task), p) {
-        (Some(to), Params::Route(r)) => usable(r, s) && s.battery >= m.needed(r, to),
+        (Some(to), Params::Route(r)) => usable(map, r, s) && s.battery >= m.needed(map, r, to),
         _ => false,
     }
 }
 
 /// `recharge_first`'s pre: the battery is low and the trip does not go to a
 /// dock anyway (which also keeps `Recharge`'s own `GoTo` from recursing).
-fn recharge_first_pre(m: &Model, task: &Task, s: &State) -> bool {
-    target(task).is_some_and(|to| to != s.robot && to.charger().is_none())
+fn recharge_first_pre(map: &Map, m: &Model, task: &Task, s: &State) -> bool {
+    target(task).is_some_and(|to| to != s.robot && map.charger_in(to).is_none())
         && s.battery < m.low_battery
 }
 
 /// `charge_at`'s pre: the robot is at the dock, or can reach it on the
 /// charge it has.
-fn charge_at_pre(m: &Model, p: &Params, s: &State) -> bool {
+fn charge_at_pre(map: &Map, routes: &Routes, m: &Model, p: &Params, s: &State) -> bool {
     let Params::Charger(dock) = p else { return false };
-    let room = dock.room();
+    let Some(room) = map.dock_room(*dock) else { return false };
     s.robot == room
-        || routes(s.robot, room).iter().any(|r| usable(r, s) && s.battery >= m.needed(r, room))
+        || routes
+            .between(s.robot, room)
+            .iter()
+            .any(|r| usable(map, r, s) && s.battery >= m.needed(map, r, room))
 }
 
 /// The parcel of a `Deliver` task, if it still has to be delivered.
-fn pending<'s>(task: &Task, state: &'s State) -> Option<&'s Parcel> {
+fn pending<'s>(map: &Map, task: &Task, state: &'s State) -> Option<&'s Parcel> {
     match task {
-        Task::Deliver(p) => state.parcel(*p).filter(|parcel| !parcel.done()),
+        Task::Deliver(p) => state.parcel(*p).filter(|parcel| !parcel.done(map.reception)),
         _ => None,
     }
 }
@@ -188,7 +215,8 @@ fn deliver(cx: &mut dyn Context<Delivery>, task: &Task, _: &Params) -> Outcome {
 fn leave_at_reception(cx: &mut dyn Context<Delivery>, task: &Task, _: &Params) -> Outcome {
     let package = package(task)?;
     fetch(cx, package)?;
-    cx.task(Task::GoTo(RECEPTION))?;
+    let reception = cx.domain().map().reception;
+    cx.task(Task::GoTo(reception))?;
     cx.command(Command::Drop(package))
 }
 
@@ -206,7 +234,8 @@ fn via(cx: &mut dyn Context<Delivery>, task: &Task, params: &Params) -> Outcome 
         return Err(Fail::because("via needs a GoTo task and a route"));
     };
     for (i, &door) in route.iter().enumerate() {
-        let rest = cx.domain().estimates().drain(&route[i..]);
+        let d = cx.domain();
+        let rest = d.estimates().drain(d.map(), &route[i..]);
         if cx.state().battery < rest {
             return Err(Fail::because("not enough charge left for the rest of the route"));
         }
@@ -233,7 +262,10 @@ fn charge_at(cx: &mut dyn Context<Delivery>, _: &Task, params: &Params) -> Outco
     let Params::Charger(dock) = *params else {
         return Err(Fail::because("charge_at needs a dock"));
     };
-    cx.task(Task::GoTo(dock.room()))?;
+    let Some(room) = cx.domain().map().dock_room(dock) else {
+        return Err(Fail::because("no such dock"));
+    };
+    cx.task(Task::GoTo(room))?;
     let mut docked = cx.state().docked == Some(dock);
     for _ in 0..TRIES {
         if docked {

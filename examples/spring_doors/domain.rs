@@ -20,8 +20,14 @@
 //!
 //! Files: this one holds the vocabulary, state, tasks, commands, the
 //! expert's estimates and the `Domain` impl; `methods.rs` the refinement
-//! methods; `problems.rs` the layouts; `world.rs` the simulated truth.
+//! methods; `problems.rs` the layouts, problem files and their checks;
+//! `world.rs` the simulated truth; `generate.rs` the problem generator.
 
+// The problem generator: tests/generated_domains.rs uses it, the example
+// program and tests/spring_doors.rs do not.
+#[allow(dead_code)]
+#[path = "generate.rs"]
+pub mod generate;
 #[path = "methods.rs"]
 mod methods;
 #[path = "physics.rs"]
@@ -147,7 +153,8 @@ pub struct State {
 
 impl State {
     /// Robot `r` (panics on a bad index: `check_*` hooks are not written
-    /// for this example, so data comes only from this program).
+    /// for this example; problems come from this program or from files
+    /// that [`Problem::check`] accepted).
     pub fn bot(&self, r: Robot) -> Bot {
         self.robots[r.0 as usize]
     }
@@ -244,6 +251,7 @@ pub const SPRUNG: Label = Label(2);
 
 /// Durations (seconds) and probabilities the planner samples from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Model {
     /// Driving along a passage (published: `move` 7 s in the auto problems).
     pub move_s: f64,

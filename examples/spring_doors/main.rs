@@ -46,6 +46,11 @@ fn main() {
     );
     let (mut sum_plan, mut sum_first, mut trouble) = (0.0, 0.0, 0);
     for p in problems() {
+        // The published problems pass the checks a problem file must pass.
+        if let Err(e) = p.check() {
+            eprintln!("problem {}: {e}", p.name);
+            std::process::exit(1);
+        }
         let d = p.domain();
         let (okp, up, np) = score(&p, &d, true, seeds);
         let (okf, uf, nf) = score(&p, &d, false, seeds);

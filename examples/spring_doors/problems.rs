@@ -1,26 +1,61 @@
-//! The problems: layouts, robots, objects and their goals, and which doors
+//! The problems: layouts, robots, objects and their goals, which doors
 //! are really spring doors (the world's truth; the belief starts with every
-//! kind unknown).
+//! kind unknown), the expert's estimates and the world's physics; a
+//! problem as a TOML file, and its checks.
 //!
 //! Five follow published SD problem files (rooms, passages, doors, robots,
 //! object and goal as there); one (`ring`) is ours, to give the route
 //! choice a loop. Where a published file gives no door types (the older
 //! `rae_release` files) the types are ours, and so are all rewards.
 
+use std::fmt;
+
+use opmodel::check::{probability, within_range};
+use opmodel::Invalid;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Bot, Door, DoorId, Item, Kind, Load, Loc, Model, Obj, Place, Robot, SpringDoors, State, Status,
-    Task,
+    building_physics, Bot, Door, DoorId, Item, Kind, Load, Loc, Model, Obj, Place, Robot,
+    SpringDoors, State, Status, Task,
 };
 
 /// The fixed map: rooms and the passages between them, some with a door.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Layout {
     /// Number of rooms (`Loc(1)` to `Loc(rooms)`).
     pub rooms: u8,
     /// Passages: two rooms and the door between them, if any.
-    pub edges: Vec<(Loc, Loc, Option<DoorId>)>,
+    #[serde(with = "passages")]
+    pub edges: Vec<Edge>,
+}
+
+/// A passage: two rooms and the door between them, if any.
+pub type Edge = (Loc, Loc, Option<DoorId>);
+
+/// The passages as a file writes them, one table each (`a`, `b` and, for a
+/// passage with a door, `door`): TOML has no "none" inside an array.
+mod passages {
+    use super::{DoorId, Edge, Loc};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Passage {
+        a: Loc,
+        b: Loc,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        door: Option<DoorId>,
+    }
+
+    pub fn serialize<S: Serializer>(edges: &[Edge], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(edges.iter().map(|&(a, b, door)| Passage { a, b, door }))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Edge>, D::Error> {
+        let v = Vec::<Passage>::deserialize(d)?;
+        Ok(v.into_iter().map(|p| (p.a, p.b, p.door)).collect())
+    }
 }
 
 impl Layout {
@@ -98,27 +133,278 @@ impl Layout {
 pub const MAX_ROUTES: usize = 3;
 
 /// One problem.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Problem {
     /// Short name.
-    pub name: &'static str,
+    pub name: String,
     /// Which published problem it follows.
-    pub source: &'static str,
+    pub source: String,
     /// The map.
     pub layout: Layout,
     /// The true kind of each door (never `Unknown`).
     pub truth: Vec<Kind>,
     /// The initial belief.
     pub start: State,
-    /// The root tasks.
+    /// The root tasks (run side by side, one robot each).
     pub roots: Vec<Task>,
+    /// The expert's estimates, which the planner samples from.
+    pub estimates: Model,
+    /// How the simulated building's commands really go (its `p_spring` is
+    /// unused: every kind is known in the truth).
+    pub physics: Model,
 }
 
-impl Problem {
-    /// The domain for this problem's map, with the default estimates.
-    pub fn domain(&self) -> SpringDoors {
-        SpringDoors::new(self.layout.clone(), Model::default())
+/// Most rooms a problem may have.
+pub const MAX_ROOMS: u8 = 16;
+/// Most robots a problem may have.
+pub const MAX_ROBOTS: usize = 8;
+/// Most objects a problem may have.
+pub const MAX_OBJECTS: usize = 8;
+/// Longest time a command may take in a model, in seconds.
+pub const MAX_COMMAND_S: f64 = 3600.0;
+/// Most an object may be worth.
+pub const MAX_REWARD: f64 = 1e6;
+
+/// Why a problem file was refused.
+#[allow(dead_code)] // files are read and written by the generator and its test
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProblemError {
+    /// The text is not a problem (TOML syntax, a missing or unknown field).
+    Parse(String),
+    /// The problem could not be written as TOML.
+    Write(String),
+    /// The problem is not valid (see [`Problem::check`]).
+    Invalid(Invalid),
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ProblemError::Parse(e) => write!(f, "not a spring-door problem: {e}"),
+            ProblemError::Write(e) => write!(f, "the problem cannot be written as TOML: {e}"),
+            ProblemError::Invalid(e) => write!(f, "invalid spring-door problem: {e}"),
+        }
     }
+}
+
+impl std::error::Error for ProblemError {}
+
+impl Problem {
+    /// The domain for this problem's map, with its estimates.
+    pub fn domain(&self) -> SpringDoors {
+        SpringDoors::new(self.layout.clone(), self.estimates.clone())
+    }
+
+    /// The problem as TOML.
+    #[allow(dead_code)] // files are read and written by the generator and its test
+    pub fn to_toml(&self) -> Result<String, ProblemError> {
+        toml::to_string(self).map_err(|e| ProblemError::Write(e.to_string()))
+    }
+
+    /// A problem from TOML text, checked.
+    #[allow(dead_code)] // files are read and written by the generator and its test
+    pub fn parse(text: &str) -> Result<Problem, ProblemError> {
+        let p: Problem = toml::from_str(text).map_err(|e| ProblemError::Parse(e.to_string()))?;
+        p.check().map_err(ProblemError::Invalid)?;
+        Ok(p)
+    }
+
+    /// Whether the problem can be run (and its indices used without fear):
+    /// 2 to [`MAX_ROOMS`] rooms, passages between two different rooms each
+    /// pair once, door ids `0..n` on one passage each, every room reachable;
+    /// a true kind per door, never `Unknown`; 1 to [`MAX_ROBOTS`] robots
+    /// and 1 to [`MAX_OBJECTS`] objects in rooms of the map, arms and doors
+    /// that agree (a carried object is with its robot, a held door is held
+    /// by a robot at it), no object at its goal yet; root tasks that fetch
+    /// distinct objects with distinct robots; a second robot whenever a
+    /// door is a spring door (a loaded robot needs a helper there); and
+    /// finite, non-negative times and probabilities in both models.
+    pub fn check(&self) -> Result<(), Invalid> {
+        layout(&self.layout).map_err(|e| e.within("layout"))?;
+        let doors = self.truth.len();
+        let n_doors = self.layout.edges.iter().filter(|e| e.2.is_some()).count();
+        if doors != n_doors {
+            return Err(Invalid::new(
+                "truth",
+                format!("{doors} kinds for the layout's {n_doors} doors"),
+            ));
+        }
+        if let Some(i) = self.truth.iter().position(|k| *k == Kind::Unknown) {
+            return Err(Invalid::new(format!("truth[{i}]"), "the truth knows every kind"));
+        }
+        start(&self.layout, &self.start).map_err(|e| e.within("start"))?;
+        let (robots, items) = (self.start.robots.len(), self.start.items.len());
+        if self.roots.is_empty() {
+            return Err(Invalid::new("roots", "a problem has a root task"));
+        }
+        let (mut fetched, mut busy) = (Vec::new(), Vec::new());
+        for (i, t) in self.roots.iter().enumerate() {
+            let Task::Fetch { robot, item } = *t else {
+                return Err(Invalid::new(format!("roots[{i}]"), "a root task is a Fetch"));
+            };
+            if usize::from(robot.0) >= robots || usize::from(item.0) >= items {
+                return Err(Invalid::new(format!("roots[{i}]"), "no such robot or object"));
+            }
+            if fetched.contains(&item) || busy.contains(&robot) {
+                return Err(Invalid::new(
+                    format!("roots[{i}]"),
+                    "each root fetches another object with another robot",
+                ));
+            }
+            fetched.push(item);
+            busy.push(robot);
+        }
+        if robots < 2 && self.truth.contains(&Kind::Spring) {
+            return Err(Invalid::new(
+                "start.robots",
+                "a spring door needs a second robot to hold it for a loaded one",
+            ));
+        }
+        model(&self.estimates).map_err(|e| e.within("estimates"))?;
+        model(&self.physics).map_err(|e| e.within("physics"))?;
+        Ok(())
+    }
+}
+
+/// A layout's rooms and passages (see [`Problem::check`]).
+fn layout(l: &Layout) -> Result<(), Invalid> {
+    if !(2..=MAX_ROOMS).contains(&l.rooms) {
+        return Err(Invalid::new("rooms", format!("{} rooms: 2 to {MAX_ROOMS}", l.rooms)));
+    }
+    let mut doors = 0;
+    for (i, &(a, b, door)) in l.edges.iter().enumerate() {
+        for (end, r) in [(0, a), (1, b)] {
+            loc(l, &format!("edges[{i}][{end}]"), r)?;
+        }
+        if a == b {
+            return Err(Invalid::new(format!("edges[{i}]"), "a passage joins two rooms"));
+        }
+        let twice = l.edges[..i].iter().any(|&(x, y, _)| (x, y) == (a, b) || (x, y) == (b, a));
+        if twice {
+            return Err(Invalid::new(format!("edges[{i}]"), "a second passage between two rooms"));
+        }
+        doors += usize::from(door.is_some());
+    }
+    for d in 0..doors {
+        let on = l.edges.iter().filter(|e| e.2 == Some(DoorId(d as u8))).count();
+        if on != 1 {
+            return Err(Invalid::new("edges", format!("door {d} is on {on} passages, not one")));
+        }
+    }
+    let mut reached = vec![Loc(1)];
+    let mut k = 0;
+    while k < reached.len() {
+        for n in l.neighbours(reached[k]).collect::<Vec<_>>() {
+            if !reached.contains(&n) {
+                reached.push(n);
+            }
+        }
+        k += 1;
+    }
+    if reached.len() != usize::from(l.rooms) {
+        return Err(Invalid::new("edges", "some room cannot be reached from room 1"));
+    }
+    Ok(())
+}
+
+/// `r` is a room of `l`.
+fn loc(l: &Layout, field: &str, r: Loc) -> Result<(), Invalid> {
+    if r.0 >= 1 && r.0 <= l.rooms {
+        return Ok(());
+    }
+    Err(Invalid::new(field, format!("room {} is not one of 1 to {}", r.0, l.rooms)))
+}
+
+/// The start state against the layout (see [`Problem::check`]).
+fn start(l: &Layout, s: &State) -> Result<(), Invalid> {
+    let (robots, items) = (s.robots.len(), s.items.len());
+    if !(1..=MAX_ROBOTS).contains(&robots) {
+        return Err(Invalid::new("robots", format!("{robots} robots: 1 to {MAX_ROBOTS}")));
+    }
+    if !(1..=MAX_OBJECTS).contains(&items) {
+        return Err(Invalid::new("items", format!("{items} objects: 1 to {MAX_OBJECTS}")));
+    }
+    let n_doors = l.edges.iter().filter(|e| e.2.is_some()).count();
+    if s.doors.len() != n_doors {
+        return Err(Invalid::new(
+            "doors",
+            format!("{} door states for the layout's {n_doors} doors", s.doors.len()),
+        ));
+    }
+    for (r, b) in s.robots.iter().enumerate() {
+        let at = |f: &str| format!("robots[{r}].{f}");
+        loc(l, &at("at"), b.at)?;
+        let me = Robot(r as u8);
+        let agrees = match b.load {
+            Load::Free => true,
+            Load::Carrying(o) => {
+                s.items.get(usize::from(o.0)).is_some_and(|i| i.at == Place::With(me))
+            }
+            Load::Holding(d) => {
+                s.doors.get(usize::from(d.0)).is_some_and(|x| x.status == Status::Held(me))
+                    && l.through(d, b.at).is_some()
+            }
+        };
+        if !agrees {
+            return Err(Invalid::new(at("load"), "the arm and what it carries or holds disagree"));
+        }
+    }
+    for (d, x) in s.doors.iter().enumerate() {
+        if let Status::Held(r) = x.status {
+            let holds = s.robots.get(usize::from(r.0)).map(|b| b.load);
+            if holds != Some(Load::Holding(DoorId(d as u8))) {
+                return Err(Invalid::new(
+                    format!("doors[{d}].status"),
+                    "held by a robot not holding it",
+                ));
+            }
+        }
+    }
+    for (o, it) in s.items.iter().enumerate() {
+        let at = |f: &str| format!("items[{o}].{f}");
+        match it.at {
+            Place::In(r) => loc(l, &at("at"), r)?,
+            Place::With(r) => {
+                let load = s.robots.get(usize::from(r.0)).map(|b| b.load);
+                if load != Some(Load::Carrying(Obj(o as u8))) {
+                    return Err(Invalid::new(at("at"), "with a robot that does not carry it"));
+                }
+            }
+        }
+        loc(l, &at("goal"), it.goal)?;
+        if it.at == Place::In(it.goal) {
+            return Err(Invalid::new(at("at"), "already at its goal"));
+        }
+        within_range(at("reward"), it.reward, 0.0, MAX_REWARD)?;
+    }
+    Ok(())
+}
+
+/// A model's times and probabilities.
+fn model(m: &Model) -> Result<(), Invalid> {
+    for (field, t) in [
+        ("move_s", m.move_s),
+        ("unlatch_s[0]", m.unlatch_s[0]),
+        ("unlatch_s[1]", m.unlatch_s[1]),
+        ("hold_s", m.hold_s),
+        ("pass_s", m.pass_s),
+        ("release_s", m.release_s),
+        ("take_s", m.take_s),
+        ("put_s", m.put_s),
+        ("door_s", m.door_s),
+    ] {
+        within_range(field, t, 0.0, MAX_COMMAND_S)?;
+    }
+    for (field, p) in [
+        ("p_move", m.p_move),
+        ("p_unlatch[0]", m.p_unlatch[0]),
+        ("p_unlatch[1]", m.p_unlatch[1]),
+        ("p_spring", m.p_spring),
+    ] {
+        probability(field, p)?;
+    }
+    Ok(())
 }
 
 /// Build a problem: `edges` as (room, room, door index), robots' rooms,
@@ -144,12 +430,14 @@ fn problem(
         items: vec![Item { at: Place::In(Loc(item_at)), goal: Loc(goal), reward: 10.0 }],
     };
     Problem {
-        name,
-        source,
+        name: name.into(),
+        source: source.into(),
         layout,
         truth: truth.to_vec(),
         start,
         roots: vec![Task::Fetch { robot: Robot(0), item: Obj(0) }],
+        estimates: Model::default(),
+        physics: building_physics(),
     }
 }
 

@@ -1,9 +1,8 @@
 //! The simulated building behind `rae::SimPlatform`: its own truth, which
 //! the planner never sees. The doors' kinds are fixed by the problem (the
 //! belief starts with all unknown, the model guesses a fair coin); the
-//! latches and drives behave a little differently from the estimates
-//! (ours: the handle works better than feared, the shove worse, drives fail
-//! less, everything takes 10 % longer).
+//! latches and drives behave as the problem's `physics` says, a little
+//! differently from the estimates (in the six problems, [`building_physics`]).
 
 use opmodel::{Rng, Seconds};
 use rae::{Actor, ActorSettings, CommandId, Mode, RunReport, SimPlatform};
@@ -26,6 +25,26 @@ pub struct Building {
     pub log: Vec<(Command, bool)>,
 }
 
+/// The truth of the six problems' building (ours): the handle works better
+/// than feared, the shove worse, drives fail less, everything takes 10 %
+/// longer than the default estimates say.
+pub fn building_physics() -> Model {
+    let est = Model::default();
+    Model {
+        move_s: est.move_s * 1.1,
+        unlatch_s: est.unlatch_s.map(|s| s * 1.1),
+        hold_s: est.hold_s * 1.1,
+        pass_s: est.pass_s * 1.1,
+        release_s: est.release_s * 1.1,
+        take_s: est.take_s * 1.1,
+        put_s: est.put_s * 1.1,
+        p_move: 0.97,
+        p_unlatch: [0.85, 0.4],
+        p_spring: 0.0, // unused: every kind is known in the truth
+        door_s: est.door_s,
+    }
+}
+
 impl Building {
     /// The building of `problem`, its chance drawn from `seed`.
     pub fn new(problem: &Problem, seed: u64) -> Building {
@@ -33,23 +52,9 @@ impl Building {
         for (d, k) in truth.doors.iter_mut().zip(&problem.truth) {
             d.kind = *k;
         }
-        let est = Model::default();
-        let physics = Model {
-            move_s: est.move_s * 1.1,
-            unlatch_s: est.unlatch_s.map(|s| s * 1.1),
-            hold_s: est.hold_s * 1.1,
-            pass_s: est.pass_s * 1.1,
-            release_s: est.release_s * 1.1,
-            take_s: est.take_s * 1.1,
-            put_s: est.put_s * 1.1,
-            p_move: 0.97,
-            p_unlatch: [0.85, 0.4],
-            p_spring: 0.0, // unused: every kind is known in the truth
-            door_s: est.door_s,
-        };
         Building {
             layout: problem.layout.clone(),
-            physics,
+            physics: problem.physics.clone(),
             truth,
             rng: Rng::stream(seed, 0x5D),
             running: Vec::new(),
