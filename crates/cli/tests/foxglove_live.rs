@@ -6,6 +6,9 @@
 //! only), so ports cannot clash; every process is bounded by `timeout` and
 //! killed, with its process group, when the test ends, even on failure.
 
+#[path = "../../../tests/support/pyvenv.rs"]
+mod pyvenv;
+
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::fs::File;
@@ -21,15 +24,6 @@ const SCENARIO: &str = "scenarios/1.1-box-used.toml";
 const SPEED: f64 = 400.0;
 /// The Python client's own limit, s (the `timeout` around it is longer).
 const CLIENT_GIVE_UP_S: u32 = 60;
-
-/// The Python packages, pinned as crates/mobipick-foxglove/tests/foxglove_py.rs
-/// pins them: the venv is shared.
-const PACKAGES: [(&str, &str); 4] = [
-    ("mcap", "1.6.0"),
-    ("foxglove-schemas-protobuf", "0.4.0"),
-    ("protobuf", "7.37.1"),
-    ("websockets", "17.4"),
-];
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -152,60 +146,19 @@ fn text(out: &Output) -> String {
 
 // ---- the Python side ----------------------------------------------------
 
-fn sh(cmd: &mut Command, what: &str) {
-    let out = cmd.output().unwrap_or_else(|e| panic!("{what}: cannot start {cmd:?}: {e}"));
-    assert!(out.status.success(), "{what} failed: {}", text(&out));
-}
-
-fn venv_python(venv: &Path) -> PathBuf {
-    venv.join("bin").join("python")
-}
-
-/// Whether `python` has every package at its pinned version, importable.
-fn has_packages(python: &Path) -> bool {
-    let versions: Vec<String> =
-        PACKAGES.iter().map(|(p, v)| format!("m.version('{p}') == '{v}'")).collect();
-    let check = format!(
-        "import importlib.metadata as m, mcap.reader, websockets.asyncio.client, \
-         foxglove_schemas_protobuf.SceneUpdate_pb2; assert {}",
-        versions.join(" and ")
-    );
-    python.exists()
-        && Command::new(python).args(["-c", &check]).output().is_ok_and(|o| o.status.success())
-}
-
-/// The venv mobipick-foxglove's tests make (same place, same pins), made
-/// here the same way if missing. No skipping: if it cannot be made, fail.
+/// The Python of the Foxglove checks (see `tests/support/pyvenv.rs`),
+/// made once per test process.
 fn python_with_packages() -> PathBuf {
     static PYTHON: OnceLock<PathBuf> = OnceLock::new();
     PYTHON
         .get_or_init(|| {
             let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
-            let venv = root.join("mobipick-foxglove-py-venv");
-            let python = venv_python(&venv);
-            if has_packages(&python) {
-                return python;
-            }
-            let tmp = root.join(format!("mobipick-foxglove-py-venv.tmp-{}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&tmp);
-            sh(Command::new("python3").args(["-m", "venv"]).arg(&tmp), "python3 -m venv");
-            let pins: Vec<String> = PACKAGES.iter().map(|(p, v)| format!("{p}=={v}")).collect();
-            sh(
-                Command::new(venv_python(&tmp))
-                    .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check"])
-                    .args(["--no-input", "--timeout", "60"])
-                    .args(&pins),
-                "pip install",
-            );
-            assert!(has_packages(&venv_python(&tmp)), "the packages do not import after install");
-            if venv.exists() && !has_packages(&python) {
-                let _ = std::fs::remove_dir_all(&venv);
-            }
-            if std::fs::rename(&tmp, &venv).is_err() {
-                let _ = std::fs::remove_dir_all(&tmp);
-            }
-            assert!(has_packages(&python), "no usable venv at {}", venv.display());
-            python
+            pyvenv::python_with(
+                root,
+                "mobipick-foxglove-py-venv",
+                &pyvenv::FOXGLOVE,
+                pyvenv::FOXGLOVE_IMPORTS,
+            )
         })
         .clone()
 }

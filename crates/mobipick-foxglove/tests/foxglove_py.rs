@@ -7,6 +7,9 @@
 //! The Python packages live in a virtual environment this test makes once
 //! under the cargo target dir; if it cannot be made, the tests fail.
 
+#[path = "../../../tests/support/pyvenv.rs"]
+mod pyvenv;
+
 use mobipick::Scenario;
 use mobipick_foxglove::{LineFeed, LiveServer, LiveSettings, Message, Topic, Truth, TruthLog};
 use rae::Platform;
@@ -18,15 +21,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-
-/// The Python packages under test, pinned so that the tests mean the same
-/// thing tomorrow.
-const PACKAGES: [(&str, &str); 4] = [
-    ("mcap", "1.6.0"),
-    ("foxglove-schemas-protobuf", "0.4.0"),
-    ("protobuf", "7.37.1"),
-    ("websockets", "17.4"),
-];
 
 /// How long the Rust side lets the WebSocket client run (it gives up at 20 s).
 const CLIENT_LIMIT: Duration = Duration::from_secs(30);
@@ -66,80 +60,19 @@ fn script(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join(name)
 }
 
-fn sh(cmd: &mut Command, what: &str) -> String {
-    let out = cmd.output().unwrap_or_else(|e| panic!("{what}: cannot start {cmd:?}: {e}"));
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("utf-8 output")
-}
-
-fn venv_python(venv: &Path) -> PathBuf {
-    if cfg!(windows) {
-        venv.join("Scripts").join("python.exe")
-    } else {
-        venv.join("bin").join("python")
-    }
-}
-
-/// Whether `python` has every package at its pinned version, importable.
-fn has_packages(python: &Path) -> bool {
-    let versions: Vec<String> =
-        PACKAGES.iter().map(|(p, v)| format!("m.version('{p}') == '{v}'")).collect();
-    let check = format!(
-        "import importlib.metadata as m, mcap.reader, websockets.asyncio.client, \
-         foxglove_schemas_protobuf.SceneUpdate_pb2; assert {}",
-        versions.join(" and ")
-    );
-    python.exists()
-        && Command::new(python).args(["-c", &check]).output().is_ok_and(|o| o.status.success())
-}
-
-/// A Python with the pinned packages: a venv under the cargo target dir,
-/// made once and reused. No skipping: if it cannot be made, the test fails.
+/// The Python of the Foxglove checks (see `tests/support/pyvenv.rs`),
+/// made once per test process.
 fn python_with_packages() -> PathBuf {
     static PYTHON: OnceLock<PathBuf> = OnceLock::new();
     PYTHON
         .get_or_init(|| {
             let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
-            let venv = root.join("mobipick-foxglove-py-venv");
-            let python = venv_python(&venv);
-            if has_packages(&python) {
-                return python;
-            }
-            let tmp = root.join(format!("mobipick-foxglove-py-venv.tmp-{}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&tmp);
-            sh(Command::new("python3").args(["-m", "venv"]).arg(&tmp), "python3 -m venv");
-            let pins: Vec<String> = PACKAGES.iter().map(|(p, v)| format!("{p}=={v}")).collect();
-            sh(
-                Command::new(venv_python(&tmp))
-                    .args([
-                        "-m",
-                        "pip",
-                        "install",
-                        "--quiet",
-                        "--disable-pip-version-check",
-                        "--no-input",
-                        "--timeout",
-                        "60",
-                    ])
-                    .args(&pins),
-                "pip install",
-            );
-            assert!(has_packages(&venv_python(&tmp)), "the packages do not import after install");
-            // Publish it; a concurrent test run may have won the race.
-            if venv.exists() && !has_packages(&python) {
-                let _ = std::fs::remove_dir_all(&venv);
-            }
-            if std::fs::rename(&tmp, &venv).is_err() {
-                let _ = std::fs::remove_dir_all(&tmp);
-            }
-            assert!(has_packages(&python), "no usable venv at {}", venv.display());
-            python
+            pyvenv::python_with(
+                root,
+                "mobipick-foxglove-py-venv",
+                &pyvenv::FOXGLOVE,
+                pyvenv::FOXGLOVE_IMPORTS,
+            )
         })
         .clone()
 }
@@ -176,7 +109,7 @@ fn expected(sc: &Scenario) -> Value {
 fn check_scene(python: &Path, mcap: &Path, want: &Value, name: &str) -> Value {
     let path = scratch(name);
     std::fs::write(&path, want.to_string()).unwrap();
-    let out = sh(
+    let out = pyvenv::sh(
         Command::new(python).arg(script("scene_check.py")).arg(mcap).arg(&path),
         "the Python scene check",
     );

@@ -3,6 +3,9 @@
 //! MCAP export, read back by the reference Python `mcap` package in a
 //! virtual environment this test makes, holds the same messages.
 
+#[path = "../../../tests/support/pyvenv.rs"]
+mod pyvenv;
+
 use mobipick::{Mobipick, Scenario, State};
 use runlog::{Event, LogLine, RunHeader, StateChannel};
 use serde_json::{json, Value};
@@ -12,7 +15,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 /// The reader under test; pinned so that the test means the same thing tomorrow.
-const MCAP_PY: &str = "mcap==1.6.0";
+const MCAP_VERSION: &str = "1.6.0";
 
 struct Run {
     report: rae::RunReport<Mobipick>,
@@ -224,72 +227,15 @@ fn mobipick_channels(sc: &Scenario) -> Vec<StateChannel<'static, Mobipick>> {
     ]
 }
 
-fn sh(cmd: &mut Command, what: &str) -> String {
-    let out = cmd.output().unwrap_or_else(|e| panic!("{what}: cannot start {cmd:?}: {e}"));
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("utf-8 output")
-}
-
-fn venv_python(venv: &Path) -> PathBuf {
-    if cfg!(windows) {
-        venv.join("Scripts").join("python.exe")
-    } else {
-        venv.join("bin").join("python")
-    }
-}
-
-fn has_reader(python: &Path) -> bool {
-    let want = MCAP_PY.trim_start_matches("mcap==");
-    let check = format!(
-        "import importlib.metadata as m, mcap.reader, mcap.stream_reader; \
-         assert m.version('mcap') == '{want}'"
-    );
-    python.exists()
-        && Command::new(python).args(["-c", &check]).output().is_ok_and(|o| o.status.success())
-}
-
-/// A Python with the `mcap` package: a venv under the cargo target dir,
-/// made once and reused. No skipping: if it cannot be made, the test fails.
+/// A Python with the `mcap` package (see `tests/support/pyvenv.rs`).
 fn python_with_mcap() -> PathBuf {
     let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
-    let venv = root.join("runlog-mcap-venv");
-    let python = venv_python(&venv);
-    if has_reader(&python) {
-        return python;
-    }
-    let tmp = root.join(format!("runlog-mcap-venv.tmp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    sh(Command::new("python3").args(["-m", "venv"]).arg(&tmp), "python3 -m venv");
-    sh(
-        Command::new(venv_python(&tmp)).args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "--no-input",
-            "--timeout",
-            "60",
-            MCAP_PY,
-        ]),
-        "pip install mcap",
-    );
-    assert!(has_reader(&venv_python(&tmp)), "the mcap package does not import after install");
-    // Publish it; a concurrent test run may have won the race.
-    if venv.exists() && !has_reader(&python) {
-        let _ = std::fs::remove_dir_all(&venv);
-    }
-    if std::fs::rename(&tmp, &venv).is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    assert!(has_reader(&python), "no usable venv at {}", venv.display());
-    python
+    pyvenv::python_with(
+        root,
+        "runlog-mcap-venv",
+        &[("mcap", MCAP_VERSION)],
+        "mcap.reader, mcap.stream_reader",
+    )
 }
 
 /// Which built-in topic each line type goes to, as SCHEMA.md says.
@@ -322,7 +268,8 @@ fn the_mcap_export_reads_back_in_python() {
     let written = runlog::save_mcap(&mcap_path, &lines, &channels).unwrap();
 
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mcap_inventory.py");
-    let out = sh(Command::new(&python).arg(&script).arg(&mcap_path), "the Python MCAP reader");
+    let out =
+        pyvenv::sh(Command::new(&python).arg(&script).arg(&mcap_path), "the Python MCAP reader");
     std::fs::remove_file(&mcap_path).unwrap();
     let inv: Value = serde_json::from_str(&out).expect("the reader prints JSON");
 
