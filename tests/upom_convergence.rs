@@ -16,62 +16,9 @@
 mod common;
 
 use opmodel::{Context, Domain, Method, Outcome, Rng, Sampled, Utility};
-use serde::{Deserialize, Serialize};
 use upom::{plan, Answer, Decision, Settings};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-enum Task {
-    Job,
-    Pick(u32),
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-enum Cmd {
-    Travel(u32),
-    Grasp(u32, u32),
-    Place(u32),
-}
-
-/// A command's success probability and cost.
-#[derive(Clone, Copy, Debug)]
-struct Act {
-    p: f64,
-    cost: f64,
-}
-
-const fn act(p: f64, cost: f64) -> Act {
-    Act { p, cost }
-}
-
-/// One route: travel, one of the grasps, place.
-struct Route {
-    travel: Act,
-    grasps: &'static [Act],
-    place: Act,
-}
-
-const ROUTES: [Route; 4] = [
-    Route {
-        travel: act(0.95, 1.0),
-        grasps: &[act(0.92, 0.9), act(0.90, 1.0), act(0.88, 1.1)],
-        place: act(0.95, 1.0),
-    },
-    Route {
-        travel: act(0.90, 0.9),
-        grasps: &[act(0.85, 1.0), act(0.90, 1.4)],
-        place: act(0.92, 1.2),
-    },
-    Route {
-        travel: act(0.97, 0.9),
-        grasps: &[act(0.95, 1.0), act(0.55, 1.6), act(0.45, 2.0)],
-        place: act(0.96, 1.0),
-    },
-    Route {
-        travel: act(0.80, 0.6),
-        grasps: &[act(0.80, 1.2), act(0.90, 2.0), act(0.70, 0.8)],
-        place: act(0.95, 0.8),
-    },
-];
+use common::warehouse::{Cmd, Task, ROUTES};
 
 /// What a failed command costs (irrelevant to efficiency: failures score 0).
 const FAIL_COST: f64 = 0.5;

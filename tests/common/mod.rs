@@ -1,4 +1,4 @@
-//! Helpers shared by the UPOM behaviour tests (upom_rules, upom_convergence,
+//! Helpers shared by the UPOM behaviour tests (upom_rules, upom_convergence, ucb_rule,
 //! upom_replay). Each test crate uses only part of this module.
 #![allow(dead_code)]
 
@@ -63,3 +63,4 @@ pub fn unique_temp_path(tag: &str) -> PathBuf {
 pub fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
 }
+pub mod warehouse;

@@ -3,67 +3,16 @@
 //! well as raw UCB1 with a constant tuned to the utility scale, and its
 //! choices do not depend on that scale; raw UCB1 at the reference's C = 2
 //! does not. The domain is the two-level warehouse of
-//! `tests/upom_convergence.rs` (four routes, each travel, a nested choice of
+//! `tests/common/warehouse.rs` (four routes, each travel, a nested choice of
 //! grasp, place), paid in the paper's decayed reward: `R exp(-k C)` when
 //! the place succeeds, 0 when a failure ends the job.
 
+mod common;
+
 use opmodel::{Context, Decay, Domain, Method, Outcome, Rng, Sampled, Seconds, Utility};
-use serde::{Deserialize, Serialize};
 use upom::{plan, Answer, Decision, Settings, Ucb, NORMALISED_EXPLORATION};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-enum Task {
-    Job,
-    Pick(u32),
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-enum Cmd {
-    Travel(u32),
-    Grasp(u32, u32),
-    Place(u32),
-}
-
-/// A command's success probability and cost.
-#[derive(Clone, Copy, Debug)]
-struct Act {
-    p: f64,
-    cost: f64,
-}
-
-const fn act(p: f64, cost: f64) -> Act {
-    Act { p, cost }
-}
-
-/// One route: travel, one of the grasps, place.
-struct Route {
-    travel: Act,
-    grasps: &'static [Act],
-    place: Act,
-}
-
-const ROUTES: [Route; 4] = [
-    Route {
-        travel: act(0.95, 1.0),
-        grasps: &[act(0.92, 0.9), act(0.90, 1.0), act(0.88, 1.1)],
-        place: act(0.95, 1.0),
-    },
-    Route {
-        travel: act(0.90, 0.9),
-        grasps: &[act(0.85, 1.0), act(0.90, 1.4)],
-        place: act(0.92, 1.2),
-    },
-    Route {
-        travel: act(0.97, 0.9),
-        grasps: &[act(0.95, 1.0), act(0.55, 1.6), act(0.45, 2.0)],
-        place: act(0.96, 1.0),
-    },
-    Route {
-        travel: act(0.80, 0.6),
-        grasps: &[act(0.80, 1.2), act(0.90, 2.0), act(0.70, 0.8)],
-        place: act(0.95, 0.8),
-    },
-];
+use common::warehouse::{Cmd, Task, ROUTES};
 
 /// Decay of the reward per second of cost.
 const K: f64 = 0.3;

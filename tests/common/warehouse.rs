@@ -1,0 +1,70 @@
+//! The two-level warehouse of the convergence and UCB-rule tests: four
+//! routes, each a travel, a nested choice of grasp, and a place; the
+//! tests pay it their own way.
+#![allow(dead_code)]
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Task {
+    /// The job: one route.
+    Job,
+    /// The nested choice of a grasp on a route.
+    Pick(u32),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Cmd {
+    /// Travel a route.
+    Travel(u32),
+    /// Grasp with one of a route's grasps.
+    Grasp(u32, u32),
+    /// Place at a route's end.
+    Place(u32),
+}
+
+/// A command's success probability and cost.
+#[derive(Clone, Copy, Debug)]
+pub struct Act {
+    /// Success probability.
+    pub p: f64,
+    /// Cost.
+    pub cost: f64,
+}
+
+pub const fn act(p: f64, cost: f64) -> Act {
+    Act { p, cost }
+}
+
+/// One route: travel, one of the grasps, place.
+pub struct Route {
+    /// The drive.
+    pub travel: Act,
+    /// The grasps to choose from.
+    pub grasps: &'static [Act],
+    /// The place.
+    pub place: Act,
+}
+
+pub const ROUTES: [Route; 4] = [
+    Route {
+        travel: act(0.95, 1.0),
+        grasps: &[act(0.92, 0.9), act(0.90, 1.0), act(0.88, 1.1)],
+        place: act(0.95, 1.0),
+    },
+    Route {
+        travel: act(0.90, 0.9),
+        grasps: &[act(0.85, 1.0), act(0.90, 1.4)],
+        place: act(0.92, 1.2),
+    },
+    Route {
+        travel: act(0.97, 0.9),
+        grasps: &[act(0.95, 1.0), act(0.55, 1.6), act(0.45, 2.0)],
+        place: act(0.96, 1.0),
+    },
+    Route {
+        travel: act(0.80, 0.6),
+        grasps: &[act(0.80, 1.2), act(0.90, 2.0), act(0.70, 0.8)],
+        place: act(0.95, 0.8),
+    },
+];
