@@ -42,6 +42,13 @@ pub const FLAG_RANGES: &[FieldRange] = &[
         unit: "seeds",
     },
     FieldRange {
+        field: "--scenarios",
+        kind: Kind::Integer,
+        min: Bound::Closed(1.0),
+        max: Bound::Closed(1_000_000.0),
+        unit: "scenarios",
+    },
+    FieldRange {
         field: "--jobs",
         kind: Kind::Integer,
         min: Bound::Closed(1.0),

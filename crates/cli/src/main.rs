@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod eval;
 mod foxglove;
 mod live;
 mod logs;
@@ -114,6 +115,16 @@ enum FigureArg {
     Tree,
     /// The frustum visibility check, visible and not.
     Frustum,
+    /// Mean utility against UPOM's rollouts, per UCB rule, from a `rae
+    /// eval` summary.json (first and random as horizontal lines).
+    EvalUtility,
+    /// Success ratio and retries per root task per mode, from a `rae eval`
+    /// summary.json.
+    EvalRatios,
+    /// Mean regret against rollouts (log-log), from regret JSON-lines files
+    /// (`cargo run --release -p upom --example regret -- --json`), one
+    /// series each; LABEL=FILE names a series (default: the file's stem).
+    Regret,
 }
 
 #[derive(Subcommand)]
@@ -210,6 +221,10 @@ enum Cmd {
     /// Print the accepted range of every numeric scenario field and flag
     /// (the table of RELIABILITY.md), as Markdown.
     Ranges,
+    /// Compare the acting modes (first, random, upom) over generated
+    /// scenarios times seeds: mean utility with 95 % intervals, paired
+    /// differences; one share of it with --shard, merged by `eval merge`.
+    Eval(eval::EvalArgs),
     /// Run one scenario and print what the robot does (with --ros2: on a
     /// robot already serving over ROS 2, e.g. `rae robot-sim --ros2`).
     Run {
@@ -386,6 +401,18 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Plot { figure, files, out, object, seed, planner } => {
+            // The evaluation's figures are drawn from its files, not from runs.
+            let from_files = match figure {
+                FigureArg::EvalUtility => Some(eval::Figure::Utility),
+                FigureArg::EvalRatios => Some(eval::Figure::Ratios),
+                FigureArg::Regret => Some(eval::Figure::Regret),
+                FigureArg::Heatmap | FigureArg::Tree | FigureArg::Frustum => None,
+            };
+            if let Some(f) = from_files {
+                eval::plot(f, &files, &out)?;
+                outln!("wrote {}", out.display())?;
+                return Ok(());
+            }
             let opts = RunOptions { seed, record_rollouts: true, ..planner.options()? };
             let kinds: Vec<FileKind> = files.iter().map(|f| file_kind(f)).collect::<Result<_>>()?;
             let wanted = match figure {
@@ -442,6 +469,8 @@ fn run(cli: Cli) -> Result<()> {
                 FigureArg::Frustum => {
                     report::frustum(sc, &object)?.write(&out)?;
                 }
+                // Drawn above, from their files.
+                FigureArg::EvalUtility | FigureArg::EvalRatios | FigureArg::Regret => {}
             }
             outln!("wrote {}", out.display())?;
         }
@@ -459,6 +488,7 @@ fn run(cli: Cli) -> Result<()> {
                 outln!("{}", sweep::line(sc, &rows))?;
             }
         }
+        Cmd::Eval(args) => eval::run(args)?,
         Cmd::Ranges => {
             rae_cli::output::write(format_args!("{}", flags::ranges_markdown()))?;
         }

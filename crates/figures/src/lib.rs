@@ -41,6 +41,7 @@
 
 pub mod check;
 mod error;
+pub mod eval;
 pub mod frustum;
 pub mod heatmap;
 mod render;

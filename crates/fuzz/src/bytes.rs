@@ -26,7 +26,7 @@ pub fn apply(input: &[u8], class: Class, a: u64, b: u64) -> Vec<u8> {
             let bytes: Vec<u8> = (0..count)
                 .map(|k| {
                     let r = b.rotate_left(13 * k as u32);
-                    if r % 3 == 0 {
+                    if r.is_multiple_of(3) {
                         (r >> 16) as u8
                     } else {
                         INTERESTING[at(r >> 20, INTERESTING.len())]
@@ -42,12 +42,12 @@ pub fn apply(input: &[u8], class: Class, a: u64, b: u64) -> Vec<u8> {
         }
         // Anywhere, the empty input included (one case in 64).
         Class::Truncate => {
-            let keep = if b % 64 == 0 { 0 } else { at(a, n.max(1)) };
+            let keep = if b.is_multiple_of(64) { 0 } else { at(a, n.max(1)) };
             out.truncate(keep);
         }
         Class::Bom => {
             // Mostly at the start (which readers skip), else at a line's start.
-            let i = if b % 4 != 0 {
+            let i = if !b.is_multiple_of(4) {
                 0
             } else {
                 let starts: Vec<usize> = std::iter::once(0)

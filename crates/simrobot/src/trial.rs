@@ -85,6 +85,10 @@ pub struct TrialResult {
     pub views: Vec<(i16, i16)>,
     /// Arm commands that failed while the e-stop was engaged.
     pub estop_failures: usize,
+    /// Retries over the run's root tasks (events excluded): attempts of a
+    /// task with another instance after one failed.
+    #[serde(default)]
+    pub retries: usize,
 }
 
 /// A finished run: its row, the actor's report and the world at the end.
@@ -244,6 +248,18 @@ pub fn row(
         })
         .collect();
     let root_utility: f64 = report.roots.iter().filter(|r| !r.event).map(|r| r.utility).sum();
+    // A choice right after a failed attempt is a retry of that attempt's
+    // task: a first attempt follows its task's entry, and anything else
+    // after a failure means the task gave up (see `opmodel::check`).
+    let retries = report
+        .roots
+        .iter()
+        .filter(|r| !r.event)
+        .flat_map(|r| r.record.entries.windows(2))
+        .filter(|w| {
+            matches!(w, [opmodel::Entry::AttemptEnd { ok: false }, opmodel::Entry::Choose(_)])
+        })
+        .count();
     TrialResult {
         trial: sc.trial.clone(),
         name: sc.name.clone(),
@@ -263,6 +279,7 @@ pub fn row(
             .count(),
         views,
         estop_failures: seen.estop_failures,
+        retries,
     }
 }
 
