@@ -24,7 +24,10 @@ fn without_timing(path: &PathBuf) -> (String, Value) {
 #[test]
 fn a_slurm_job_array_merges_into_the_unsharded_summary() {
     let started = Instant::now();
-    let work = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("eval-slurm");
+    // Under the system's temp folder, not the target dir: munged runs as
+    // its own user and must reach its folder, and a clone may sit in a
+    // folder only root can enter (`mktemp -d` makes them 0700).
+    let work = std::env::temp_dir().join(format!("rae-eval-slurm-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).expect("work folder");
     let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/slurm_eval.sh");
@@ -62,4 +65,5 @@ fn a_slurm_job_array_merges_into_the_unsharded_summary() {
         .collect();
     assert_eq!(shards, ["1/4", "2/4", "3/4", "4/4"], "four array tasks, one share each");
     assert!(started.elapsed() < BUDGET, "took {:?}", started.elapsed());
+    let _ = std::fs::remove_dir_all(&work);
 }
