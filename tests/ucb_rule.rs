@@ -64,16 +64,7 @@ impl Domain for Warehouse {
     }
 
     fn model(&self, command: &Cmd, _state: &mut (), rng: &mut Rng) -> Sampled {
-        let a = match command {
-            Cmd::Travel(r) => ROUTES[*r as usize].travel,
-            Cmd::Grasp(r, g) => ROUTES[*r as usize].grasps[*g as usize],
-            Cmd::Place(r) => ROUTES[*r as usize].place,
-        };
-        if rng.chance(a.p) {
-            Sampled::success(a.cost)
-        } else {
-            Sampled::failure(0.5)
-        }
+        common::warehouse::sample(command, rng, 0.5)
     }
 
     fn reward(&self, command: &Cmd, ok: bool, _after: &()) -> f64 {

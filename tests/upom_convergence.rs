@@ -65,16 +65,7 @@ impl Domain for Warehouse {
     }
 
     fn model(&self, command: &Cmd, _state: &mut (), rng: &mut Rng) -> Sampled {
-        let a = match command {
-            Cmd::Travel(r) => ROUTES[*r as usize].travel,
-            Cmd::Grasp(r, g) => ROUTES[*r as usize].grasps[*g as usize],
-            Cmd::Place(r) => ROUTES[*r as usize].place,
-        };
-        if rng.chance(a.p) {
-            Sampled::success(a.cost)
-        } else {
-            Sampled::failure(FAIL_COST)
-        }
+        common::warehouse::sample(command, rng, FAIL_COST)
     }
 
     fn observe(&self, _state: &mut (), _seen: &()) {}

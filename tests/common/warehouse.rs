@@ -3,6 +3,7 @@
 //! tests pay it their own way.
 #![allow(dead_code)]
 
+use opmodel::{Rng, Sampled};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -68,3 +69,17 @@ pub const ROUTES: [Route; 4] = [
         place: act(0.95, 0.8),
     },
 ];
+
+/// A command's outcome drawn from its route's odds; a failure costs `fail_cost`.
+pub fn sample(command: &Cmd, rng: &mut Rng, fail_cost: f64) -> Sampled {
+    let a = match command {
+        Cmd::Travel(r) => ROUTES[*r as usize].travel,
+        Cmd::Grasp(r, g) => ROUTES[*r as usize].grasps[*g as usize],
+        Cmd::Place(r) => ROUTES[*r as usize].place,
+    };
+    if rng.chance(a.p) {
+        Sampled::success(a.cost)
+    } else {
+        Sampled::failure(fail_cost)
+    }
+}

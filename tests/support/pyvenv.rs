@@ -9,6 +9,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
 
 /// The packages of the Foxglove checks (the MCAP reader, Foxglove's
 /// published protobuf schemas, the WebSocket client).
@@ -84,4 +85,16 @@ pub fn python_with(root: &Path, name: &str, packages: &[(&str, &str)], imports: 
     }
     assert!(ready(&python, packages, imports), "no usable venv at {}", venv.display());
     python
+}
+
+/// The Python of the Foxglove checks, made once per test process (the
+/// same venv for every test that checks Foxglove's side).
+pub fn foxglove_python() -> PathBuf {
+    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
+    PYTHON
+        .get_or_init(|| {
+            let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
+            python_with(root, "mobipick-foxglove-py-venv", &FOXGLOVE, FOXGLOVE_IMPORTS)
+        })
+        .clone()
 }

@@ -16,7 +16,6 @@ use std::io::{BufRead, BufReader};
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
-use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 const SCENARIO: &str = "scenarios/1.1-box-used.toml";
@@ -146,23 +145,6 @@ fn text(out: &Output) -> String {
 
 // ---- the Python side ----------------------------------------------------
 
-/// The Python of the Foxglove checks (see `tests/support/pyvenv.rs`),
-/// made once per test process.
-fn python_with_packages() -> PathBuf {
-    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
-    PYTHON
-        .get_or_init(|| {
-            let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
-            pyvenv::python_with(
-                root,
-                "mobipick-foxglove-py-venv",
-                &pyvenv::FOXGLOVE,
-                pyvenv::FOXGLOVE_IMPORTS,
-            )
-        })
-        .clone()
-}
-
 // ---- a live run, watched ------------------------------------------------
 
 /// What one live run showed: the client's report, rae's JSON result and
@@ -193,7 +175,7 @@ impl Watched {
 /// serving on `port` and holding until a client comes; check it still
 /// waits after 1.5 s; watch it with ws_watch.py to the end.
 fn watch(ns: &Netns, args: &[&str], port: u16, name: &str) -> Watched {
-    let python = python_with_packages();
+    let python = pyvenv::foxglove_python();
     let (out, err) = (scratch(&format!("{name}.out")), scratch(&format!("{name}.err")));
     let addr = format!("127.0.0.1:{port}");
     let speed = SPEED.to_string();

@@ -60,23 +60,6 @@ fn script(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join(name)
 }
 
-/// The Python of the Foxglove checks (see `tests/support/pyvenv.rs`),
-/// made once per test process.
-fn python_with_packages() -> PathBuf {
-    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
-    PYTHON
-        .get_or_init(|| {
-            let root = Path::new(env!("CARGO_TARGET_TMPDIR"));
-            pyvenv::python_with(
-                root,
-                "mobipick-foxglove-py-venv",
-                &pyvenv::FOXGLOVE,
-                pyvenv::FOXGLOVE_IMPORTS,
-            )
-        })
-        .clone()
-}
-
 /// What the scenario says the scene must show, for the Python check.
 fn expected(sc: &Scenario) -> Value {
     let tables: Vec<Value> = sc
@@ -123,7 +106,7 @@ fn failure_keys(verdict: &Value) -> BTreeSet<String> {
 
 #[test]
 fn the_scene_reads_back_in_python() {
-    let python = python_with_packages();
+    let python = pyvenv::foxglove_python();
     let run = run();
     let mcap = scratch("run.mcap");
     let written = mobipick_foxglove::save_mcap(&mcap, &run.sc, &run.lines, &[], Some(&run.truth))
@@ -203,7 +186,7 @@ fn hex(data: &[u8]) -> String {
 
 #[test]
 fn a_python_client_sees_the_live_scene() {
-    let python = python_with_packages();
+    let python = pyvenv::foxglove_python();
     let run = run();
     let msgs = messages(run);
     let last_scene = msgs.iter().rev().find(|m| m.topic == Topic::Scene).expect("a scene").clone();

@@ -153,3 +153,33 @@ fn a_perception_adds_its_frustum_coloured_by_what_it_saw_and_only_the_latest_sta
     assert_eq!(ids.last().copied(), Some(format!("perception/{}", LOOKS_SHOWN + 4).as_str()));
     let _ = foxglove::messages::SceneUpdate::default();
 }
+
+/// Labs nobody drew by hand: on generated scenarios (2 to 5 tables, any
+/// headings, 1 to 6 tools, a box or none) every table and every object's
+/// true cube stands where the scenario puts it, with its size.
+#[test]
+fn generated_labs_are_drawn_as_their_scenarios_say() {
+    let settings = mobipick::GeneratorSettings::default();
+    for seed in 0..40 {
+        let sc = mobipick::generate(&settings, seed).expect("a generated scenario").scenario;
+        let lab = LabScene::new(&sc);
+        let scene = lab.scene(0.0, &sc.domain().initial_state(), Some(&start_truth(&sc)));
+        for t in &sc.layout.tables {
+            let e = entity(&scene, &format!("table/{}", t.name)).expect("every table is drawn");
+            let c = &e.cubes[0];
+            let p = c.pose.as_ref().and_then(|p| p.position.as_ref()).expect("a position");
+            let size = c.size.as_ref().expect("a size");
+            assert!((p.x - t.center.x).abs() < 1e-9 && (p.y - t.center.y).abs() < 1e-9, "{seed}");
+            assert!((size.x - t.depth).abs() < 1e-9 && (size.y - t.width).abs() < 1e-9, "{seed}");
+            assert!((size.z - t.height).abs() < 1e-9, "{seed}");
+        }
+        for (o, truth) in sc.layout.objects.iter().zip(&sc.objects) {
+            let e = entity(&scene, &format!("object/{}/true", o.name)).expect("drawn");
+            let c = &e.cubes[0];
+            let p = c.pose.as_ref().and_then(|p| p.position.as_ref()).expect("a position");
+            let h = sc.layout.table(truth.table).height;
+            assert!((p.x - truth.pose.x).abs() < 1e-9 && (p.y - truth.pose.y).abs() < 1e-9);
+            assert!((p.z - (h + o.size[2] / 2.0)).abs() < 1e-9, "{seed}: {}", o.name);
+        }
+    }
+}
