@@ -119,8 +119,8 @@ impl<'t> LineFeed<'t> {
             }
             Event::Observation { root, reward, state, .. } => {
                 let s: State = payload(l, "state", state)?;
-                let (reward, utility) = (*reward, self.utility.clone());
-                utility.book(&mut self.root(*root).0, Cost::ZERO, reward, Seconds(t));
+                self.root(*root);
+                self.utility.book(&mut self.roots[*root].0, Cost::ZERO, *reward, Seconds(t));
                 self.feed.state(t, s, truth, out);
                 let u = self.utility_so_far();
                 self.feed.utility(t, u, out);

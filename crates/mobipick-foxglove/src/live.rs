@@ -171,14 +171,13 @@ impl LiveServer {
     /// for those who subscribe later.
     pub fn send(&self, msgs: &[Message]) {
         for m in msgs {
-            let ch = &self.channels[m.topic.index()];
-            if m.topic == Topic::Scene {
+            // A scene is kept and sent under its lock (see `on_subscribe`).
+            let _kept = (m.topic == Topic::Scene).then(|| {
                 let mut scene = lock(&self.shared.scene);
                 *scene = Some(m.data.clone());
-                ch.log(&m.data);
-            } else {
-                ch.log(&m.data);
-            }
+                scene
+            });
+            self.channels[m.topic.index()].log(&m.data);
         }
     }
 
