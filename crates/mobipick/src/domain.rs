@@ -3,7 +3,7 @@
 
 use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
-use crate::memo::Memo;
+use crate::sight::Sight;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId};
 use crate::view::Viewer;
@@ -181,10 +181,10 @@ pub struct Mobipick {
     pub methods_kind: Methods,
     /// How the learning methods explore (the paper's always tour).
     pub exploration: Exploration,
-    pub(crate) viewer: Viewer,
+    /// The frustum check and its memo, shared by the planner's workers
+    /// and the methods.
+    sight: Sight,
     methods: Vec<Method<Mobipick>>,
-    /// Answers of the frustum check, shared by the planner's workers.
-    seen: Memo,
 }
 
 impl Mobipick {
@@ -195,10 +195,10 @@ impl Mobipick {
         perception: Perception,
         limit: Seconds,
     ) -> Mobipick {
-        let viewer = Viewer::new(&perception);
+        let sight = Sight::new(Viewer::new(&perception));
         let (kind, exploration) = (Methods::default(), Exploration::default());
-        let methods = crate::methods::all(&layout, &perception, &estimates, kind, exploration);
-        let seen = Memo::new();
+        let methods =
+            crate::methods::all(&layout, &perception, &estimates, &sight, kind, exploration);
         Mobipick {
             layout,
             estimates,
@@ -207,9 +207,8 @@ impl Mobipick {
             robot: Robot(1),
             methods_kind: kind,
             exploration,
-            viewer,
+            sight,
             methods,
-            seen,
         }
     }
 
@@ -219,6 +218,7 @@ impl Mobipick {
             &self.layout,
             &self.perception,
             &self.estimates,
+            &self.sight,
             kind,
             self.exploration,
         );
@@ -232,6 +232,7 @@ impl Mobipick {
             &self.layout,
             &self.perception,
             &self.estimates,
+            &self.sight,
             self.methods_kind,
             exploration,
         );
@@ -261,7 +262,7 @@ impl Mobipick {
 
     /// The camera geometry.
     pub fn viewer(&self) -> &Viewer {
-        &self.viewer
+        &self.sight.viewer
     }
 
     /// The world pose of a place.
@@ -287,23 +288,7 @@ impl Mobipick {
         let size = self.layout.objects[o.0 as usize].size;
         // `on` is the table under `pose` whenever it is set (see `place_belief`).
         let height = b.on.map_or_else(|| self.table_height(pose), |t| self.layout.table(t).height);
-        let base = state.base;
-        let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
-        let key = [
-            base.x.to_bits(),
-            base.y.to_bits(),
-            base.theta.to_bits(),
-            pose.x.to_bits(),
-            pose.y.to_bits(),
-            pose.theta.to_bits(),
-            size[0].to_bits(),
-            size[1].to_bits(),
-            size[2].to_bits(),
-            height.to_bits(),
-            view,
-            u64::from(o.0),
-        ];
-        self.seen.get_or(&key, || self.viewer.box_visible(base, pan, lift, pose, size, height))
+        self.sight.sees(state, o, pose, size, height, pan, lift)
     }
 
     /// Height of the table under a planar pose (0 on the floor).
@@ -371,10 +356,10 @@ impl Mobipick {
                 table.center.theta.to_bits(),
                 u64::MAX,
             ];
-            let visible = self.seen.get_or(&key, || {
+            let visible = self.sight.memo.get_or(&key, || {
                 let centre = belief::cell_centre(table, c);
-                let f =
-                    frustum.get_or_insert_with(|| self.viewer.frustum(s.base, s.arm, pan, lift));
+                let f = frustum
+                    .get_or_insert_with(|| self.sight.viewer.frustum(s.base, s.arm, pan, lift));
                 let obb = Viewer::obb(centre, CELL_PROBE, table.height);
                 f.as_ref().is_some_and(|f| f.contains_box(&obb))
             });

@@ -26,6 +26,7 @@ pub mod generate;
 mod memo;
 mod methods;
 mod scenario;
+mod sight;
 mod state;
 mod types;
 mod view;

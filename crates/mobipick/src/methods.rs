@@ -6,6 +6,7 @@ mod learning;
 
 use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
+use crate::sight::Sight;
 use crate::state::State;
 use crate::types::{ArmPose, Place, Robot, Surface, TableId};
 use opmodel::{Context, Fail, Method, Outcome};
@@ -233,12 +234,13 @@ pub(crate) fn all(
     layout: &Layout,
     perception: &Perception,
     estimates: &Estimates,
+    sight: &Sight,
     kind: Methods,
     exploration: Exploration,
 ) -> Vec<Method<Mobipick>> {
     match kind {
         Methods::Paper => paper(perception),
-        Methods::Learning => learning::all(layout, perception, estimates, exploration),
+        Methods::Learning => learning::all(layout, perception, estimates, sight, exploration),
     }
 }
 

@@ -342,6 +342,68 @@ fn a_left_table_is_visited_again_only_on_evidence() {
     assert_eq!(tables(&s)[0], Params::Table(T1), "tables with tools to collect come first");
 }
 
+#[test]
+fn a_left_table_calls_the_robot_back_for_a_tool_more_likely_there_than_not() {
+    let sc = scenario();
+    let d = sc.domain();
+    let tables = |s: &State| -> Vec<Params> {
+        offered(&d, Task::CollectObjsFromTable(R), s).into_iter().map(|(_, p)| p).collect()
+    };
+    let mut s = seen_from(&sc, &d, Place::Base(T2));
+    s.left |= 1 << T2.0;
+    // In doubt (below what a sighting gives) but more likely there than not,
+    // and never looked for in vain: the robot may come back, and may not stop.
+    s.obj_mut(RELAY).here = 0.8;
+    for o in [MULTIMETER, DRILL, ObjId(2)] {
+        s.obj_mut(o).delivered = true;
+    }
+    assert!(tables(&s).contains(&Params::Table(T2)), "the relay calls the robot back");
+    let stop = |s: &State| {
+        names(&offered(&d, Task::CollectObjsFromTable(R), s)).contains(&"stop_collecting")
+    };
+    assert!(!stop(&s), "something likely is left: no stopping");
+    // Less likely there than not: only new evidence brings the robot back.
+    s.obj_mut(RELAY).here = 0.4;
+    assert!(!tables(&s).contains(&Params::Table(T2)), "a hunch on a left table");
+    assert!(stop(&s), "only hunches are left: stopping is offered");
+    // Looked for in vain: the same, however sure the belief still is.
+    s.obj_mut(RELAY).here = 0.8;
+    s.obj_mut(RELAY).missed = true;
+    assert!(!tables(&s).contains(&Params::Table(T2)), "a failed read settles it");
+}
+
+#[test]
+fn a_perception_offers_the_views_that_can_show_the_object() {
+    let sc = scenario();
+    let d = sc.domain();
+    let views = |s: &State, o: ObjId| -> Vec<(i16, i16)> {
+        offered(&d, Task::Perceive(R, o), s)
+            .into_iter()
+            .filter_map(|(_, p)| match p {
+                Params::View(pan, lift) => Some((pan, lift)),
+                _ => None,
+            })
+            .collect()
+    };
+    let p = &d.perception;
+    let every = 1 + p.pan_set.len() * p.lift_set.len()
+        - usize::from(
+            p.pan_set.contains(&p.default_view.0) && p.lift_set.contains(&p.default_view.1),
+        );
+    let s = seen_from(&sc, &d, Place::Base(T2));
+    let some = views(&s, DRILL);
+    assert!(!some.is_empty() && some.len() < every, "{} of {every} views", some.len());
+    assert!(some.iter().all(|&(pan, lift)| d.sees(&s, DRILL, pan, lift)), "each can show it");
+    // Out of reach from where the robot stands (the start): no view can,
+    // and every view is offered (the estimate may be off).
+    let far = seen_from(&sc, &d, Place::Start);
+    assert_eq!(views(&far, DRILL).len(), every, "none can: all are offered");
+    // The paper's methods offer every view.
+    let paper = sc.domain().with_methods(Methods::Paper);
+    let all = offered(&paper, Task::Perceive(R, DRILL), &s);
+    assert_eq!(all.len(), every);
+}
+
 /// A change that breaks a state.
 type Breaks = fn(&mut State);
 

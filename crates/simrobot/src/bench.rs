@@ -122,9 +122,13 @@ pub fn workers_table(
 pub const LARGE_PAN_SET: std::ops::RangeInclusive<i16> = -180..=180;
 
 /// `sc` with a large camera view set: 361 pan values ([`LARGE_PAN_SET`])
-/// times the three default lift values, 1,083 views per perception.
+/// times the three default lift values, 1,083 views per perception, and
+/// the paper's methods, which offer every view to each perception (the
+/// learning ones offer only those that can show the object where it is
+/// believed).
 pub fn large_view_scenario(sc: &Scenario) -> Scenario {
     let mut large = sc.clone();
+    large.methods = mobipick::Methods::Paper;
     large.perception.pan_set = LARGE_PAN_SET.collect();
     large.perception.lift_set = vec![-95, -85, -75];
     large

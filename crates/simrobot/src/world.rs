@@ -320,6 +320,15 @@ impl SimWorld {
         );
         self.objects[o.0 as usize] = Whereabouts::On(tb, pose);
         self.holding = None;
+        let mut seen = vec![Observation::Holding(None), Observation::Placed(o, tb)];
+        if tb != self.sc.layout.target {
+            // The arm knows where it let go, as well as the base knows
+            // where it stands: what the robot reads there next (a box it
+            // carried on) it then looks for where it is.
+            let est = absolute(self.believed, relative(self.base, pose));
+            self.reported[o.0 as usize] = Some(est);
+            seen.push(Observation::Object(o, est, true));
+        }
         if tb == self.sc.layout.target {
             let mut delivered = vec![o];
             delivered.extend(
@@ -335,7 +344,7 @@ impl SimWorld {
             now,
             format!("placed {} on {}", self.sc.layout.objects[o.0 as usize].name, table.name),
         );
-        vec![Observation::Holding(None), Observation::Placed(o, tb)]
+        seen
     }
 }
 

@@ -5,9 +5,12 @@
 //! the paper's methods, which can only use a box where it stands; with
 //! three tools there, single trips deliver the dearest tool sooner and the
 //! box stays. Shown on that lab, mirrored and turned, over 10 seeds each.
-//! (Carrying a partly filled box on to another table, `box_to_table`, is
-//! offered by the rule `tests/learning.rs` checks; on these labs the
-//! planner prefers the fetch.)
+//! And where the box's table and another with four tools stand side by
+//! side far from the target, the planner fills the box at the first,
+//! carries it on partly filled to the second (`box_to_table`), fills it
+//! there and takes everything in one trip; with the second table halfway
+//! to the target, single trips from it deliver sooner and the box goes
+//! straight to the target.
 
 use mobipick::{Command, Methods, ObjId, ObjectClass, Scenario};
 use simrobot::{run, Chooser, RunOptions, TrialRun};
@@ -37,34 +40,56 @@ reward = 20.0\nsuccess = 0.9\ngrasp = 0.9\ntable = \"table_1\"\nx = -0.2\ny = -0
 /// it. The utility's horizon is 900 s instead of 500, so that the far lab
 /// can pay at all.
 fn far_tools(extra: bool) -> Scenario {
-    let mut text = shipped("1.1-box-used.toml");
-    let swap = |t: &str, from: &str, to: &str| {
-        assert!(t.contains(from), "{from} not found");
-        t.replacen(from, to, 1)
-    };
-    text = swap(&text, "eta = 500.0", "eta = 900.0");
-    text = swap(
-        &text,
-        "name = \"table_1\"\nx = 1.5\ny = 3.0",
-        "name = \"table_1\"\nx = 14.0\ny = -4.0",
-    );
-    text = swap(
-        &text,
-        "name = \"table_2\"\nx = 6.0\ny = -4.5",
-        "name = \"table_2\"\nx = 12.5\ny = -7.5",
-    );
+    let mut text = with_longer_horizon();
+    text = move_table(&text, "table_1", "x = 1.5\ny = 3.0", "x = 14.0\ny = -4.0");
+    text = move_table(&text, "table_2", "x = 6.0\ny = -4.5", "x = 12.5\ny = -7.5");
     text = edit(&text, "multimeter", "reward = 10.0", "reward = 30.0");
     text = edit(&text, "power_drill", "reward = 30.0", "reward = 10.0");
     text = edit(&text, "mustard", "table = \"table_2\"", "table = \"table_1\"");
     text = edit(&text, "relay", "table = \"table_2\"", "table = \"table_1\"");
     if extra {
-        text = swap(
-            &text,
-            "[[objects]]\nname = \"klt_box\"",
-            &format!("{EXTRA_TOOLS}[[objects]]\nname = \"klt_box\""),
-        );
+        text = with_extra_tools(&text);
     }
     Scenario::parse("far_tools.toml", &text).expect("a valid variant")
+}
+
+/// Trial 1.1 made a lab where the box has company: table_2 (the box, the
+/// drill and the mustard) stands 22 m from the target, table_1 with the
+/// relay, the multimeter and two more tools (64 in all, against the 54 the
+/// box holds once filled) `beside` it (3.6 m) or halfway to the target;
+/// the exploration ends at table_3, beyond table_2. The utility's horizon
+/// is 900 s.
+fn box_on_the_way(beside: bool) -> Scenario {
+    let mut text = with_longer_horizon();
+    let table_1 = if beside { "x = 13.0\ny = -6.5" } else { "x = 4.0\ny = 0.5" };
+    text = move_table(&text, "table_1", "x = 1.5\ny = 3.0", table_1);
+    text = move_table(&text, "table_2", "x = 6.0\ny = -4.5", "x = 16.0\ny = -4.0");
+    text = move_table(&text, "table_3", "x = -3.0\ny = -3.0", "x = 19.0\ny = -1.0");
+    text = edit(&text, "relay", "table = \"table_2\"", "table = \"table_1\"");
+    text = edit(&text, "relay", "x = -0.15", "x = 0.25");
+    Scenario::parse("box_on_the_way.toml", &with_extra_tools(&text)).expect("a valid variant")
+}
+
+/// `from` replaced by `to` in `text` (once).
+fn swap(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from} not found");
+    text.replacen(from, to, 1)
+}
+
+/// `text` with table `name` moved from the position `from` to `to`.
+fn move_table(text: &str, name: &str, from: &str, to: &str) -> String {
+    swap(text, &format!("name = \"{name}\"\n{from}"), &format!("name = \"{name}\"\n{to}"))
+}
+
+/// Trial 1.1's file with the utility's horizon at 900 s instead of 500.
+fn with_longer_horizon() -> String {
+    swap(&shipped("1.1-box-used.toml"), "eta = 500.0", "eta = 900.0")
+}
+
+/// `text` with [`EXTRA_TOOLS`] before the box.
+fn with_extra_tools(text: &str) -> String {
+    let the_box = "[[objects]]\nname = \"klt_box\"";
+    swap(text, the_box, &format!("{EXTRA_TOOLS}{the_box}"))
 }
 
 /// The lab as built, mirrored and turned, with five tools on table_1 or three.
@@ -121,4 +146,44 @@ carried between tables in {carried}/{SEEDS}, tools {:.2}; three tools: carried i
             "{name}: the first-instance actor keeps to the paper's choices"
         );
     }
+}
+
+/// Whether the box, partly filled, was carried on to another source table.
+fn carried_on(r: &TrialRun) -> bool {
+    r.report.decisions.iter().any(|d| {
+        matches!(d.task, mobipick::Task::DeliverBox(..))
+            && d.candidates[d.chosen].instance.starts_with("box_to_table")
+    })
+}
+
+#[test]
+fn a_partly_filled_box_is_carried_on_when_that_pays() {
+    let moves: [(&str, &dyn Fn(Scenario) -> Scenario); 3] =
+        [("", &|s| s), (" mirrored", &mirrored), (" turned", &turned)];
+    for (how, f) in moves {
+        let (beside, halfway) = (f(box_on_the_way(true)), f(box_on_the_way(false)));
+        let mut paper = beside.clone();
+        paper.methods = Methods::Paper;
+        let runs: Vec<_> = (1..=SEEDS).map(|s| go(&beside, s, Chooser::Planner)).collect();
+        let base: Vec<_> = (1..=SEEDS).map(|s| go(&paper, s, Chooser::Planner)).collect();
+        let far: Vec<_> = (1..=SEEDS).map(|s| go(&halfway, s, Chooser::Planner)).collect();
+        let u = |r: &TrialRun| r.result.utility;
+        let on = runs.iter().filter(|r| carried_on(r)).count();
+        let on_far = far.iter().filter(|r| carried_on(r)).count();
+        let (u_runs, u_base) = (mean(&runs, u), mean(&base, u));
+        eprintln!(
+            "box on the way{how}: beside: carried on in {on}/{SEEDS}, utility {u_runs:.2} (the \
+paper's methods {u_base:.2}); halfway: carried on in {on_far}/{SEEDS}"
+        );
+        assert!(on >= 8, "box on the way{how}: the box goes on to table_1 ({on}/{SEEDS})");
+        assert!(u_runs > u_base, "box on the way{how}: that pays: {u_runs:.2} against {u_base:.2}");
+        assert!(on_far <= 2, "box on the way{how}: halfway, the box goes straight on ({on_far})");
+    }
+}
+
+#[test]
+fn the_changing_lab_file_is_this_lab() {
+    // What the README's 200-seed sweeps run is what this test builds.
+    let built = box_on_the_way(true);
+    assert_eq!(support::changing_file_as("box-carried-on.toml", &built), built);
 }

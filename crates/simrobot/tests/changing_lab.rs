@@ -68,6 +68,7 @@ fn an_object_put_on_the_table_being_processed_is_collected() {
             assert!(moved, "{name} seed {seed}: the move happened");
             got += usize::from(collected(&r, "multimeter"));
         }
+        eprintln!("{name}: the multimeter put on table_2 collected in {got} of 20 seeds");
         assert!(got >= 18, "{name}: the multimeter collected in {got} of 20 seeds (< 90 %)");
     }
     // The paper's belief never looks at table_2 again, nor learns from a
@@ -75,6 +76,7 @@ fn an_object_put_on_the_table_being_processed_is_collected() {
     let mut paper = with("1.1-box-used.toml", event);
     paper.methods = mobipick::Methods::Paper;
     let paper_got = seeds().filter(|&s| collected(&go(&paper, s), "multimeter")).count();
+    eprintln!("1.1, the paper's methods: the multimeter collected in {paper_got} of 20 seeds");
     assert!(paper_got < 18, "the paper's methods collect it in {paper_got} of 20 too");
 }
 
@@ -167,6 +169,7 @@ fn after_failures_that_change_nothing_the_collection_goes_on() {
                 assert!(why.contains("left"), "{name} seed {seed}: the report says why: {why}");
             }
         }
+        eprintln!("{name}: everything collected in {all} of 20 seeds (the paper's: {paper_all})");
         assert!(all >= 17, "{name}: everything collected in {all} of 20 seeds");
         assert!(all >= paper_all, "{name}: {all} against the paper's {paper_all}");
         more += all - paper_all;
@@ -176,12 +179,15 @@ fn after_failures_that_change_nothing_the_collection_goes_on() {
 }
 
 #[test]
-fn tables_left_are_offered_again_only_after_something_is_seen_there() {
-    let sc = with("1.1-box-used.toml", "");
-    let r = go(&sc, 1);
+fn tables_left_are_offered_again_only_for_a_likely_tool_or_new_evidence() {
     // Every table-choice decision offers only tables worth a visit: none
-    // the robot left without new evidence since.
-    for d in &r.report.decisions {
+    // the robot left, unless a tool there is more likely there than not
+    // and was not looked for in vain (a sighting since makes it so). On
+    // 1.1, and on 1.2 where the robot leaves tools in doubt behind.
+    let runs =
+        [go(&with("1.1-box-used.toml", ""), 1), go(&with("1.2-box-unavailable.toml", ""), 54)];
+    let mut back = 0;
+    for d in runs.iter().flat_map(|r| &r.report.decisions) {
         let (Task::CollectObjsFromTable(_), Some(input)) = (&d.task, &d.input) else { continue };
         for c in &d.candidates {
             let Some(tb) =
@@ -190,11 +196,15 @@ fn tables_left_are_offered_again_only_after_something_is_seen_there() {
                 continue;
             };
             let left = input.state.left & (1 << tb) != 0;
-            let fresh =
-                input.state.collectable(mobipick::TableId(tb)).any(|o| !input.state.obj(o).missed);
-            assert!(!left || fresh, "{}: table {tb} offered after the robot left it", c.instance);
+            let likely = input.state.collectable(mobipick::TableId(tb)).any(|o| {
+                let b = input.state.obj(o);
+                !b.missed && b.here >= 0.5
+            });
+            assert!(!left || likely, "{}: table {tb} offered after the robot left it", c.instance);
+            back += usize::from(left);
         }
     }
+    assert!(back > 0, "some left table was offered again for a likely tool");
 }
 
 #[test]
@@ -202,8 +212,8 @@ fn an_object_moved_to_a_nearer_table_not_yet_processed_is_collected_at_little_co
     // Once the robot has explored, a person moves the relay from table_2 to
     // table_1, which is nearer the target: the robot misses it at table_2,
     // moves on, sees it at table_1 and collects it there. Against the same
-    // file without the move, same seeds, the run keeps 87 % of its utility
-    // (the claim is 90 %: see below).
+    // file without the move, same seeds, the run loses less than 10 % of
+    // its utility (the issue's claim).
     let event = "[[events]]\nkind = \"move\"\nobject = \"relay\"\ntable = \"table_1\"\n\
                  x = 0.1\ny = -0.2\nafter_perceived = \"table_3\"\n";
     for ((name, sc), (_, still)) in variants(event).into_iter().zip(variants("")) {
@@ -224,11 +234,19 @@ fn an_object_moved_to_a_nearer_table_not_yet_processed_is_collected_at_little_co
         let kept = u_moved / u_still;
         eprintln!("{name}: relay in {got} of 20, {:.1} % of the utility kept", 100.0 * kept);
         assert!(got >= 19, "{name}: the relay collected in {got} of 20 seeds");
-        // The issue's claim is 90 %. On 1.1 and 1.1 turned it is missed by
-        // 2.5 points (87.4 % and 87.6 %): the box leaves table_2 before the
-        // relay turns up on table_1, so the relay and the multimeter take
-        // two trips; carrying the box on to table_1 (issue 11, item 6) is
-        // not built yet. This bound keeps what holds from slipping.
-        assert!(kept >= 0.87, "{name}: the move kept only {:.1} % of the utility", 100.0 * kept);
+        assert!(kept > 0.90, "{name}: the move kept only {:.1} % of the utility", 100.0 * kept);
+    }
+}
+
+#[test]
+fn the_changing_lab_files_are_these_labs() {
+    // What the README's 200-seed sweeps run is what these tests build.
+    let here = "[[events]]\nkind = \"move\"\nobject = \"multimeter\"\ntable = \"table_2\"\n\
+                x = 0.2\ny = 0.0\nafter_base_perceived = \"table_2\"\n";
+    let nearer = "[[events]]\nkind = \"move\"\nobject = \"relay\"\ntable = \"table_1\"\n\
+                  x = 0.1\ny = -0.2\nafter_perceived = \"table_3\"\n";
+    for (file, event) in [("moved-here.toml", here), ("moved-nearer.toml", nearer)] {
+        let built = with("1.1-box-used.toml", event);
+        assert_eq!(support::changing_file_as(file, &built), built, "{file}");
     }
 }

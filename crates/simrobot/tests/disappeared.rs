@@ -61,3 +61,13 @@ fn an_object_that_disappears_costs_little_acting_time() {
         assert!(extra < 30.0, "{name}: the vanished relay costs {extra:.1} s of acting time");
     }
 }
+
+#[test]
+fn the_changing_lab_files_are_these_labs() {
+    // What the README's 200-seed sweeps run is what this test builds.
+    let text = shipped("1.1-box-used.toml");
+    let gone = Scenario::parse("gone.toml", &format!("{text}{GONE}")).expect("valid");
+    let known = Scenario::parse("known.toml", &without(&text, "relay")).expect("valid");
+    assert_eq!(support::changing_file_as("gone.toml", &gone), gone);
+    assert_eq!(support::changing_file_as("known-gone.toml", &known), known);
+}

@@ -107,3 +107,10 @@ fn the_paper_methods_explore_by_tour_only() {
     let paper = text.replacen("\nname =", "\nmethods = \"paper\"\nname =", 1);
     assert_eq!(Scenario::parse("paper.toml", &paper).expect("it loads").explore, Exploration::Tour);
 }
+
+#[test]
+fn the_changing_lab_file_is_this_lab() {
+    // What the README's 200-seed sweeps run is what these tests build.
+    let built = with_far_table("1.1-box-used.toml", Exploration::Planned);
+    assert_eq!(support::changing_file_as("far-table.toml", &built), built);
+}

@@ -157,3 +157,10 @@ fn trial_3_3_keeps_its_mustard_hidden_from_every_reachable_pose() {
         }
     }
 }
+
+#[test]
+fn the_changing_lab_file_is_this_lab() {
+    // What the README's 200-seed sweeps run is what these tests build.
+    let built = variant("1.1-box-used.toml", "[\"left\"]", TURNED_AWAY);
+    assert_eq!(support::changing_file_as("other-side.toml", &built), built);
+}

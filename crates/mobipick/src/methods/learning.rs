@@ -10,10 +10,16 @@ use super::{
 use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
+use crate::sight::Sight;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use opmodel::{Fail, Method, Outcome};
 use std::sync::Arc;
+
+mod boxes;
+use boxes::{
+    box_destinations, box_to_table, box_to_target, boxes_to_fetch, fetch_box, move_object,
+};
 
 /// Per table, the base poses the robot can work from: the front, then the
 /// sides the layout declares.
@@ -56,15 +62,25 @@ impl Doubt {
         let b = s.obj(o);
         b.missed || b.here < self.below
     }
+
+    /// Not looked for in vain, and more likely where it was seen than not:
+    /// in doubt or not, something reachable is left there, and the
+    /// collection goes on for it.
+    fn likely(self, s: &State, o: ObjId) -> bool {
+        let b = s.obj(o);
+        !b.missed && b.here >= 0.5
+    }
 }
 
-/// Source tables worth a visit: a tool seen there and in no doubt; or,
-/// unless the robot chose to leave the table and nothing was seen there
-/// since, a tool in doubt or a chance that a perception finds one. Each leaving is a planner choice, and only new
-/// evidence re-opens a table, so the search ends.
+/// Source tables worth a visit: a tool seen there and more likely there
+/// than not; or, unless the robot chose to leave the table and nothing was
+/// seen there since, a tool less likely there or a chance that a perception
+/// finds one. Each leaving is a planner choice, every look lowers the
+/// chance of what it does not show, and only new evidence re-opens a
+/// table, so the search ends.
 fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
     let left = s.left & (1 << tb.0) != 0;
-    let fresh = s.collectable(tb).any(|o| !doubt.of(s, o));
+    let fresh = s.collectable(tb).any(|o| doubt.likely(s, o));
     let doubtful = s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
     tb != s.target && (fresh || (!left && doubtful))
 }
@@ -155,74 +171,6 @@ fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
     Ok(())
 }
 
-/// A loaded box goes to the target table.
-fn box_to_target(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
-    let Task::DeliverBox(r, b, tb) = *t else { return Err(wrong_task()) };
-    let target = cx.state().target;
-    cx.task(Task::MoveObject(r, b, tb, target))
-}
-
-/// A partly filled box goes to another source table where tools wait, and
-/// is filled there too: one trip to the target for both tables' tools.
-fn box_to_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::DeliverBox(r, b, tb), Params::Table(to)) = (*t, *p) else {
-        return Err(wrong_task());
-    };
-    cx.task(Task::MoveObject(r, b, tb, to))?;
-    cx.state_mut().left |= 1 << tb.0;
-    process_table(cx, r, to)
-}
-
-/// Tables the loaded box `b` on `from` may go on to: another source table
-/// with no box of its own, where tools located and not looked for in vain
-/// are worth at least what the box holds. The detour delays the box's
-/// tools to hurry those; where it mostly delays, it is not offered, which
-/// keeps the planner's tree narrow (measured: offered always, the extra
-/// branch drew trial 1.1's rollouts away from the box, 42.8 to 34.1).
-fn box_destinations<'s>(
-    s: &'s State,
-    b: ObjId,
-    from: TableId,
-    reward: &'s [f64],
-) -> impl Iterator<Item = TableId> + 's {
-    let worth = |o: ObjId| reward.get(o.0 as usize).copied().unwrap_or(0.0);
-    let carried: f64 = s.contents(b).map(worth).sum();
-    s.table_ids()
-        .filter(move |&tb| tb != from && tb != s.target && s.boxes_on(tb).next().is_none())
-        .filter(move |&tb| {
-            let waiting: f64 = s.collectable(tb).filter(|&o| !s.obj(o).missed).map(worth).sum();
-            waiting > 0.0 && waiting >= carried
-        })
-}
-
-/// Fetch a box from another source table to this one, where two tools or
-/// more wait, and fill it with them. Filling is part of the choice: left
-/// to later choices, the rollouts would weigh the fetch by continuations
-/// that leave the box unused (measured: it was then never chosen).
-fn fetch_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
-    let (Task::AtTable(r, tb), Params::Box(b)) = (*t, *p) else { return Err(wrong_task()) };
-    let Some(from) = cx.state().obj(b).on else {
-        return Err(Fail::because("the box is on no table"));
-    };
-    cx.task(Task::MoveObject(r, b, from, tb))?;
-    // Each round puts one tool in or fails: the loop ends.
-    loop {
-        let Some(o) = cx.state().collectable(tb).next() else { break };
-        cx.task(Task::GetObject(r, o, tb))?;
-        cx.task(Task::InsertObject(r, tb, o, b))?;
-    }
-    Ok(())
-}
-
-/// Boxes worth fetching to `tb`: none stands there, two tools or more wait
-/// there, and the box stands on another source table.
-fn boxes_to_fetch(s: &State, tb: TableId) -> impl Iterator<Item = ObjId> + '_ {
-    let wanted = s.boxes_on(tb).next().is_none() && s.collectable(tb).nth(1).is_some();
-    s.table_ids()
-        .filter(move |&from| wanted && from != tb && from != s.target)
-        .flat_map(move |from| s.boxes_on(from))
-}
-
 /// Perceive the table again from a base pose and view: finds what was
 /// missed, moved here, or hidden from where the robot looked before.
 fn look_again(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
@@ -273,9 +221,10 @@ fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     Ok(())
 }
 
-/// Whether some source table holds a tool located and in no doubt.
+/// Whether some source table holds a tool located and more likely there
+/// than not.
 fn fresh_somewhere(s: &State, doubt: Doubt) -> bool {
-    let fresh = |tb: TableId| s.collectable(tb).any(|o| !doubt.of(s, o));
+    let fresh = |tb: TableId| s.collectable(tb).any(|o| doubt.likely(s, o));
     s.table_ids().filter(|&tb| tb != s.target).any(fresh)
 }
 
@@ -310,41 +259,39 @@ fn get_object_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
 }
 
-/// Carry an object to another table. A loaded box that cannot be lifted
-/// is emptied instead, once get_object failed twice (the grasps the
-/// paper's retry of move_object would make): its tools are taken out one
-/// by one and carried singly, the box (worth nothing itself) stays. A
-/// fallback in the body, not a choice of its own, so that the planner's
-/// rollouts of a box plan do not spend half their visits on it.
-fn move_object(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
-    let Task::MoveObject(r, o, from, to) = *t else { return Err(wrong_task()) };
-    let loaded = |cx: &Cx<'_>| cx.state().contents(o).next().is_some();
-    let mut got = cx.task(Task::GetObject(r, o, from));
-    if matches!(&got, Err(f) if !f.is_abort()) && loaded(cx) {
-        got = cx.task(Task::GetObject(r, o, from));
-    }
-    match got {
-        Ok(()) => {}
-        Err(f) if f.is_abort() || !loaded(cx) => return Err(f),
-        Err(_) => return unload_box(cx, r, o, from, to),
-    }
-    drive(cx, r, Place::Base(to))?;
-    cx.task(Task::PutObject(r, o, to))
-}
-
-fn unload_box(cx: &mut Cx<'_>, r: Robot, b: ObjId, from: TableId, to: TableId) -> Outcome {
-    // Each round takes one tool out or fails: the loop ends.
-    loop {
-        let Some(o) = cx.state().contents(b).next() else { break };
-        if cx.state().at.and_then(Place::beside) != Some(from) {
-            drive(cx, r, Place::Base(from))?;
-        }
-        arm(cx, Command::Grasp(r, o, Surface::Box(b)))?;
-        arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))?;
-        drive(cx, r, Place::Base(to))?;
-        cx.task(Task::PutObject(r, o, to))?;
-    }
-    Ok(())
+/// Perceiving an object from the camera views that can show it where it
+/// is believed (within `d_max` of the base and its box inside the frustum),
+/// in the paper's order; from every view when none can (the estimate may
+/// be off). A view the model says shows nothing is a read that costs time
+/// and teaches nothing: offered, it takes the rollouts' visits (a box plan,
+/// two reads deep, is then undervalued) and, at a tie, the robot's time.
+fn perceive_where_readable(
+    layout: &Layout,
+    perception: &Perception,
+    sight: &Sight,
+) -> Method<Mobipick> {
+    let views = super::views(perception);
+    let sizes: Vec<[f64; 3]> = layout.objects.iter().map(|o| o.size).collect();
+    let heights: Vec<f64> = layout.tables.iter().map(|t| t.height).collect();
+    let (sight, d_max) = (sight.clone(), perception.d_max);
+    Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), super::perceive_method)
+        .params(move |t, s: &State, out| {
+            let Task::Perceive(_, o) = *t else { return };
+            let b = s.obj(o);
+            let readable = |&(pan, lift): &(i16, i16)| match (b.pose, b.on) {
+                (Some(pose), Some(tb)) => {
+                    let (size, height) = (sizes[o.0 as usize], heights[tb.0 as usize]);
+                    pose.distance(&s.base) <= d_max
+                        && sight.sees(s, o, pose, size, height, pan, lift)
+                }
+                _ => false,
+            };
+            let before = out.len();
+            out.extend(views.iter().filter(|v| readable(v)).map(|&(p, l)| Params::View(p, l)));
+            if out.len() == before {
+                out.extend(views.iter().map(|&(p, l)| Params::View(p, l)));
+            }
+        })
 }
 
 /// Every learning method, in the order their instances are enumerated.
@@ -352,6 +299,7 @@ pub(super) fn all(
     layout: &Layout,
     perception: &Perception,
     estimates: &Estimates,
+    sight: &Sight,
     exploration: Exploration,
 ) -> Vec<Method<Mobipick>> {
     let view = perception.default_view;
@@ -426,7 +374,10 @@ pub(super) fn all(
         Method::new("stop_looking", |t| matches!(t, Task::Perceive(..)), stop_looking)
             .pre(|t, _p, s: &State| matches!(*t, Task::Perceive(_, o) if s.obj(o).missed)),
     ])
-    .chain(perceive_and_drive(perception))
+    .chain({
+        let [_, drive] = perceive_and_drive(perception);
+        [perceive_where_readable(layout, perception, sight), drive]
+    })
     // As the paper's: a missed grasp is tried once more, perceiving again.
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
         .params(move |t, _s, out| {

@@ -12,6 +12,18 @@ pub fn shipped(file: &str) -> String {
     std::fs::read_to_string(path).expect("the shipped scenario reads")
 }
 
+/// `scenarios/changing/FILE`, the changing-lab file the README's sweeps
+/// run, with its trial id, name and seed set to `like`'s: what is left to
+/// compare is the lab.
+pub fn changing_file_as(file: &str, like: &Scenario) -> Scenario {
+    let path = format!("{}/../../scenarios/changing/{file}", env!("CARGO_MANIFEST_DIR"));
+    let mut sc = Scenario::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"));
+    sc.trial.clone_from(&like.trial);
+    sc.name.clone_from(&like.name);
+    sc.seed = like.seed;
+    sc
+}
+
 /// The same lab with every pose (tables, objects, start) passed through `f`,
 /// a rigid motion: what stood on a table still does.
 pub fn moved(mut sc: Scenario, f: impl Fn(Pose) -> Pose) -> Scenario {
