@@ -270,7 +270,7 @@ fn paper(perception: &Perception) -> Vec<Method<Mobipick>> {
     ]
     .into_iter()
     .chain(collect_one(|t| matches!(t, Task::CollectObj(..))))
-    .chain(perceive_and_drive(perception))
+    .chain([perceive_from_every_view(perception), drive_with_retries()])
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
         .retries(1)])
     .chain(carry_and_estop(move_object_method))
@@ -302,15 +302,17 @@ pub(super) fn collect_one(refines: fn(&Task) -> bool) -> [Method<Mobipick>; 2] {
     ]
 }
 
-/// Perceiving an object from each camera view, and driving: the same in
-/// both lists.
-pub(super) fn perceive_and_drive(perception: &Perception) -> [Method<Mobipick>; 2] {
+/// Perceiving an object from each camera view (the paper's; the learning
+/// list offers the views that can show it).
+fn perceive_from_every_view(perception: &Perception) -> Method<Mobipick> {
     let views = views(perception);
-    [
-        Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
-            .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l)))),
-        Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2),
-    ]
+    Method::new("perceive_method", |t| matches!(t, Task::Perceive(..)), perceive_method)
+        .params(move |_t, _s, out| out.extend(views.iter().map(|&(p, l)| Params::View(p, l))))
+}
+
+/// Driving: the same in both lists.
+pub(super) fn drive_with_retries() -> Method<Mobipick> {
+    Method::new("drive", |t| matches!(t, Task::Drive(..)), drive_method).retries(2)
 }
 
 /// The methods both lists end with, in this order: putting, carrying (with

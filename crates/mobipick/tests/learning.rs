@@ -6,7 +6,8 @@
 //! (1) the drill, mustard, relay and box, table_3 (2) nothing; 3 is the target.
 
 use mobipick::{
-    Methods, Mobipick, ObjId, ObjSet, Observation, Params, Place, Scenario, State, TableId, Task,
+    Methods, Mobipick, ObjId, ObjSet, Observation, Params, Place, Pose, Scenario, State, TableId,
+    Task,
 };
 use opmodel::{Domain, Rng};
 
@@ -323,7 +324,7 @@ fn moving_on_is_offered_once_looking_failed_or_nothing_is_left() {
 }
 
 #[test]
-fn a_left_table_is_visited_again_only_on_evidence() {
+fn a_left_table_with_only_hunches_is_visited_again_only_on_evidence() {
     let sc = scenario();
     let d = sc.domain();
     let tables = |s: &State| -> Vec<Params> {
@@ -394,10 +395,18 @@ fn a_perception_offers_the_views_that_can_show_the_object() {
     let some = views(&s, DRILL);
     assert!(!some.is_empty() && some.len() < every, "{} of {every} views", some.len());
     assert!(some.iter().all(|&(pan, lift)| d.sees(&s, DRILL, pan, lift)), "each can show it");
-    // Out of reach from where the robot stands (the start): no view can,
-    // and every view is offered (the estimate may be off).
+    // Within reach but behind the camera (the estimate may be off): no
+    // view can, and every view is offered.
+    let mut behind = s.clone();
+    let base = behind.base;
+    let back = Pose::new(base.x - 0.5 * base.theta.cos(), base.y - 0.5 * base.theta.sin(), 0.0);
+    behind.obj_mut(DRILL).pose = Some(back);
+    assert!(views(&s, DRILL).iter().all(|&(pan, lift)| !d.sees(&behind, DRILL, pan, lift)));
+    assert_eq!(views(&behind, DRILL).len(), every, "none can: all are offered");
+    // Out of reach from where the robot stands (the start): every view
+    // would be refused, so only the default one is offered.
     let far = seen_from(&sc, &d, Place::Start);
-    assert_eq!(views(&far, DRILL).len(), every, "none can: all are offered");
+    assert_eq!(views(&far, DRILL), [d.perception.default_view], "out of reach");
     // The paper's methods offer every view.
     let paper = sc.domain().with_methods(Methods::Paper);
     let all = offered(&paper, Task::Perceive(R, DRILL), &s);

@@ -44,8 +44,10 @@ fn mean_acting(sc: &Scenario) -> f64 {
 fn an_object_that_disappears_costs_little_acting_time() {
     // The claim: under 30 s on each lab. It rests on what reads
     // teach about the others in view (`ReadEnded`: not glimpsed where it
-    // was believed) and on the relay, once in doubt, no longer holding the
-    // robot at its table or bringing it back there.
+    // was believed), on the relay, once in doubt, no longer holding the
+    // robot at its table (it calls it back only while more likely there
+    // than not), and on perceptions offered only the views that can show
+    // it.
     let labs: [(&str, &str, &Layout); 3] = [
         ("1.1", "1.1-box-used.toml", &|s| s),
         ("1.1 turned", "1.1-box-used.toml", &turned),

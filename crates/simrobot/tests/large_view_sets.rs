@@ -3,7 +3,10 @@
 //! modest rollout count and with the first-instance baseline, whose Retry
 //! walks through hundreds of views of one perception (each attempt replays
 //! the record, so bookkeeping that is not linear in the candidates shows
-//! here first). What such a run costs is measured by `rae bench`
+//! here first), both with the paper's methods, which offer every view to
+//! each perception; and with the learning methods, which offer the views
+//! that can show the object (133 of them at most on this run). What such a
+//! run costs is measured by `rae bench`
 //! (`simrobot::bench::Figures::large_views_run_s`), not here.
 
 use mobipick::{Scenario, Task};
@@ -52,4 +55,16 @@ fn the_baseline_walks_hundreds_of_views_by_retry_and_collects() {
     let perceptions =
         run.report.decisions.iter().filter(|d| matches!(d.task, Task::Perceive(..))).count();
     assert!(perceptions > 300, "only {perceptions} perception decisions");
+}
+
+#[test]
+fn the_learning_methods_offer_the_views_that_can_show_the_object() {
+    let mut sc = scenario();
+    sc.methods = mobipick::Methods::Learning;
+    let run = run(&sc, Chooser::Planner, 100);
+    check_ended_and_collected(&run, &sc);
+    let perceptions = run.report.decisions.iter().filter(|d| matches!(d.task, Task::Perceive(..)));
+    let widest = perceptions.map(|d| d.candidates.len()).max().unwrap_or(0);
+    eprintln!("the widest perception offered {widest} of 1,083 views");
+    assert!(widest > 1 && widest < 1083, "{widest} candidates");
 }

@@ -42,6 +42,10 @@ fn every_real_decision_and_its_continuations_validate() {
     let mut tails = 0;
     for f in std::fs::read_dir(root().join("scenarios")).expect("the scenarios folder") {
         let f = f.expect("a folder entry").path();
+        // The six trial files; `changing/` holds labs of their own.
+        if f.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
         let sc = Scenario::load(&f).expect("a shipped scenario loads");
         let d = sc.domain();
         let u = Utility::efficiency();

@@ -1,11 +1,11 @@
 //! The learning methods: the paper's listings where they hold, and where a
 //! changing lab breaks them, choices the planner scores by expected utility
 //! over the learning belief (look again or move on, re-perceive a table or
-//! leave it, go back to a table on evidence) and a collection loop that
-//! keeps going while time is left.
+//! leave it, go back to a table for a tool likely there or on evidence) and
+//! a collection loop that keeps going while time is left.
 
 use super::{
-    arm, carry_and_estop, collect_one, drive, explore, perceive_and_drive, scan, wrong_task, Cx,
+    arm, carry_and_estop, collect_one, drive, drive_with_retries, explore, scan, wrong_task, Cx,
 };
 use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Perception};
@@ -63,21 +63,23 @@ impl Doubt {
         b.missed || b.here < self.below
     }
 
-    /// Not looked for in vain, and more likely where it was seen than not:
-    /// in doubt or not, something reachable is left there, and the
+    /// Not looked for in vain, and more likely where it was seen than not
+    /// (or as likely as a sighting makes it, where `stays` is below an even
+    /// chance): in doubt or not, it is worth coming back for, and the
     /// collection goes on for it.
     fn likely(self, s: &State, o: ObjId) -> bool {
         let b = s.obj(o);
-        !b.missed && b.here >= 0.5
+        !b.missed && b.here >= self.below.min(0.5)
     }
 }
 
-/// Source tables worth a visit: a tool seen there and more likely there
-/// than not; or, unless the robot chose to leave the table and nothing was
-/// seen there since, a tool less likely there or a chance that a perception
-/// finds one. Each leaving is a planner choice, every look lowers the
-/// chance of what it does not show, and only new evidence re-opens a
-/// table, so the search ends.
+/// Source tables worth a visit: a tool seen there and likely there
+/// ([`Doubt::likely`]), even after the robot left the table; or, unless it
+/// chose to leave the table and nothing was seen there since, a tool less
+/// likely there or a chance that a perception finds one. Every visit
+/// drives or perceives, so it costs time, and the collection loop's
+/// `limit` ends the search; a look that can show a tool and does not
+/// lowers its chance, and a failed read of it settles it.
 fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
     let left = s.left & (1 << tb.0) != 0;
     let fresh = s.collectable(tb).any(|o| doubt.likely(s, o));
@@ -208,9 +210,10 @@ fn to_scan(s: &State) -> impl Iterator<Item = TableId> + '_ {
         .filter(|&tb| belief::discoverable(s, tb))
 }
 
-/// End the collection: only hunches are left (no tool located and not
-/// looked for in vain), and the planner finds no visit worth more. Every
-/// source table counts as left, so only a new sighting brings one back.
+/// End the collection: only hunches are left (no tool located, likely
+/// there and not looked for in vain), and the planner finds no visit worth
+/// more. Every source table counts as left, so only a new sighting brings
+/// one back.
 fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::CollectObjsFromTable(_) = *t else { return Err(wrong_task()) };
     let s = cx.state_mut();
@@ -262,9 +265,11 @@ fn get_object_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
 /// Perceiving an object from the camera views that can show it where it
 /// is believed (within `d_max` of the base and its box inside the frustum),
 /// in the paper's order; from every view when none can (the estimate may
-/// be off). A view the model says shows nothing is a read that costs time
-/// and teaches nothing: offered, it takes the rollouts' visits (a box plan,
-/// two reads deep, is then undervalued) and, at a tie, the robot's time.
+/// be off), but from the default view only when it is out of reach (the
+/// body refuses every view then). A view the model says shows nothing is a
+/// read that costs time and teaches nothing: offered, it takes the
+/// rollouts' visits (a box plan, two reads deep, is then undervalued) and,
+/// at a tie, the robot's time.
 fn perceive_where_readable(
     layout: &Layout,
     perception: &Perception,
@@ -289,7 +294,9 @@ fn perceive_where_readable(
             let before = out.len();
             out.extend(views.iter().filter(|v| readable(v)).map(|&(p, l)| Params::View(p, l)));
             if out.len() == before {
-                out.extend(views.iter().map(|&(p, l)| Params::View(p, l)));
+                let near = b.pose.is_some_and(|pose| pose.distance(&s.base) <= d_max);
+                let some = if near { &views[..] } else { &views[..1] };
+                out.extend(some.iter().map(|&(p, l)| Params::View(p, l)));
             }
         })
 }
@@ -332,7 +339,8 @@ pub(super) fn all(
     .chain([
         // First, so that it is taken when no visit is worth more (after
         // the utility's time limit, say); offered only once nothing located
-        // waits, so that the no-planning actor keeps collecting.
+        // and likely there waits, so that the no-planning actor keeps
+        // collecting.
         Method::new(
             "stop_collecting",
             |t| matches!(t, Task::CollectObjsFromTable(_)),
@@ -374,10 +382,7 @@ pub(super) fn all(
         Method::new("stop_looking", |t| matches!(t, Task::Perceive(..)), stop_looking)
             .pre(|t, _p, s: &State| matches!(*t, Task::Perceive(_, o) if s.obj(o).missed)),
     ])
-    .chain({
-        let [_, drive] = perceive_and_drive(perception);
-        [perceive_where_readable(layout, perception, sight), drive]
-    })
+    .chain([perceive_where_readable(layout, perception, sight), drive_with_retries()])
     // As the paper's: a missed grasp is tried once more, perceiving again.
     .chain([Method::new("get_object", |t| matches!(t, Task::GetObject(..)), get_object_method)
         .params(move |t, _s, out| {
