@@ -319,7 +319,8 @@ fn perceive_offers_the_default_view_first_then_every_other_view_once() {
     perception.default_view = (5, -80);
     perception.pan_set = vec![-10, 10];
     perception.lift_set = vec![-90, -80];
-    let d2 = Mobipick::new(sc.layout.clone(), sc.estimates.clone(), perception, sc.limit);
+    let d2 = Mobipick::new(sc.layout.clone(), sc.estimates.clone(), perception, sc.limit)
+        .with_methods(mobipick::Methods::Paper);
     let got: Vec<Params> =
         offered(&d2, Task::Perceive(R, DRILL), &s).into_iter().map(|(_, p)| p).collect();
     assert_eq!(
@@ -342,7 +343,8 @@ fn perceive_offers_each_view_once_even_with_repeated_set_values() {
     let mut perception = sc.perception.clone();
     perception.pan_set = vec![-15, 0, 15, 15];
     perception.lift_set = vec![-85, -95, -85];
-    let d = Mobipick::new(sc.layout.clone(), sc.estimates.clone(), perception, sc.limit);
+    let d = Mobipick::new(sc.layout.clone(), sc.estimates.clone(), perception, sc.limit)
+        .with_methods(mobipick::Methods::Paper);
     let got: Vec<Params> =
         offered(&d, Task::Perceive(R, DRILL), &s).into_iter().map(|(_, p)| p).collect();
     let distinct: std::collections::BTreeSet<String> =
