@@ -9,10 +9,10 @@
 
 mod common;
 
-use opmodel::{Context, Decay, Domain, Method, Outcome, Rng, Sampled, Seconds, Utility};
+use opmodel::{Decay, Domain, Method, Rng, Sampled, Seconds, Utility};
 use upom::{plan, Answer, Decision, Settings, Ucb, NORMALISED_EXPLORATION};
 
-use common::warehouse::{Cmd, Task, ROUTES};
+use common::warehouse::{self, Cmd, Task, ROUTES};
 
 /// Decay of the reward per second of cost.
 const K: f64 = 0.3;
@@ -25,30 +25,10 @@ struct Warehouse {
     methods: Vec<Method<Warehouse>>,
 }
 
-fn job(cx: &mut dyn Context<Warehouse>, _t: &Task, route: &u32) -> Outcome {
-    cx.command(Cmd::Travel(*route))?;
-    cx.task(Task::Pick(*route))?;
-    cx.command(Cmd::Place(*route))
-}
-
-fn pick(cx: &mut dyn Context<Warehouse>, t: &Task, grasp: &u32) -> Outcome {
-    let Task::Pick(route) = t else { unreachable!("pick refines Pick only") };
-    cx.command(Cmd::Grasp(*route, *grasp))
-}
-
 impl Warehouse {
     /// The warehouse paying `reward` for a job done.
     fn new(reward: f64) -> Warehouse {
-        let methods = vec![
-            Method::new("job", |t| *t == Task::Job, job)
-                .params(|_t, _s, out| out.extend(0..ROUTES.len() as u32)),
-            Method::new("pick", |t| matches!(t, Task::Pick(_)), pick).params(|t, _s, out| {
-                if let Task::Pick(r) = t {
-                    out.extend(0..ROUTES[*r as usize].grasps.len() as u32)
-                }
-            }),
-        ];
-        Warehouse { reward, methods }
+        Warehouse { reward, methods: warehouse::methods() }
     }
 }
 

@@ -15,10 +15,10 @@
 
 mod common;
 
-use opmodel::{Context, Domain, Method, Outcome, Rng, Sampled, Utility};
+use opmodel::{Domain, Method, Rng, Sampled, Utility};
 use upom::{plan, Answer, Decision, Settings};
 
-use common::warehouse::{Cmd, Task, ROUTES};
+use common::warehouse::{self, Cmd, Task, ROUTES};
 
 /// What a failed command costs (irrelevant to efficiency: failures score 0).
 const FAIL_COST: f64 = 0.5;
@@ -27,29 +27,9 @@ struct Warehouse {
     methods: Vec<Method<Warehouse>>,
 }
 
-fn job(cx: &mut dyn Context<Warehouse>, _t: &Task, route: &u32) -> Outcome {
-    cx.command(Cmd::Travel(*route))?;
-    cx.task(Task::Pick(*route))?;
-    cx.command(Cmd::Place(*route))
-}
-
-fn pick(cx: &mut dyn Context<Warehouse>, t: &Task, grasp: &u32) -> Outcome {
-    let Task::Pick(route) = t else { unreachable!("pick refines Pick only") };
-    cx.command(Cmd::Grasp(*route, *grasp))
-}
-
 impl Warehouse {
     fn new() -> Warehouse {
-        let methods = vec![
-            Method::new("job", |t| *t == Task::Job, job)
-                .params(|_t, _s, out| out.extend(0..ROUTES.len() as u32)),
-            Method::new("pick", |t| matches!(t, Task::Pick(_)), pick).params(|t, _s, out| {
-                if let Task::Pick(r) = t {
-                    out.extend(0..ROUTES[*r as usize].grasps.len() as u32)
-                }
-            }),
-        ];
-        Warehouse { methods }
+        Warehouse { methods: warehouse::methods() }
     }
 }
 

@@ -3,7 +3,7 @@
 //! tests pay it their own way.
 #![allow(dead_code)]
 
-use opmodel::{Rng, Sampled};
+use opmodel::{Context, Domain, Method, Outcome, Rng, Sampled};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -82,4 +82,41 @@ pub fn sample(command: &Cmd, rng: &mut Rng, fail_cost: f64) -> Sampled {
     } else {
         Sampled::failure(fail_cost)
     }
+}
+
+/// The warehouse's two methods for any domain `D` built on its tasks and
+/// commands (each test pays a job its own way): `job` over the routes,
+/// `pick` over a route's grasps.
+pub fn methods<D>() -> Vec<Method<D>>
+where
+    D: Domain<Task = Task, Command = Cmd, Params = u32>,
+{
+    vec![
+        Method::new("job", |t| *t == Task::Job, job::<D>)
+            .params(|_t, _s, out| out.extend(0..ROUTES.len() as u32)),
+        Method::new("pick", |t| matches!(t, Task::Pick(_)), pick::<D>).params(|t, _s, out| {
+            if let Task::Pick(r) = t {
+                out.extend(0..ROUTES[*r as usize].grasps.len() as u32)
+            }
+        }),
+    ]
+}
+
+fn job<D: Domain<Task = Task, Command = Cmd, Params = u32>>(
+    cx: &mut dyn Context<D>,
+    _t: &Task,
+    route: &u32,
+) -> Outcome {
+    cx.command(Cmd::Travel(*route))?;
+    cx.task(Task::Pick(*route))?;
+    cx.command(Cmd::Place(*route))
+}
+
+fn pick<D: Domain<Task = Task, Command = Cmd, Params = u32>>(
+    cx: &mut dyn Context<D>,
+    t: &Task,
+    grasp: &u32,
+) -> Outcome {
+    let Task::Pick(route) = t else { unreachable!("pick refines Pick only") };
+    cx.command(Cmd::Grasp(*route, *grasp))
 }

@@ -16,6 +16,21 @@ fn rae(args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// Every case exits 2 with a message saying what its wrong input is.
+fn all_refused(cases: Vec<(Vec<&str>, &str)>) {
+    let mut wrong = Vec::new();
+    for (args, says) in cases {
+        let (code, _, err) = rae(&args);
+        if code != 2 || !err.contains(says) {
+            wrong.push(format!(
+                "rae {}: exit {code}, wanted 2 saying `{says}`: {err}",
+                args.join(" ")
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
 /// A fresh folder of this test binary's.
 fn temp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("eval").join(name);
@@ -166,17 +181,7 @@ fn bad_flags_exit_2_and_say_why() {
         (vec!["eval", "merge", e], "no shard-K-of-N.json"),
         (vec!["eval", "merge", "no-such-folder"], "no-such-folder"),
     ];
-    let mut wrong = Vec::new();
-    for (args, says) in cases {
-        let (code, _, err) = rae(&args);
-        if code != 2 || !err.contains(says) {
-            wrong.push(format!(
-                "rae {}: exit {code}, wanted 2 saying `{says}`: {err}",
-                args.join(" ")
-            ));
-        }
-    }
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    all_refused(cases);
 }
 
 /// An arm of a summary: mode, rollouts, ucb, exploration.
@@ -330,15 +335,5 @@ fn bad_ucb_flags_exit_2_and_say_why() {
         (vec!["eval", "--modes", "first", "--ucb", "raw"], "upom"),
         (vec!["eval", "--quick", "--ucb", "raw"], "--ucb"),
     ];
-    let mut wrong = Vec::new();
-    for (args, says) in cases {
-        let (code, _, err) = rae(&args);
-        if code != 2 || !err.contains(says) {
-            wrong.push(format!(
-                "rae {}: exit {code}, wanted 2 saying `{says}`: {err}",
-                args.join(" ")
-            ));
-        }
-    }
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    all_refused(cases);
 }
