@@ -36,6 +36,11 @@ pub struct Divergence {
     pub expected: String,
     /// What the body did instead.
     pub got: String,
+    /// The last body that ran before it in the same run (the last attempt
+    /// that ended, or else the body that called the diverging one), if
+    /// any: the body that diverged is the one that *read* a value, and
+    /// hidden state kept by the body before it is often what changed.
+    pub previous: Option<String>,
 }
 
 impl fmt::Display for Divergence {
@@ -44,7 +49,15 @@ impl fmt::Display for Divergence {
             f,
             "method `{}` diverged from its record at entry {}: expected {}, but the body did {}",
             self.method, self.entry, self.expected, self.got
-        )
+        )?;
+        match &self.previous {
+            Some(p) => write!(
+                f,
+                "; the last body that ran before it was `{p}` (hidden state a body keeps, \
+                 written on replay again, is read by the next one)"
+            ),
+            None => write!(f, "; no other body ran before it in this run"),
+        }
     }
 }
 

@@ -51,6 +51,9 @@ pub struct Runner<'a, D: Domain, L: Live<D>> {
     earned: Earned,
     abort: Option<AbortKind>,
     divergence: Option<Divergence>,
+    /// The method of the last attempt that ended in this run (named by a
+    /// divergence as the body that ran before it).
+    last_ended: Option<MethodId>,
     cut: f64,
     steps: Cell<u64>,
     budget: Cell<u64>,
@@ -90,6 +93,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             earned: Earned::default(),
             abort: None,
             divergence: None,
+            last_ended: None,
             cut: 0.0,
             steps: Cell::new(0),
             budget: Cell::new(0),
@@ -203,6 +207,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         self.earned = Earned::default();
         self.abort = None;
         self.divergence = None;
+        self.last_ended = None;
         self.cut = 0.0;
         self.steps.set(0);
         self.budget.set(self.step_budget);
@@ -289,7 +294,11 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             None => "the end of the record".to_string(),
         };
         let method = self.method_name(self.frames.last().and_then(|f| f.method));
-        self.divergence = Some(Divergence { method, entry: self.pos, expected, got });
+        // Before the diverging body: the last attempt that ended, or else
+        // the body that called it (the innermost frame below it with a method).
+        let caller = self.frames.iter().rev().skip(1).find_map(|f| f.method);
+        let previous = self.last_ended.or(caller).map(|id| self.method_name(Some(id)));
+        self.divergence = Some(Divergence { method, entry: self.pos, expected, got, previous });
         self.set_abort(AbortKind::Diverged)
     }
 
@@ -362,6 +371,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                     self.caught(payload, method.name().to_string())
                 }
             };
+            self.last_ended = Some(instance.method);
             if self.abort.is_some() {
                 return Err(Fail::Aborted);
             }

@@ -203,6 +203,8 @@ fn a_body_that_diverges_from_its_record_is_named() {
     assert_eq!(div.method, "root");
     assert_eq!(div.entry, 2);
     assert!(div.to_string().contains("Sub(1)"), "{div}");
+    // Nothing ran before the root's own body.
+    assert_eq!(div.previous, None);
 }
 
 #[test]

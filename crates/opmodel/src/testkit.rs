@@ -48,6 +48,9 @@ pub enum ContractBreak {
     Replay {
         /// The method whose body diverged.
         method: String,
+        /// The last body that ran before it (whose hidden state may have
+        /// changed what the diverging one read), if any.
+        previous: Option<String>,
         /// The root task and the run (seed) that showed it.
         root: String,
         /// What the record held and what the body did instead.
@@ -69,7 +72,7 @@ pub enum ContractBreak {
 impl fmt::Display for ContractBreak {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ContractBreak::Replay { method, root, detail } => write!(
+            ContractBreak::Replay { method, root, detail, .. } => write!(
                 f,
                 "method `{method}` breaks the replay contract (root {root}): {detail}; a body \
                  must do the same given the same answers (no globals, clocks, I/O or random \
@@ -163,8 +166,9 @@ pub fn check_domain<D: Domain>(
                 Runner::new(domain, utility, &record, &end_state, Seconds::ZERO, Frontier)
                     .step_budget(STEPS);
             let again = replay.run();
-            let named = |method: String, detail: String| ContractBreak::Replay {
+            let named = |method: String, previous, detail: String| ContractBreak::Replay {
                 method,
+                previous,
                 root: format!("{root:?}, run {stream} of seed {seed}"),
                 detail,
             };
@@ -172,7 +176,7 @@ pub fn check_domain<D: Domain>(
                 // A wrong class makes the interpreter pick methods by the
                 // wrong list, which shows as a divergence: name the cause.
                 task_classes(domain, &tasks)?;
-                return Err(named(d.method.clone(), format!("{d}")));
+                return Err(named(d.method.clone(), d.previous.clone(), format!("{d}")));
             }
             // A run that succeeded replays to success without leaving the
             // record. (One that failed may end at the frontier instead: a
@@ -182,7 +186,7 @@ pub fn check_domain<D: Domain>(
                 let method = replay.innermost_method().unwrap_or_else(|| "<root>".into());
                 let detail = format!("the run ended {ended:?}, its replay {again:?}");
                 task_classes(domain, &tasks)?;
-                return Err(named(method, detail));
+                return Err(named(method, None, detail));
             }
             checked.runs += 1;
         }
@@ -346,6 +350,34 @@ mod tests {
         let err = check(&kit(own_rng, false)).expect_err("caught");
         assert!(matches!(&err, ContractBreak::Replay { method, .. } if method == "b"), "{err:?}");
         assert!(err.to_string().contains("method `b`"), "{err}");
+    }
+
+    static HIDDEN: AtomicU64 = AtomicU64::new(0);
+
+    /// Keeps a hidden counter (it reads nothing from it): a replay runs it
+    /// again and moves the counter on.
+    fn counts(cx: &mut dyn Context<Kit>, _: &Task, _: &()) -> Outcome {
+        HIDDEN.fetch_add(1, Ordering::Relaxed);
+        cx.command(Cmd::Left)
+    }
+
+    /// Reads the counter `a` writes: on replay it takes the other branch.
+    fn reads_hidden(cx: &mut dyn Context<Kit>, _: &Task, _: &()) -> Outcome {
+        let even = HIDDEN.load(Ordering::Relaxed).is_multiple_of(2);
+        cx.command(if even { Cmd::Left } else { Cmd::Right })
+    }
+
+    #[test]
+    fn a_divergence_names_the_body_that_ran_before_it_too() {
+        let mut d = kit(reads_hidden, false);
+        d.methods[1] = Method::new("a", |t| *t == Task::A, counts);
+        let err = check(&d).expect_err("b reads what a's hidden counter wrote");
+        let text = err.to_string();
+        assert!(text.contains("method `b`"), "the body that diverged: {text}");
+        assert!(
+            text.contains("the last body that ran before it was `a`"),
+            "the body whose hidden state changed: {text}"
+        );
     }
 
     #[test]
