@@ -11,7 +11,7 @@
 //! `determinism_same_seed_same_result`).
 
 use mobipick::{
-    Command, Fault, Mobipick, ObjId, ObjectClass, Place, Scenario, State, TableId, Task,
+    Command, Fault, Methods, Mobipick, ObjId, ObjectClass, Place, Scenario, State, TableId, Task,
 };
 use opmodel::Entry;
 use rae::ChoiceBy;
@@ -275,8 +275,6 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
     let t3 = table(sc, "table_3");
     let t3_tools = tools_on(sc, t3);
     assert!(!t3_tools.is_empty(), "2.1 has tools on table_3");
-    let mut read_by_default = Vec::new();
-    let mut blind_default = Vec::new();
     for run in &p.runs {
         let seed = run.result.seed;
         let from = tables_collected_from(run);
@@ -296,42 +294,11 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
             );
         }
         // The chosen observation poses differ from the default one: the
-        // run's fine perceptions (TrialResult.views) include other poses,
-        // and a tool the default view cannot see from the nominal base
-        // pose is read with the default view in at most one seed of the
-        // twenty: that takes a coarse estimate inside the default view
-        // (the planner's choice among views is then noise, checked below)
-        // and a true base off the nominal one by enough to see it.
+        // run's fine perceptions (TrialResult.views) include other poses.
         assert!(
             run.result.views.iter().any(|&v| v != default),
             "2.1 seed {seed}: every fine perception used the default view {default:?}"
         );
-        let by_default = run.report.commands.iter().any(|c| {
-            matches!(c.command, Command::ReadCurrentPose(_, o, pan, lift)
-                if c.ok == Some(true) && !default_view_sees(sc, &domain, o) && (pan, lift) == default)
-        });
-        if by_default {
-            read_by_default.push(seed);
-        }
-        // Where the planner's own frustum check on the estimate says so
-        // too: a coarse estimate may stand inside the default view while
-        // the object does not, and then the default is as good as any
-        // view to the planner (its choice among them is noise).
-        let default_instance = format!("perceive_method(View({}, {}))", default.0, default.1);
-        for d in &run.report.decisions {
-            if let Task::Perceive(_, o) = d.task {
-                let blind = |i: &upom::Decision<mobipick::Mobipick>| {
-                    !domain.sees(&i.state, o, default.0, default.1)
-                };
-                if !default_view_sees(sc, &domain, o)
-                    && d.by == ChoiceBy::Planner
-                    && d.input.as_ref().is_some_and(blind)
-                    && d.candidates[d.chosen].instance == default_instance
-                {
-                    blind_default.push((seed, name(sc, o)));
-                }
-            }
-        }
         // The objects on the unperceived table are never collected, never
         // grasped, and the robot never learns they exist.
         let belief = final_belief(run);
@@ -345,18 +312,87 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
         }
         assert!(!grasped_from(run, t3), "2.1 seed {seed}: something was grasped from table_3");
     }
-    // A blind view's Q trails a seeing one's by the cost of one failed read
-    // (a few tenths of utility), which 1,000 rollouts spread over 15 views
-    // do not always separate: seed 3 chose the default at Q 25.921 against
-    // 25.916 for the best seeing view. One such choice in twenty seeds.
+    // The learning methods offer a perception only the views that can show
+    // the object where it is believed (every view when none can), so the
+    // planner cannot take a blind view over a seeing one: none in twenty
+    // seeds. Before that rule a blind view's Q trailed a seeing one's by
+    // only the cost of one failed read, and seed 3 took the default.
+    let used = default_view_use(sc, &p.runs);
     assert!(
-        blind_default.len() <= 1,
-        "2.1: the planner chose the default view, blind per its own check, in {blind_default:?}"
+        used.blind.is_empty(),
+        "2.1: the planner chose a view blind per its own check while a seeing one was \
+         offered, in {:?}",
+        used.blind
     );
     assert!(
-        read_by_default.len() <= 1,
-        "2.1: tools the default view cannot see were read with it in seeds {read_by_default:?}"
+        used.read.is_empty(),
+        "2.1: tools the default view cannot see were read with it in seeds {:?}",
+        used.read
     );
+}
+
+/// Where a trial's runs took a view that cannot show the tool.
+#[derive(Debug, Default)]
+struct DefaultViewUse {
+    /// (seed, tool) of the planner's choices of a view that its own frustum
+    /// check (on the planner's input state) says cannot show the tool,
+    /// while a candidate view that can was offered.
+    blind: Vec<(u64, String)>,
+    /// Seeds in which a tool the default view cannot see from the nominal
+    /// base pose (true poses) was read with it.
+    read: Vec<u64>,
+}
+
+fn default_view_use(sc: &Scenario, runs: &[TrialRun]) -> DefaultViewUse {
+    let domain = sc.domain();
+    let default = sc.perception.default_view;
+    let views: Vec<(i16, i16)> = std::iter::once(default)
+        .chain(
+            sc.perception
+                .pan_set
+                .iter()
+                .flat_map(|&p| sc.perception.lift_set.iter().map(move |&l| (p, l))),
+        )
+        .collect();
+    let instance = |(pan, lift): (i16, i16)| format!("perceive_method(View({pan}, {lift}))");
+    let mut used = DefaultViewUse::default();
+    for run in runs {
+        let seed = run.result.seed;
+        let read = run.report.commands.iter().any(|c| {
+            matches!(c.command, Command::ReadCurrentPose(_, o, pan, lift)
+                if c.ok == Some(true) && !default_view_sees(sc, &domain, o) && (pan, lift) == default)
+        });
+        if read {
+            used.read.push(seed);
+        }
+        for d in &run.report.decisions {
+            let (Task::Perceive(_, o), Some(input)) = (d.task, d.input.as_ref()) else {
+                continue;
+            };
+            let sees = |v: (i16, i16)| domain.sees(&input.state, o, v.0, v.1);
+            let view_of =
+                |c: &rae::CandidateLog| views.iter().copied().find(|&v| c.instance == instance(v));
+            let seeing_offered = d.candidates.iter().filter_map(view_of).any(sees);
+            let chosen = view_of(&d.candidates[d.chosen]);
+            if d.by == ChoiceBy::Planner && seeing_offered && chosen.is_some_and(|v| !sees(v)) {
+                used.blind.push((seed, name(sc, o).to_string()));
+            }
+        }
+    }
+    used
+}
+
+/// The check above can fail: the paper's methods offer every view to every
+/// perception, and over the twenty seeds the planner takes views blind per
+/// its own check over seeing ones.
+#[test]
+fn trial_2_1_the_paper_methods_take_blind_views() {
+    let mut sc = load("2.1");
+    sc.methods = Methods::Paper;
+    let runs: Vec<TrialRun> = SEEDS.map(|seed| run(&sc, Chooser::Planner, seed, true)).collect();
+    let used = default_view_use(&sc, &runs);
+    println!("2.1 with the paper's methods: {used:?}");
+    assert!(!used.blind.is_empty(), "2.1, paper's methods: no blind view in 20 seeds");
 }
 
 /// The strict reading of trial 2.1: the default view misses every tool of
@@ -387,8 +423,9 @@ fn trial_2_1_default_view_misses_every_tool_and_no_view_is_default() {
         "2.1: the default view {default:?} has the true boxes of {seen_whole:?} fully in the \
          frustum from the nominal base pose (the scenario says it cannot see the tools whole)"
     );
-    // All but one seed in twenty (see the test above for that one).
-    assert_rate("2.1 no view is the default view", &no_default, 0.95);
+    // Every seed: the default view shows none of these tools whole, and the
+    // learning methods offer it only where it shows the believed pose.
+    assert_rate("2.1 no view is the default view", &no_default, 1.0);
 }
 
 // ---------------------------------------------------------------------------
