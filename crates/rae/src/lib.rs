@@ -23,11 +23,13 @@
 //! [`ChannelPlatform`] hands the two queues to a middleware bridge.
 
 mod actor;
+mod check_world;
 mod platform;
 mod report;
 mod sim;
 
 pub use actor::{ActingCost, Actor, ActorError, ActorSettings, Mode, RolloutSink, TaskQueue};
+pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};
