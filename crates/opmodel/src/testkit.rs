@@ -11,6 +11,11 @@
 //!   methods; every task the runs meet is checked against the others of
 //!   its class, and a method that refines one but not the other is named.
 //!
+//! Both run the domain's models only. A simulated world that forgets to
+//! report an effect the model gives (the robot's new position, say) passes
+//! them: `rae::check_world` runs the methods on the world and names such
+//! fields (it lives in `rae`, which knows worlds; this crate does not).
+//!
 //! ```
 //! # use opmodel::{Context, Domain, Method, Outcome, Rng, Sampled};
 //! # #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
