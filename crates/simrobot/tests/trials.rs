@@ -317,7 +317,7 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
     // planner cannot take a blind view over a seeing one: none in twenty
     // seeds. Before that rule a blind view's Q trailed a seeing one's by
     // only the cost of one failed read, and seed 3 took the default.
-    let used = default_view_use(sc, &p.runs);
+    let used = view_use(sc, &p.runs);
     assert!(
         used.blind.is_empty(),
         "2.1: the planner chose a view blind per its own check while a seeing one was \
@@ -333,7 +333,7 @@ fn trial_2_1_chooses_other_views_and_never_collects_table_3() {
 
 /// Where a trial's runs took a view that cannot show the tool.
 #[derive(Debug, Default)]
-struct DefaultViewUse {
+struct ViewUse {
     /// (seed, tool) of the planner's choices of a view that its own frustum
     /// check (on the planner's input state) says cannot show the tool,
     /// while a candidate view that can was offered.
@@ -343,7 +343,7 @@ struct DefaultViewUse {
     read: Vec<u64>,
 }
 
-fn default_view_use(sc: &Scenario, runs: &[TrialRun]) -> DefaultViewUse {
+fn view_use(sc: &Scenario, runs: &[TrialRun]) -> ViewUse {
     let domain = sc.domain();
     let default = sc.perception.default_view;
     let views: Vec<(i16, i16)> = std::iter::once(default)
@@ -355,7 +355,7 @@ fn default_view_use(sc: &Scenario, runs: &[TrialRun]) -> DefaultViewUse {
         )
         .collect();
     let instance = |(pan, lift): (i16, i16)| format!("perceive_method(View({pan}, {lift}))");
-    let mut used = DefaultViewUse::default();
+    let mut used = ViewUse::default();
     for run in runs {
         let seed = run.result.seed;
         let read = run.report.commands.iter().any(|c| {
@@ -390,7 +390,7 @@ fn trial_2_1_the_paper_methods_take_blind_views() {
     let mut sc = load("2.1");
     sc.methods = Methods::Paper;
     let runs: Vec<TrialRun> = SEEDS.map(|seed| run(&sc, Chooser::Planner, seed, true)).collect();
-    let used = default_view_use(&sc, &runs);
+    let used = view_use(&sc, &runs);
     println!("2.1 with the paper's methods: {used:?}");
     assert!(!used.blind.is_empty(), "2.1, paper's methods: no blind view in 20 seeds");
 }
