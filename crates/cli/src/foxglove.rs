@@ -36,6 +36,18 @@ fn address(addr: &str) -> Result<(String, u16), BadInput> {
     Ok((host.to_string(), port))
 }
 
+/// A warning when `host` is not a loopback address: the live view has no
+/// access control, so anyone who can reach the address can watch the lab.
+fn exposure(host: &str) -> Option<String> {
+    let loopback = host.eq_ignore_ascii_case("localhost")
+        || host.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback());
+    (!loopback).then(|| {
+        format!(
+            "rae: warning: --foxglove {host} is not a loopback address: the live view has no access control, and anyone who can reach {host} can watch this run (use 127.0.0.1 unless that is meant)"
+        )
+    })
+}
+
 impl FoxgloveArgs {
     /// Check the flags before anything runs (the scenario is not read yet).
     pub fn check(&self) -> Result<(), BadInput> {
@@ -61,6 +73,9 @@ impl Live {
         let Some(addr) = &args.foxglove else { return Ok(None) };
         args.check()?;
         let (host, port) = address(addr)?;
+        if let Some(warning) = exposure(&host) {
+            eprintln!("{warning}");
+        }
         let settings = LiveSettings { host, port, speed: args.speed };
         let server = LiveServer::start(&settings).context("starting the live view")?;
         eprintln!(
@@ -108,5 +123,16 @@ mod tests {
         assert!(address("8765").is_err());
         assert!(address(":8765").is_err());
         assert!(address("localhost:99999").is_err());
+    }
+
+    #[test]
+    fn only_loopback_addresses_pass_without_a_warning() {
+        for host in ["127.0.0.1", "127.8.9.10", "::1", "localhost", "LOCALHOST"] {
+            assert_eq!(exposure(host), None, "{host}");
+        }
+        for host in ["0.0.0.0", "::", "192.0.2.7", "lab-pc"] {
+            let w = exposure(host).unwrap_or_else(|| panic!("{host} is not loopback"));
+            assert!(w.contains("no access control"), "{w}");
+        }
     }
 }

@@ -188,18 +188,21 @@ enum Cmd {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// The decision to plan (saved by `rae save-decision`).
-        #[arg(long, default_value = "benches/data/decision-1.1.json")]
-        decision: PathBuf,
-        /// The scenario the decision comes from.
-        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
-        scenario: PathBuf,
+        /// The decision to plan (saved by `rae save-decision`) [default:
+        /// benches/data/decision-1.1.json, in the repository's root].
+        #[arg(long)]
+        decision: Option<PathBuf>,
+        /// The scenario the decision comes from [default:
+        /// scenarios/1.1-box-used.toml, in the repository's root].
+        #[arg(long)]
+        scenario: Option<PathBuf>,
     },
     /// Save the first collection decision of a scenario's seeded run, for benchmarks.
     SaveDecision {
-        /// The scenario.
-        #[arg(long, default_value = "scenarios/1.1-box-used.toml")]
-        scenario: PathBuf,
+        /// The scenario [default: scenarios/1.1-box-used.toml, in the
+        /// repository's root].
+        #[arg(long)]
+        scenario: Option<PathBuf>,
         /// Where to write it.
         #[arg(long, default_value = "benches/data/decision-1.1.json")]
         out: PathBuf,
@@ -210,9 +213,9 @@ enum Cmd {
         /// The files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
-        /// The scenario a decision file belongs to (default trial 1.1's);
-        /// given, a log's tasks, commands and states are checked against
-        /// its domain too.
+        /// The scenario a decision file belongs to (needed for decision
+        /// files); given, a log's tasks, commands and states are checked
+        /// against its domain too.
         #[arg(long)]
         scenario: Option<PathBuf>,
         #[command(flatten)]
@@ -301,6 +304,27 @@ fn scenario_files(dir: &Path) -> Result<Vec<PathBuf>> {
         return Err(BadInput(format!("no scenario files (*.toml) in {}", dir.display())).into());
     }
     Ok(files)
+}
+
+/// The scenario `bench` and `save-decision` take when none is given.
+const DEFAULT_SCENARIO: &str = "scenarios/1.1-box-used.toml";
+/// The decision `bench` plans when none is given.
+const DEFAULT_DECISION: &str = "benches/data/decision-1.1.json";
+
+/// The input a flag names, or its default (a path in the repository, from
+/// its root); a default that is not there is an error naming the flag.
+fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<PathBuf> {
+    if let Some(path) = given {
+        return Ok(path);
+    }
+    let path = PathBuf::from(default);
+    if !path.exists() {
+        return Err(BadInput(format!(
+            "no {flag} given, and its default {default} (a file of the repository, from its root) is not in this folder: give {flag} FILE"
+        ))
+        .into());
+    }
+    Ok(path)
 }
 
 /// What kind of input file a path names, by its extension.
@@ -401,6 +425,13 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Plot { figure, files, out, object, seed, planner } => {
+            // The file name says the format: a bad one is bad input, found
+            // before anything runs (a tree may also be written as .dot).
+            let dot =
+                matches!(figure, FigureArg::Tree) && out.extension().is_some_and(|e| e == "dot");
+            if !dot {
+                figures::Format::from_path(&out).map_err(|e| BadInput(e.to_string()))?;
+            }
             // The evaluation's figures are drawn from its files, not from runs.
             let from_files = match figure {
                 FigureArg::EvalUtility => Some(eval::Figure::Utility),
@@ -495,7 +526,6 @@ fn run(cli: Cli) -> Result<()> {
         Cmd::Check { files, scenario, planner } => {
             let opts = planner.options()?;
             let scenario_given = scenario.clone();
-            let scenario = scenario.unwrap_or_else(|| "scenarios/1.1-box-used.toml".into());
             for f in &files {
                 match file_kind(f)? {
                     FileKind::Scenario => {
@@ -522,7 +552,16 @@ fn run(cli: Cli) -> Result<()> {
                         continue;
                     }
                     FileKind::Decision => {
-                        let sc = load_scenario(&scenario, &opts)?;
+                        // A decision means nothing without its scenario,
+                        // and none is guessed from the working directory.
+                        let Some(scenario) = &scenario_given else {
+                            return Err(BadInput(format!(
+                                "{}: a decision file is checked against the scenario it comes from: give --scenario FILE",
+                                f.display()
+                            ))
+                            .into());
+                        };
+                        let sc = load_scenario(scenario, &opts)?;
                         upom::Decision::load_for(&sc.domain(), f)?;
                     }
                 }
@@ -530,6 +569,8 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Bench { json, decision, scenario } => {
+            let scenario = default_input(scenario, DEFAULT_SCENARIO, "--scenario")?;
+            let decision = default_input(decision, DEFAULT_DECISION, "--decision")?;
             let sc = load_scenario(&scenario, &RunOptions::default())?;
             let dec = upom::Decision::load_for(&sc.domain(), &decision)?;
             let f = simrobot::bench::quick(&sc, &dec)?;
@@ -572,6 +613,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::SaveDecision { scenario, out } => {
+            let scenario = default_input(scenario, DEFAULT_SCENARIO, "--scenario")?;
             let sc = load_scenario(&scenario, &RunOptions::default())?;
             let dec = simrobot::bench::first_collection_decision(&sc, sc.seed)
                 .with_context(|| format!("{} made no collection decision", scenario.display()))?;

@@ -201,13 +201,20 @@ fn mutate(base: &Table, field: &str, kind: Kind, x: f64, in_range: bool) -> Tabl
         }
         // A table grown to its largest or moved must not overlap another:
         // move it where no other stands.
+        // Its objects must still fit its top: as small as the top.
         "tables[].depth" | "tables[].width" | "tables[].yaw_deg" => {
             real(&mut t, "tables[].x", 500.0);
             real(&mut t, "objects[].x", 0.0);
             real(&mut t, "objects[].y", 0.0);
+            let side = if field == "tables[].yaw_deg" { 0.05 } else { x.min(0.05) };
+            let objects = t.get_mut("objects").and_then(Value::as_array_mut).expect("objects");
+            for o in objects.iter_mut().filter_map(Value::as_table_mut) {
+                let size = [side, side, 0.1].map(Value::Float);
+                o.insert("size".into(), Value::Array(size.to_vec()));
+            }
         }
         // An object at the edge of the range needs a table that large.
-        "objects[].x" | "objects[].y" => {
+        "objects[].x" | "objects[].y" | "objects[].size[]" => {
             real(&mut t, "tables[].depth", 20.0);
             real(&mut t, "tables[].width", 20.0);
             real(&mut t, "tables[].x", 500.0);

@@ -37,7 +37,7 @@ pub use domain::{Command, Mobipick, Observation, Params, Task};
 pub use generate::{generate, GenerateError, Generated, GeneratorSettings, ScenarioFile};
 pub use scenario::{
     Change, Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Trigger, Truth, WorldEvent,
-    NAME_CAP,
+    MAX_EVENTS, MAX_SCENARIO_BYTES, MAX_VIEWS, NAME_CAP,
 };
 
 /// The accepted range of every numeric field of a scenario file (the table

@@ -21,6 +21,51 @@ use raw::{check_settings, Checker, RawFault, RawScenario};
 /// names end up in logs, figures and terminals.
 pub const NAME_CAP: usize = 256;
 
+/// Largest scenario file, bytes: eight tables, sixteen objects and
+/// [`MAX_EVENTS`] events fit in it with room to spare; a larger (or an
+/// endless) file is refused before it is parsed.
+pub const MAX_SCENARIO_BYTES: u64 = 8 << 20;
+
+/// Most world events a scenario may list (checking is linear in them, and
+/// so is a run's bookkeeping of them).
+pub const MAX_EVENTS: usize = 100_000;
+
+/// Most camera views (`pan_set` x `lift_set`) a scenario may declare: a
+/// perception may be offered, and by Retry walk, every one of them, and a
+/// run's cost grows faster than linearly in them (trial 1.1 in `--mode
+/// first`: 0.7 s at 4,332 views, 5 s at 17,328, over 120 s at 80,503).
+pub const MAX_VIEWS: usize = 4_096;
+
+/// Longest message of a scenario error, bytes: a parser's message may
+/// echo a key or value from the file, which can be any length.
+const MESSAGE_CAP: usize = 400;
+
+/// `file:line`, or only `file` where no line is known (0).
+fn at_line(file: &str, line: usize) -> String {
+    if line == 0 {
+        file.to_string()
+    } else {
+        format!("{file}:{line}")
+    }
+}
+
+/// `message`, cut in its middle to at most about [`MESSAGE_CAP`] bytes.
+fn clipped(message: String) -> String {
+    if message.len() <= MESSAGE_CAP {
+        return message;
+    }
+    let floor = |mut i: usize| {
+        while !message.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let head = floor(MESSAGE_CAP / 2);
+    let tail = floor(message.len() - MESSAGE_CAP / 4);
+    let cut = tail - head;
+    format!("{} … ({cut} bytes cut) … {}", &message[..head], &message[tail..])
+}
+
 /// A scenario file could not be used.
 #[derive(Debug, Error)]
 pub enum ScenarioError {
@@ -33,7 +78,7 @@ pub enum ScenarioError {
         cause: std::io::Error,
     },
     /// The file is not valid TOML or a field has the wrong type or name.
-    #[error("{file}:{line}: {message}")]
+    #[error("{}: {message}", at_line(file, *line))]
     Parse {
         /// The file.
         file: String,
@@ -43,7 +88,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A field has a value that makes no sense.
-    #[error("{file}:{line}: `{field}`: {message}")]
+    #[error("{}: `{field}`: {message}", at_line(file, *line))]
     Invalid {
         /// The file.
         file: String,
@@ -285,8 +330,12 @@ impl Scenario {
     /// Read and check a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let bytes =
-            std::fs::read(path).map_err(|cause| ScenarioError::Io { file: file.clone(), cause })?;
+        let bytes = opmodel::read_capped(path, MAX_SCENARIO_BYTES).map_err(|e| match e {
+            opmodel::ReadError::Io(cause) => ScenarioError::Io { file: file.clone(), cause },
+            too_large => {
+                ScenarioError::Parse { file: file.clone(), line: 0, message: too_large.to_string() }
+            }
+        })?;
         let text = std::str::from_utf8(&bytes).map_err(|e| {
             let good = &bytes[..e.valid_up_to()];
             let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
@@ -304,7 +353,11 @@ impl Scenario {
     pub fn parse(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
         // Editors on some systems start UTF-8 files with a byte-order mark.
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let ck = Checker { file: file.to_string(), text };
+        if text.trim().is_empty() {
+            let message = "the file is empty: a scenario needs at least `trial`, `name`, `limit`, `[utility]`, tables and objects".to_string();
+            return Err(ScenarioError::Parse { file: file.to_string(), line: 0, message });
+        }
+        let ck = Checker::new(file, text);
         let raw: RawScenario = toml::from_str(text).map_err(|e| {
             let line = e.span().map_or(0, |s| ck.line(s));
             let message = match ck.field_on_line(line) {
@@ -313,7 +366,7 @@ impl Scenario {
                 }
                 _ => e.message().to_string(),
             };
-            ScenarioError::Parse { file: file.to_string(), line, message }
+            ScenarioError::Parse { file: file.to_string(), line, message: clipped(message) }
         })?;
         let mut names: Vec<(String, &toml::Spanned<String>)> =
             vec![("trial".into(), &raw.trial), ("name".into(), &raw.name)];
@@ -336,6 +389,10 @@ impl Scenario {
         names.extend(fault_names.iter().map(|(k, v)| (k.clone(), v)));
         for (field, v) in names {
             let len = v.get_ref().len();
+            // The trial has its own message below; the scenario's title may be empty.
+            if field.contains('[') && v.get_ref().trim().is_empty() {
+                return ck.invalid(field, v.span(), "must not be empty");
+            }
             if len > NAME_CAP {
                 return ck.invalid(
                     field,
@@ -566,6 +623,21 @@ impl Scenario {
                     format!("objects[{i}].y"),
                     o.y.span(),
                     format!("{ly} m is off table `{tname}` (width {} m)", table.width),
+                );
+            }
+            // The footprint must fit the top in some orientation: its
+            // shorter side within the top's shorter, its longer within the
+            // longer (a 5 m object cannot stand on a 0.8 x 1.2 m table).
+            let (short, long) = (size[0].min(size[1]), size[0].max(size[1]));
+            if short > table.depth.min(table.width) || long > table.depth.max(table.width) {
+                let at = o.size.as_ref().map_or(o.name.span(), |s| s.span());
+                return ck.invalid(
+                    format!("objects[{i}].size"),
+                    at,
+                    format!(
+                        "a {} x {} m footprint does not fit on table `{tname}` ({} x {} m)",
+                        size[0], size[1], table.depth, table.width
+                    ),
                 );
             }
             objects.push(ObjectSpec { name, class: o.class, reward, success, size });

@@ -241,6 +241,7 @@ pub mod context;
 pub mod domain;
 mod enumerate;
 pub mod fxhash;
+pub mod input;
 pub mod live;
 pub mod outcomes;
 pub mod record;
@@ -256,6 +257,7 @@ pub use context::{Context, Fail, Outcome};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
+pub use input::{read_capped, ReadError};
 pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
 pub use outcomes::{Branch, OutcomesError};
 pub use record::{CommandRecord, Entry, Record};

@@ -7,7 +7,6 @@ use crate::PlanError;
 use opmodel::check::{within_range, MAX_SECONDS};
 use opmodel::{Domain, Frontier, Invalid, Record, Runner, Seconds, Utility};
 use serde::{Deserialize, Serialize};
-use std::io::Read;
 use std::path::Path;
 
 mod locate;
@@ -40,7 +39,7 @@ impl<D: Domain> Decision<D> {
         let text = serde_json::to_string(self)
             .map_err(|cause| PlanError::Json { path: path.display().to_string(), cause })?;
         std::fs::write(path, text)
-            .map_err(|cause| PlanError::Io { path: path.display().to_string(), cause })
+            .map_err(|cause| PlanError::Write { path: path.display().to_string(), cause })
     }
 
     /// Read a decision written by [`Decision::save`] and check it against
@@ -149,10 +148,6 @@ impl<D: Domain> Decision<D> {
 fn read(path: &Path) -> Result<(String, String), PlanError> {
     let file = path.display().to_string();
     let io = |cause| PlanError::Io { path: file.clone(), cause };
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_DECISION_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(io)?;
     let parse_error = |line, column, message: String| PlanError::Parse {
         file: file.clone(),
         line,
@@ -160,13 +155,11 @@ fn read(path: &Path) -> Result<(String, String), PlanError> {
         field: String::new(),
         message,
     };
-    if bytes.len() as u64 > MAX_DECISION_BYTES {
-        return Err(parse_error(
-            0,
-            0,
-            format!("larger than {MAX_DECISION_BYTES} bytes: no decision file is that long"),
-        ));
-    }
+    let bytes = match opmodel::read_capped(path, MAX_DECISION_BYTES) {
+        Ok(bytes) => bytes,
+        Err(opmodel::ReadError::Io(cause)) => return Err(io(cause)),
+        Err(too_large) => return Err(parse_error(0, 0, too_large.to_string())),
+    };
     if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
         return Err(parse_error(
             1,

@@ -68,9 +68,18 @@ pub enum PlanError {
     /// A parallel worker failed.
     #[error("planner worker: {0}")]
     Worker(String),
-    /// A decision file could not be read or written.
+    /// A decision file could not be read.
     #[error("decision file {path}: {cause}")]
     Io {
+        /// The file.
+        path: String,
+        /// The cause (not a `source`: the message holds it already).
+        cause: std::io::Error,
+    },
+    /// A decision file could not be written (a failure of the run, not of
+    /// its input).
+    #[error("decision file {path}: cannot write it: {cause}")]
+    Write {
         /// The file.
         path: String,
         /// The cause (not a `source`: the message holds it already).

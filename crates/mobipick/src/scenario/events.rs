@@ -122,6 +122,17 @@ pub(super) fn resolve(
     raw: &[Spanned<RawEvent>],
     names: &Names<'_>,
 ) -> Result<Vec<WorldEvent>, ScenarioError> {
+    if raw.len() > super::MAX_EVENTS {
+        return ck.invalid(
+            format!("events[{}]", super::MAX_EVENTS),
+            raw[super::MAX_EVENTS].span(),
+            format!(
+                "a scenario may list at most {} events, this one lists {}",
+                super::MAX_EVENTS,
+                raw.len()
+            ),
+        );
+    }
     let mut out = Vec::with_capacity(raw.len());
     let mut appearing: Vec<ObjId> = Vec::new();
     for (i, e) in raw.iter().enumerate() {

@@ -206,14 +206,27 @@ impl Default for RawPose {
 pub(super) struct Checker<'s> {
     pub(super) file: String,
     pub(super) text: &'s str,
+    /// Byte offsets of the text's line ends: a span's line by binary
+    /// search, so that checking a file is linear in its size (counting
+    /// newlines per field made 16,000 events take 16 s).
+    newlines: Vec<usize>,
 }
 
-impl Checker<'_> {
+impl<'s> Checker<'s> {
+    /// A checker of `text`, naming `file` in its errors.
+    pub(super) fn new(file: &str, text: &'s str) -> Checker<'s> {
+        let newlines =
+            text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i).collect();
+        Checker { file: file.to_string(), text, newlines }
+    }
+
     pub(super) fn line(&self, span: std::ops::Range<usize>) -> usize {
         if span.start == 0 && span.end == 0 {
             return 0;
         }
-        self.text[..span.start.min(self.text.len())].matches('\n').count() + 1
+        let at = span.start.min(self.text.len());
+        // Newlines before `at` (a newline at `at` itself ends this line).
+        self.newlines.partition_point(|&n| n < at) + 1
     }
 
     pub(super) fn invalid<T>(
@@ -382,6 +395,19 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
         if sorted.len() != set.len() {
             return ck.bad("perception", key, "lists a value twice");
         }
+    }
+    let views = p.pan_set.len() * p.lift_set.len();
+    if views > super::MAX_VIEWS {
+        return ck.bad(
+            "perception",
+            "lift_set",
+            format!(
+                "{} pan x {} lift values make {views} camera views; at most {} are accepted (each perception may walk them all)",
+                p.pan_set.len(),
+                p.lift_set.len(),
+                super::MAX_VIEWS
+            ),
+        );
     }
     let line = ck.key_line("perception", "scan_joints_deg");
     for (i, &v) in p.scan_joints_deg.iter().enumerate() {

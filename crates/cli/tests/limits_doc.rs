@@ -1,0 +1,58 @@
+//! The limits RELIABILITY.md states are the program's: each sentence is
+//! built here from the constant the code checks against, so that changing
+//! a limit without its document (or the document alone) fails.
+
+use std::path::Path;
+
+fn reliability() -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../RELIABILITY.md");
+    std::fs::read_to_string(path).expect("RELIABILITY.md at the repository's root")
+}
+
+/// `n` with a comma every three digits, as the documents write numbers.
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+#[test]
+fn reliability_md_states_the_limits_the_code_checks() {
+    let doc = reliability();
+    let mib = mobipick::MAX_SCENARIO_BYTES >> 20;
+    assert_eq!(mib << 20, mobipick::MAX_SCENARIO_BYTES, "the cap is a whole number of MiB");
+    let expected = [
+        format!("1 to {} tables (`mobipick::MAX_TABLES`)", mobipick::MAX_TABLES),
+        format!("1 to {} objects (`mobipick::MAX_OBJECTS`)", mobipick::MAX_OBJECTS),
+        format!("at most {} views (`mobipick::MAX_VIEWS`)", thousands(mobipick::MAX_VIEWS as u64)),
+        format!("at most {} (`mobipick::MAX_EVENTS`)", thousands(mobipick::MAX_EVENTS as u64)),
+        format!(
+            "| camera views | {} (`mobipick::MAX_VIEWS`)",
+            thousands(mobipick::MAX_VIEWS as u64)
+        ),
+        format!(
+            "| world events | {} per scenario (`mobipick::MAX_EVENTS`)",
+            thousands(mobipick::MAX_EVENTS as u64)
+        ),
+        format!("| scenario files | {mib} MiB (`mobipick::MAX_SCENARIO_BYTES`)"),
+        format!("| names in scenario files | {} bytes (`mobipick::NAME_CAP`)", mobipick::NAME_CAP),
+        format!("| saved decisions | {} MiB |", upom::MAX_DECISION_BYTES >> 20),
+        format!("1 to {} (`upom::MAX_WORKERS`)", upom::MAX_WORKERS),
+    ];
+    let missing: Vec<&String> = expected.iter().filter(|e| !doc.contains(e.as_str())).collect();
+    assert!(missing.is_empty(), "RELIABILITY.md does not say: {missing:#?}");
+}
+
+#[test]
+fn thousands_are_written_as_the_documents_do() {
+    assert_eq!(thousands(7), "7");
+    assert_eq!(thousands(4_096), "4,096");
+    assert_eq!(thousands(100_000), "100,000");
+    assert_eq!(thousands(1_000_000), "1,000,000");
+}
