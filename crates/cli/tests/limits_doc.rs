@@ -44,6 +44,10 @@ fn reliability_md_states_the_limits_the_code_checks() {
         format!("| names in scenario files | {} bytes (`mobipick::NAME_CAP`)", mobipick::NAME_CAP),
         format!("| saved decisions | {} MiB |", upom::MAX_DECISION_BYTES >> 20),
         format!("1 to {} (`upom::MAX_WORKERS`)", upom::MAX_WORKERS),
+        format!(
+            "| an evaluation's runs | {} scenarios x seeds x modes (`rae_eval::MAX_RUNS`)",
+            thousands(rae_eval::MAX_RUNS as u64)
+        ),
     ];
     let missing: Vec<&String> = expected.iter().filter(|e| !doc.contains(e.as_str())).collect();
     assert!(missing.is_empty(), "RELIABILITY.md does not say: {missing:#?}");

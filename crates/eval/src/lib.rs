@@ -26,8 +26,8 @@ mod summary;
 pub use error::EvalError;
 pub use merge::{merge, read_shares, write_share, ShardMeta, Shares};
 pub use plan::{
-    parse_ucb, ucb_name, Arm, Mode, Plan, Rule, RunSpec, Shard, MAX_EXPLORATION, MAX_SHARDS,
-    RAW_EXPLORATION,
+    parse_ucb, ucb_name, Arm, Mode, Plan, Rule, RunSpec, Shard, MAX_EXPLORATION, MAX_RUNS,
+    MAX_SHARDS, RAW_EXPLORATION,
 };
 pub use row::{read_csv, read_jsonl, write_csv, write_jsonl, Row, CSV_HEADER};
 pub use run::run_share;

@@ -392,6 +392,11 @@ pub struct Plan {
     pub generator: GeneratorSettings,
 }
 
+/// Most runs one plan holds (scenarios x seeds x modes): the plan, its rows
+/// and its summary are held in memory (about 200 bytes a run), and even
+/// runs without planning take some 10 ms each, so a million is hours of work.
+pub const MAX_RUNS: usize = 1_000_000;
+
 /// One run of a plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunSpec {
@@ -459,6 +464,13 @@ impl Plan {
             return Err(EvalError::Plan("an evaluation needs a mode".into()));
         }
         generator.check().map_err(|e| EvalError::Plan(format!("generator settings: {e}")))?;
+        let runs = scenarios.checked_mul(seeds).and_then(|n| n.checked_mul(arms.len()));
+        if runs.is_none_or(|n| n > MAX_RUNS) {
+            return Err(EvalError::Plan(format!(
+                "{scenarios} scenarios x {seeds} seeds x {} modes is more than {MAX_RUNS} runs, the most one evaluation holds (shard a larger one over several evaluations with --seed)",
+                arms.len()
+            )));
+        }
         Ok(Plan { seed, scenarios, seeds, arms, generator })
     }
 
@@ -516,6 +528,16 @@ impl Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_plan_past_the_run_limit_is_refused_before_anything_is_held() {
+        let arms = [Arm::FIRST, Arm::RANDOM];
+        let g = GeneratorSettings::default();
+        let e = Plan::new(1, 1_000_000, 1_000_000, &arms, g.clone()).expect_err("10^12 runs");
+        assert!(e.to_string().contains("more than 1000000 runs"), "{e}");
+        assert!(Plan::new(1, usize::MAX, 2, &arms, g.clone()).is_err(), "no overflow");
+        Plan::new(1, 1_000, 500, &arms, g).expect("a million runs is the limit");
+    }
 
     fn plan() -> Plan {
         let arms = [Arm::upom(100), Arm::FIRST, Arm::RANDOM, Arm::upom(10), Arm::FIRST];
