@@ -2,11 +2,12 @@
 //! export, with Mobipick's pose and object-estimate channels and the
 //! Foxglove scene, frames, log and utility (with the simulator's truth).
 
+use crate::clash;
 use anyhow::{Context, Result};
 use mobipick::{Mobipick, ObjectClass, Scenario, State};
 use mobipick_foxglove::{LineFeed, Truth, TruthLog};
 use rae::Platform;
-use runlog::{JsonlFile, LogError, McapWriter, RunHeader, Spill, StateChannel};
+use runlog::{JsonlFile, LogError, LogLine, McapWriter, RunHeader, StateChannel};
 use serde_json::{json, Value};
 use simrobot::{RunOptions, SimActor, TrialRun};
 use std::fs::File;
@@ -34,12 +35,45 @@ impl LogFiles {
         }
     }
 
-    /// Run a scenario and write its logs without holding the run's
-    /// rollouts: they go through the actor's rollout sink into a temporary
-    /// spill file, not the report (whose decisions then hold none), and the
-    /// files are written one line at a time. The files are created before
-    /// the run, so that a path that cannot be written fails at once.
-    /// Without logs asked for, a plain observed run.
+    /// Refuse (exit 2) outputs that are one of the `inputs` (scenario
+    /// files) or one another, for the runs of `trials` (`None`: one run
+    /// with these files as given; `Some`: each trial's tagged files).
+    pub fn refuse_clashes(&self, inputs: &[PathBuf], trials: Option<&[String]>) -> Result<()> {
+        let ins: Vec<clash::Role<'_>> =
+            inputs.iter().map(|p| clash::Role { path: p, flag: "scenario", trial: None }).collect();
+        let single = [None];
+        let tags: Vec<Option<&str>> = match trials {
+            Some(ts) => ts.iter().map(|t| Some(t.as_str())).collect(),
+            None => single.to_vec(),
+        };
+        let files: Vec<(Option<&str>, LogFiles)> = tags
+            .iter()
+            .map(|&t| (t, t.map_or_else(|| self.clone(), |t| self.for_trial(t))))
+            .collect();
+        let mut outs = Vec::new();
+        for (trial, f) in &files {
+            if let Some(p) = &f.log {
+                outs.push(clash::Role { path: p, flag: "--log", trial: *trial });
+            }
+            if let Some(p) = &f.mcap {
+                outs.push(clash::Role { path: p, flag: "--mcap", trial: *trial });
+            }
+        }
+        Ok(clash::check(&ins, &outs)?)
+    }
+
+    /// Run a scenario and write its logs as it goes: after every step of
+    /// the actor, the lines that can no longer change (those before the
+    /// simulated time now) go to the files, flushed, the MCAP's chunks
+    /// closed every [`runlog::CHUNK_MESSAGES`] messages or
+    /// [`runlog::CHUNK_WALL`]; the trailer once the run has ended. A run
+    /// killed midway leaves both files readable up to the last flush. The
+    /// rollouts go through the actor's rollout sink and are held only
+    /// until their decision is written. The files are created before the
+    /// run, so that a path that cannot be written fails at once; an output
+    /// that fails later stops, the run and the other output go on, and the
+    /// failure is the command's error at the end. Without logs asked for,
+    /// a plain observed run.
     pub fn run(
         &self,
         sc: &Scenario,
@@ -50,16 +84,55 @@ impl LogFiles {
             return Ok(simrobot::run_observed(sc, opts, observe)?);
         }
         let channels = channels(sc);
-        let out = self.open(&channels)?;
-        let mut spill = Spill::new().context("logging the run")?;
+        let mut out = self.open(&channels)?;
+        let header = header(sc, opts, opts.seed.unwrap_or(sc.seed));
         let mut truth = TruthLog::default();
+        let mut feed = LineFeed::new(sc, None);
+        let mut live = runlog::LiveLog::new(&header, &mut |l| {
+            out.line(&l, &mut feed, None);
+            Ok(())
+        })?;
+        out.flush();
+        let pending = std::cell::RefCell::new(Vec::new());
+        let mut failed = None;
         let mut observe = |actor: &SimActor<'_>| {
             note_truth(&mut truth, actor);
             observe(actor);
+            for (k, records) in pending.borrow_mut().drain(..) {
+                live.rollouts(k, records);
+            }
+            if failed.is_some() {
+                return;
+            }
+            let now = actor.platform().now().0;
+            let record = |root| actor.record(root);
+            let mut written = false;
+            let wrote = live.advance(actor.report(), &record, now, &mut |l| {
+                out.line(&l, &mut feed, Some(&truth));
+                written = true;
+                Ok(())
+            });
+            match wrote {
+                Err(e) => failed = Some(e),
+                Ok(()) if written => out.flush(),
+                Ok(()) => out.flush_due(),
+            }
         };
-        let run =
-            TrialRun::streamed(sc, opts, &mut observe, &mut |k, records| spill.push(k, &records))?;
-        out.write(sc, opts, &run, Some(&mut spill), Some(&truth))?;
+        let run = TrialRun::streamed(sc, opts, &mut observe, &mut |k, records| {
+            pending.borrow_mut().push((k, records))
+        })?;
+        if let Some(e) = failed {
+            return Err(anyhow::Error::new(e).context("logging the run"));
+        }
+        for (k, records) in pending.into_inner() {
+            live.rollouts(k, records);
+        }
+        live.finish(&run.report, &mut |l| {
+            out.line(&l, &mut feed, Some(&truth));
+            Ok(())
+        })
+        .context("logging the run")?;
+        out.finish()?;
         Ok(run)
     }
 
@@ -76,7 +149,15 @@ impl LogFiles {
             return Ok(());
         }
         let channels = channels(sc);
-        self.open(&channels)?.write(sc, opts, run, None, truth)
+        let mut out = self.open(&channels)?;
+        let header = header(sc, opts, run.result.seed);
+        let mut feed = LineFeed::new(sc, None);
+        runlog::for_each_line(&header, &run.report, None, &mut |l| {
+            out.line(&l, &mut feed, truth);
+            Ok(())
+        })
+        .context("logging the run")?;
+        out.finish()
     }
 
     /// Create the files asked for.
@@ -87,80 +168,98 @@ impl LogFiles {
                 let file = File::create(path)
                     .map_err(|cause| LogError::File { path: path.clone(), cause })?;
                 let raw = mobipick_foxglove::raw_channels();
-                Some((path.clone(), McapWriter::with_raw(BufWriter::new(file), channels, raw)?))
+                Some(McapWriter::with_raw(BufWriter::new(file), channels, raw)?)
             }
             None => None,
         };
-        Ok(Outputs { jsonl, mcap })
+        Ok(Outputs {
+            jsonl: jsonl.map(Ok),
+            mcap: mcap.map(Ok),
+            mcap_path: self.mcap.clone().unwrap_or_default(),
+            scratch: Vec::new(),
+        })
     }
 }
 
-/// The open log files of a run.
+/// The run header of a log.
+fn header(sc: &Scenario, opts: &RunOptions, seed: u64) -> RunHeader {
+    RunHeader {
+        trial: sc.trial.clone(),
+        name: sc.name.clone(),
+        seed,
+        domain: "mobipick".into(),
+        settings: json!({ "options": opts, "planner": sc.planner }),
+    }
+}
+
+/// An output that is being written, or the error that stopped it.
+type Output<T> = Option<std::result::Result<T, anyhow::Error>>;
+
+/// The open log files of a run; each stops at its first failure (the
+/// other goes on), kept for the end.
 struct Outputs<'c> {
-    jsonl: Option<JsonlFile>,
-    mcap: Option<(PathBuf, McapWriter<'c, 'static, Mobipick, BufWriter<File>>)>,
+    jsonl: Output<JsonlFile>,
+    mcap: Output<McapWriter<'c, 'static, Mobipick, BufWriter<File>>>,
+    mcap_path: PathBuf,
+    scratch: Vec<mobipick_foxglove::Message>,
 }
 
 impl Outputs<'_> {
-    /// Write the logs line by line, rollouts from the report or the spill.
-    fn write(
-        mut self,
-        sc: &Scenario,
-        opts: &RunOptions,
-        run: &TrialRun,
-        spill: Option<&mut Spill>,
-        truth: Option<&TruthLog>,
-    ) -> Result<()> {
-        let header = RunHeader {
-            trial: sc.trial.clone(),
-            name: sc.name.clone(),
-            seed: run.result.seed,
-            domain: "mobipick".into(),
-            settings: json!({ "options": opts, "planner": sc.planner }),
-        };
-        // Whether a failure was the MCAP writer's, so that the message names its file.
-        let mut writing_mcap = false;
-        let mut feed = LineFeed::new(sc, truth);
-        let mut scratch = Vec::new();
-        // The scene's own errors (a payload that is not Mobipick's) stop the
-        // stream with the first, kept here: the stream's error type is the log's.
-        let mut scene_error = None;
-        let streamed = runlog::for_each_line(&header, &run.report, spill, &mut |line| {
-            if let Some(f) = &mut self.jsonl {
-                f.write(&line)?;
+    /// Write one line to each output still going.
+    fn line(&mut self, l: &LogLine, feed: &mut LineFeed<'_>, truth: Option<&TruthLog>) {
+        if let Some(Ok(f)) = &mut self.jsonl {
+            if let Err(e) = f.write(l) {
+                self.jsonl = Some(Err(e.into()));
             }
-            if let Some((_, m)) = &mut self.mcap {
-                writing_mcap = true;
-                match mobipick_foxglove::write_line(m, &mut feed, &line, &mut scratch) {
-                    Ok(()) => {}
-                    Err(mobipick_foxglove::ViewError::Log(e)) => return Err(e),
-                    Err(e) => {
-                        scene_error = Some(e);
-                        return Err(LogError::Report("the Foxglove scene".into()));
-                    }
-                }
-                writing_mcap = false;
+        }
+        if let Some(Ok(m)) = &mut self.mcap {
+            let wrote = mobipick_foxglove::write_line_with(m, feed, l, truth, &mut self.scratch);
+            if let Err(e) = wrote {
+                self.mcap = Some(Err(self.mcap_error(e.into())));
             }
-            Ok(())
+        }
+    }
+
+    fn mcap_error(&self, e: anyhow::Error) -> anyhow::Error {
+        e.context(format!("writing {}", self.mcap_path.display()))
+    }
+
+    /// Flush both (the MCAP: close its open chunk).
+    fn flush(&mut self) {
+        if let Some(Ok(f)) = &mut self.jsonl {
+            if let Err(e) = f.flush() {
+                self.jsonl = Some(Err(e.into()));
+            }
+        }
+        if let Some(Ok(m)) = &mut self.mcap {
+            if let Err(e) = m.flush() {
+                self.mcap = Some(Err(self.mcap_error(e.into())));
+            }
+        }
+    }
+
+    /// Close the MCAP's chunk if it is due (see [`McapWriter::flush_due`]).
+    fn flush_due(&mut self) {
+        if let Some(Ok(m)) = &mut self.mcap {
+            if let Err(e) = m.flush_due() {
+                self.mcap = Some(Err(self.mcap_error(e.into())));
+            }
+        }
+    }
+
+    /// Finish both; the first failure of either is the error.
+    fn finish(self) -> Result<()> {
+        let jsonl = self.jsonl.map(|f| f.and_then(|f| Ok(f.finish()?)));
+        let path = self.mcap_path;
+        let mcap = self.mcap.map(|m| {
+            m.and_then(|m| {
+                m.finish().map(drop).map_err(|e| {
+                    anyhow::Error::new(e).context(format!("writing {}", path.display()))
+                })
+            })
         });
-        if let Some(e) = scene_error {
-            let path = self.mcap.as_ref().map(|(p, _)| p.display().to_string());
-            return Err(
-                anyhow::Error::new(e).context(format!("writing {}", path.unwrap_or_default()))
-            );
-        }
-        let mcap_path = self.mcap.as_ref().map(|(p, _)| p.display().to_string());
-        let mcap_context = || format!("writing {}", mcap_path.as_deref().unwrap_or_default());
-        match streamed {
-            Err(e) if writing_mcap => return Err(anyhow::Error::new(e).context(mcap_context())),
-            other => other.context("logging the run")?,
-        }
-        if let Some(f) = self.jsonl {
-            f.finish()?;
-        }
-        if let Some((_, m)) = self.mcap {
-            m.finish().with_context(mcap_context)?;
-        }
+        jsonl.transpose()?;
+        mcap.transpose()?;
         Ok(())
     }
 }

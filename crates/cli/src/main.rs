@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod clash;
 mod eval;
 mod foxglove;
 mod live;
@@ -359,6 +360,8 @@ fn run(cli: Cli) -> Result<()> {
             let files = scenario_files(&dir)?;
             let scenarios: Vec<Scenario> =
                 files.iter().map(|f| load_scenario(f, &opts)).collect::<Result<_>>()?;
+            let trials: Vec<String> = scenarios.iter().map(|sc| sc.trial.clone()).collect();
+            logfiles.refuse_clashes(&files, Some(&trials))?;
             let progress = !json && std::io::stderr().is_terminal();
             for (k, (f, sc)) in files.iter().zip(scenarios).enumerate() {
                 if progress {
@@ -617,6 +620,7 @@ fn run(cli: Cli) -> Result<()> {
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();

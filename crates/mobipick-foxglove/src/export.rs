@@ -80,8 +80,19 @@ impl<'t> LineFeed<'t> {
 
     /// The messages of one line (lines in log order).
     pub fn line(&mut self, l: &LogLine, out: &mut Vec<Message>) -> Result<(), ViewError> {
+        self.line_with(l, self.truth, out)
+    }
+
+    /// [`LineFeed::line`] with the truth noted so far (a feed made with no
+    /// truth, fed while the run goes on and its truth grows).
+    pub fn line_with(
+        &mut self,
+        l: &LogLine,
+        truth: Option<&TruthLog>,
+        out: &mut Vec<Message>,
+    ) -> Result<(), ViewError> {
         let t = l.t;
-        let truth = self.truth.and_then(|tl| tl.at(t));
+        let truth = truth.and_then(|tl| tl.at(t));
         match &l.event {
             Event::RootSubmitted { root, label, state, .. }
             | Event::EventRoot { root, label, state, .. } => {
@@ -153,9 +164,21 @@ pub fn write_line<W: Write + Seek>(
     l: &LogLine,
     scratch: &mut Vec<Message>,
 ) -> Result<(), ViewError> {
+    let truth = feed.truth;
+    write_line_with(w, feed, l, truth, scratch)
+}
+
+/// [`write_line`] with the truth noted so far (see [`LineFeed::line_with`]).
+pub fn write_line_with<W: Write + Seek>(
+    w: &mut McapWriter<'_, '_, mobipick::Mobipick, W>,
+    feed: &mut LineFeed<'_>,
+    l: &LogLine,
+    truth: Option<&TruthLog>,
+    scratch: &mut Vec<Message>,
+) -> Result<(), ViewError> {
     w.write(l)?;
     scratch.clear();
-    feed.line(l, scratch)?;
+    feed.line_with(l, truth, scratch)?;
     for m in scratch.iter() {
         w.write_raw(m.topic.index(), m.t, &m.data)?;
     }

@@ -32,7 +32,7 @@ mod scene;
 mod truth;
 mod watch;
 
-pub use export::{raw_channels, save_mcap, write_line, LineFeed};
+pub use export::{raw_channels, save_mcap, write_line, write_line_with, LineFeed};
 pub use feed::{Feed, Level, Message, Topic};
 pub use foxglove;
 pub use live::{LiveServer, LiveSettings, LINGER};

@@ -312,6 +312,12 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         &mut self.platform
     }
 
+    /// The record of root task `root` so far (its commands with the states
+    /// after them), while it runs and after; `None` if there is no such root.
+    pub fn record(&self, root: usize) -> Option<&opmodel::Record<D>> {
+        self.stacks.get(root).map(|s| &s.record)
+    }
+
     /// The refinement stack of root task `root` now (outermost first; empty
     /// once it has ended or if there is no such root).
     pub fn stack(&self, root: usize) -> Vec<D::Task> {

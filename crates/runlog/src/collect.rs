@@ -13,11 +13,11 @@
 
 use crate::event::{Candidate, Event, LogLine, RunHeader, Signature, Wall};
 use crate::{limits, LogError, Spill, SCHEMA_VERSION};
-use opmodel::{Domain, Entry};
+use opmodel::{Domain, Entry, Record};
 use rae::RunReport;
 use serde::Serialize;
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use std::collections::{BTreeMap, BinaryHeap};
 use upom::RolloutRecord;
 
 /// The library and version written into every header.
@@ -98,42 +98,121 @@ pub fn events<D: Domain>(
 pub fn for_each_line<D: Domain>(
     header: &RunHeader,
     report: &RunReport<D>,
-    mut spill: Option<&mut Spill>,
+    spill: Option<&mut Spill>,
     out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
 ) -> Result<(), LogError> {
     if let Some(s) = &spill {
         s.check()?;
     }
-    let chains = chains(report)?;
-    let mut seq = 0u64;
-    let mut emit = |t: f64, mut event: Event| -> Result<(), LogError> {
-        limits::enforce(&mut event)?;
-        out(LogLine { seq, t, event })?;
-        seq += 1;
-        Ok(())
+    let mut lines = Lines::new(header, out)?;
+    let mut source = match spill {
+        Some(s) => Source::Spill(s),
+        None => Source::Report,
     };
-    emit(
-        0.0,
-        Event::Run {
+    lines.until(report, &|_| None, &mut source, f64::INFINITY, out)?;
+    lines.end(report, out)
+}
+
+/// Where the lines made so far stand: how many of each root's steps were
+/// written, the next `seq`, the last time.
+struct Lines {
+    written: Vec<usize>,
+    seq: u64,
+    last: f64,
+    rollouts: usize,
+}
+
+/// Where a decision's recorded rollouts are.
+enum Source<'s> {
+    /// In the report's decisions, or else in the spill.
+    Report,
+    Spill(&'s mut Spill),
+    /// Handed over by the run's rollout sink, by decision; taken when written.
+    Pending(&'s mut BTreeMap<usize, Vec<RolloutRecord>>),
+}
+
+impl Lines {
+    /// Start with the `run` header line.
+    fn new(
+        header: &RunHeader,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<Lines, LogError> {
+        let mut lines = Lines { written: Vec::new(), seq: 0, last: 0.0, rollouts: 0 };
+        let run = Event::Run {
             schema_version: SCHEMA_VERSION,
             producer: PRODUCER.to_string(),
             header: header.clone(),
-        },
-    )?;
-    let mut last = 0.0;
-    let mut total_rollouts = 0;
-    for (t, item) in Merge::new(report, chains) {
-        last = t;
-        let Item::Decision(k) = item else {
-            emit(t, event(report, item)?)?;
-            continue;
         };
+        lines.emit(0.0, run, out)?;
+        Ok(lines)
+    }
+
+    fn emit(
+        &mut self,
+        t: f64,
+        mut event: Event,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
+        limits::enforce(&mut event)?;
+        out(LogLine { seq: self.seq, t, event })?;
+        self.seq += 1;
+        Ok(())
+    }
+
+    /// Write every step not written yet that comes before simulated time
+    /// `before`, in the order the whole log has them. `live` gives a
+    /// running root's record (the report holds it once the root ended).
+    /// Steps before `before` must be final: nothing can be added before it.
+    fn until<'r, D: Domain>(
+        &mut self,
+        report: &'r RunReport<D>,
+        live: &dyn Fn(usize) -> Option<&'r Record<D>>,
+        source: &mut Source<'_>,
+        before: f64,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
+        let record = |i: usize| live(i).unwrap_or(&report.roots[i].record);
+        let mut chains = chains(report, &record)?;
+        self.written.resize(chains.len(), 0);
+        for (chain, &n) in chains.iter_mut().zip(&self.written) {
+            if n > chain.len() {
+                return Err(LogError::Report("a root's steps went missing".into()));
+            }
+            chain.drain(..n);
+        }
+        let mut merge = Merge::new(report, chains);
+        while let Some((root, t, item)) = merge.next_before(before) {
+            self.written[root] += 1;
+            self.last = t;
+            let Item::Decision(k) = item else {
+                self.emit(t, event(report, &record, item)?, out)?;
+                continue;
+            };
+            self.decision(report, k, t, source, out)?;
+        }
+        Ok(())
+    }
+
+    /// A decision's line and its rollouts' lines.
+    fn decision<D: Domain>(
+        &mut self,
+        report: &RunReport<D>,
+        k: usize,
+        t: f64,
+        source: &mut Source<'_>,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
         let d = &report.decisions[k];
         let held = &d.rollout_records;
-        let found = if held.is_empty() {
-            spill.as_ref().and_then(|s| s.count(k)).unwrap_or(0)
-        } else {
-            held.len()
+        let pending = match source {
+            Source::Pending(p) if held.is_empty() => p.remove(&k).unwrap_or_default(),
+            _ => Vec::new(),
+        };
+        let found = match source {
+            _ if !held.is_empty() => held.len(),
+            Source::Spill(s) => s.count(k).unwrap_or(0),
+            Source::Pending(_) => pending.len(),
+            Source::Report => 0,
         };
         // Reports made before rollout sinks existed may leave `recorded` at 0.
         let expected = if d.recorded == 0 { held.len() } else { d.recorded as usize };
@@ -142,38 +221,102 @@ pub fn for_each_line<D: Domain>(
                 "decision {k} recorded {expected} rollouts but {found} were handed to the log"
             )));
         }
-        emit(t, decision(k, d, found)?)?;
+        self.emit(t, decision(k, d, found)?, out)?;
         let mut index = 0;
         let mut rollout = |r: RolloutRecord| {
             index += 1;
-            emit(t, rollout_event(k, index - 1, &r))
+            self.emit(t, rollout_event(k, index - 1, &r), out)
         };
-        match spill.as_deref_mut() {
-            Some(s) if held.is_empty() => s.for_each(k, &mut rollout)?,
-            _ => held.iter().try_for_each(|r| rollout(r.clone()))?,
+        match source {
+            Source::Spill(s) if held.is_empty() => s.for_each(k, &mut rollout)?,
+            _ if !held.is_empty() => held.iter().try_for_each(|r| rollout(r.clone()))?,
+            _ => pending.into_iter().try_for_each(&mut rollout)?,
         }
-        total_rollouts += found;
+        self.rollouts += found;
+        Ok(())
     }
-    for p in &report.problems {
-        emit(last, Event::Problem { problem: p.clone() })?;
-    }
-    let finished_at = time(|| "the run finished".into(), report.finished_at().0)?;
-    emit(
-        last,
-        Event::RunEnded {
+
+    /// The problems and the `run_ended` trailer (after every step).
+    fn end<D: Domain>(
+        &mut self,
+        report: &RunReport<D>,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
+        let last = self.last;
+        for p in &report.problems {
+            self.emit(last, Event::Problem { problem: p.clone() }, out)?;
+        }
+        let finished_at = time(|| "the run finished".into(), report.finished_at().0)?;
+        let ended = Event::RunEnded {
             roots: report.roots.len(),
             commands: report.commands.len(),
             decisions: report.decisions.len(),
-            rollouts: total_rollouts,
+            rollouts: self.rollouts,
             problems: report.problems.len(),
             utility: report.utility(),
             finished_at,
-        },
-    )
+        };
+        self.emit(last, ended, out)
+    }
+}
+
+/// A run's log written while the run goes on: after each step of the
+/// actor, [`LiveLog::advance`] writes the lines that can no longer change
+/// (those before the current simulated time), and [`LiveLog::finish`] the
+/// rest and the trailer once the run has ended. The lines are those
+/// [`for_each_line`] makes of the finished run's report, in the same order;
+/// a log cut short (a killed run) is a prefix of them without the trailer.
+/// Decisions' rollouts come from the run's rollout sink through
+/// [`LiveLog::rollouts`] and are held only until their decision is written.
+pub struct LiveLog {
+    lines: Lines,
+    pending: BTreeMap<usize, Vec<RolloutRecord>>,
+}
+
+impl LiveLog {
+    /// Start a log: hands `out` the `run` header line.
+    pub fn new(
+        header: &RunHeader,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<LiveLog, LogError> {
+        Ok(LiveLog { lines: Lines::new(header, out)?, pending: BTreeMap::new() })
+    }
+
+    /// Decision `decision`'s recorded rollouts, as the rollout sink gets them.
+    pub fn rollouts(&mut self, decision: usize, records: Vec<RolloutRecord>) {
+        self.pending.insert(decision, records);
+    }
+
+    /// Hand `out` the lines before simulated time `now` not written yet;
+    /// `record` gives a running root's record (e.g. `rae::Actor::record`).
+    pub fn advance<'r, D: Domain>(
+        &mut self,
+        report: &'r RunReport<D>,
+        record: &dyn Fn(usize) -> Option<&'r Record<D>>,
+        now: f64,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
+        let mut source = Source::Pending(&mut self.pending);
+        self.lines.until(report, record, &mut source, now, out)
+    }
+
+    /// Hand `out` the rest of the lines of the finished run and its trailer.
+    pub fn finish<D: Domain>(
+        mut self,
+        report: &RunReport<D>,
+        out: &mut dyn FnMut(LogLine) -> Result<(), LogError>,
+    ) -> Result<(), LogError> {
+        let mut source = Source::Pending(&mut self.pending);
+        self.lines.until(report, &|_| None, &mut source, f64::INFINITY, out)?;
+        self.lines.end(report, out)
+    }
 }
 
 /// Every root's steps in causal order, times checked and never decreasing.
-fn chains<D: Domain>(report: &RunReport<D>) -> Result<Vec<Vec<(f64, Item)>>, LogError> {
+fn chains<'r, D: Domain>(
+    report: &'r RunReport<D>,
+    record: &dyn Fn(usize) -> &'r Record<D>,
+) -> Result<Vec<Vec<(f64, Item)>>, LogError> {
     let n_roots = report.roots.len();
     let mut commands: Vec<Vec<usize>> = vec![Vec::new(); n_roots];
     for (k, c) in report.commands.iter().enumerate() {
@@ -202,7 +345,8 @@ fn chains<D: Domain>(report: &RunReport<D>) -> Result<Vec<Vec<(f64, Item)>>, Log
         let mut chain = Vec::new();
         chain.push((time(|| format!("root {i} started"), root.started.0)?, Item::Start(i)));
         // Where each command's record is among the root's entries.
-        let records: Vec<usize> = (root.record.entries.iter().enumerate())
+        let rec = record(i);
+        let records: Vec<usize> = (rec.entries.iter().enumerate())
             .filter_map(|(e, entry)| matches!(entry, Entry::Command(_)).then_some(e))
             .collect();
         let mut pending = decisions[i].iter().copied().peekable();
@@ -227,7 +371,7 @@ fn chains<D: Domain>(report: &RunReport<D>) -> Result<Vec<Vec<(f64, Item)>>, Log
             let Some(ended) = c.ended else { continue };
             chain.push((time(|| format!("command {id} ended"), ended.0)?, Item::Ended(k)));
             if let Some(&entry) = records.get(slot) {
-                let Entry::Command(r) = &root.record.entries[entry] else {
+                let Entry::Command(r) = &rec.entries[entry] else {
                     unreachable!("entry {entry} was found to be a command")
                 };
                 let after = (root.started + r.time_after).0;
@@ -251,7 +395,11 @@ fn chains<D: Domain>(report: &RunReport<D>) -> Result<Vec<Vec<(f64, Item)>>, Log
 }
 
 /// The line of a step other than a decision.
-fn event<D: Domain>(report: &RunReport<D>, item: Item) -> Result<Event, LogError> {
+fn event<'r, D: Domain>(
+    report: &'r RunReport<D>,
+    record: &dyn Fn(usize) -> &'r Record<D>,
+    item: Item,
+) -> Result<Event, LogError> {
     Ok(match item {
         Item::Start(i) => {
             let root = &report.roots[i];
@@ -286,7 +434,7 @@ fn event<D: Domain>(report: &RunReport<D>, item: Item) -> Result<Event, LogError
         }
         Item::Observed { root, slot, k, entry } => {
             let c = &report.commands[k];
-            let Entry::Command(r) = &report.roots[root].record.entries[entry] else {
+            let Entry::Command(r) = &record(root).entries[entry] else {
                 unreachable!("entry {entry} was found to be a command")
             };
             Event::Observation {
@@ -407,14 +555,16 @@ impl<'r, D: Domain> Merge<'r, D> {
     }
 }
 
-impl<D: Domain> Iterator for Merge<'_, D> {
-    type Item = (f64, Item);
-
-    fn next(&mut self) -> Option<(f64, Item)> {
+impl<D: Domain> Merge<'_, D> {
+    /// The next step (with its root) if it comes before `before`.
+    fn next_before(&mut self, before: f64) -> Option<(usize, f64, Item)> {
+        if self.heap.peek()?.t >= before {
+            return None;
+        }
         let Head { root, .. } = self.heap.pop()?;
         let step = self.chains[root].next();
         self.push_head(root);
-        step
+        step.map(|(t, item)| (root, t, item))
     }
 }
 
@@ -578,6 +728,39 @@ mod tests {
         // Without the spill the rollouts are missing: an error, not a short log.
         let e = events(&header(), &r).unwrap_err();
         assert!(e.to_string().contains("decision 0 recorded 2 rollouts but 0"), "{e}");
+    }
+
+    /// A log written as the run goes, at any steps, is the whole log; a
+    /// cut one is a prefix of it.
+    #[test]
+    fn a_live_log_is_the_whole_log() {
+        let whole = events(&header(), &report()).unwrap();
+        let mut r = report();
+        let mut got = Vec::new();
+        let mut out = |l: LogLine| {
+            got.push(l);
+            Ok(())
+        };
+        let mut live = LiveLog::new(&header(), &mut out).unwrap();
+        for (k, d) in r.decisions.iter_mut().enumerate() {
+            live.rollouts(k, std::mem::take(&mut d.rollout_records));
+        }
+        for now in [0.0, 0.5, 1.0, 2.0, 2.0, 2.5, 3.0] {
+            live.advance(&r, &|_| None, now, &mut out).unwrap();
+        }
+        live.finish(&r, &mut out).unwrap();
+        assert_eq!(got, whole);
+        // Cut at time 2: the lines before it, nothing at or after it.
+        let mut cut = Vec::new();
+        let mut out = |l: LogLine| {
+            cut.push(l);
+            Ok(())
+        };
+        let mut live = LiveLog::new(&header(), &mut out).unwrap();
+        let r = report();
+        live.advance(&r, &|_| None, 2.0, &mut out).unwrap();
+        let n = whole.iter().position(|l| l.t >= 2.0).unwrap();
+        assert_eq!(cut, whole[..n]);
     }
 
     #[test]

@@ -119,14 +119,29 @@ pub fn log_time(t: f64) -> u64 {
     }
 }
 
+/// The MCAP writer's error; an I/O error is given as itself ("No space
+/// left on device"), not as the writer's wrapper, whose message hides it.
 fn mcap_err(e: mcap::McapError) -> LogError {
-    LogError::Mcap(Box::new(e))
+    match e {
+        mcap::McapError::Io(cause) => LogError::Mcap(Box::new(cause)),
+        e => LogError::Mcap(Box::new(e)),
+    }
 }
+
+/// A chunk is closed (written whole, with its length) after this many
+/// messages, so that a file cut short keeps all but the open chunk.
+pub const CHUNK_MESSAGES: u32 = 1000;
+/// ... or after this much wall-clock time.
+pub const CHUNK_WALL: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// Writes a log as an MCAP file one line at a time: uncompressed chunks,
 /// JSON messages on channels with `jsonschema` schemas, log time =
 /// simulated time. The header's fields also go into a metadata record
-/// named `run`. Only the current chunk is held in memory.
+/// named `run`. Only the current chunk is held in memory: it is written
+/// whole, its length known, when it is closed (every [`CHUNK_MESSAGES`]
+/// messages or [`CHUNK_WALL`], whichever comes first), so a file cut short
+/// (a killed run, a full disk) is readable up to its last closed chunk;
+/// the output is flushed then too.
 pub struct McapWriter<'c, 'a, D: Domain, W: Write + Seek> {
     w: mcap::Writer<W>,
     extra: &'c [StateChannel<'a, D>],
@@ -134,6 +149,9 @@ pub struct McapWriter<'c, 'a, D: Domain, W: Write + Seek> {
     /// (topic, channel id, last sequence number); empty until the first line.
     channels: Vec<(String, u16, u32)>,
     buf: Vec<u8>,
+    /// Messages in the open chunk, and when it was opened.
+    in_chunk: u32,
+    opened: std::time::Instant,
 }
 
 impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
@@ -164,9 +182,20 @@ impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
         let options = mcap::WriteOptions::new()
             .compression(None)
             .profile("")
+            // Chunks are buffered and written whole: no header with an
+            // unknown length (2^64-1) is left in a file cut short.
+            .disable_seeking(true)
             .library(format!("{PRODUCER} ({})", mcap::LIBRARY_IDENTIFIER));
         let w = options.create(out).map_err(mcap_err)?;
-        Ok(McapWriter { w, extra, raw, channels: Vec::new(), buf: Vec::with_capacity(512) })
+        Ok(McapWriter {
+            w,
+            extra,
+            raw,
+            channels: Vec::new(),
+            buf: Vec::with_capacity(512),
+            in_chunk: 0,
+            opened: std::time::Instant::now(),
+        })
     }
 
     /// The metadata (from the header, if the log opens with one) and the
@@ -236,7 +265,31 @@ impl<'c, 'a, D: Domain, W: Write + Seek> McapWriter<'c, 'a, D, W> {
             log_time: time,
             publish_time: time,
         };
-        self.w.write_to_known_channel(&header, &self.buf).map_err(mcap_err)
+        self.w.write_to_known_channel(&header, &self.buf).map_err(mcap_err)?;
+        if self.in_chunk == 0 {
+            self.opened = std::time::Instant::now();
+        }
+        self.in_chunk += 1;
+        if self.in_chunk >= CHUNK_MESSAGES || self.opened.elapsed() >= CHUNK_WALL {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Close the open chunk if it is older than [`CHUNK_WALL`] (for a
+    /// writer fed in bursts: call it between them).
+    pub fn flush_due(&mut self) -> Result<(), LogError> {
+        if self.in_chunk > 0 && self.opened.elapsed() >= CHUNK_WALL {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Close the open chunk (if any) and flush the output: everything
+    /// written so far is readable from the file.
+    pub fn flush(&mut self) -> Result<(), LogError> {
+        self.in_chunk = 0;
+        self.w.flush().map_err(mcap_err)
     }
 
     /// Write one line (lines in log order), and the extra channels' messages

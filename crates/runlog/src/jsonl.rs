@@ -75,6 +75,12 @@ impl JsonlFile {
         self.writer.write(l).map_err(|e| self.named(e))
     }
 
+    /// Flush what was written so far to the file (a run killed after it
+    /// leaves every line up to here readable).
+    pub fn flush(&mut self) -> Result<(), LogError> {
+        self.writer.out.flush().map_err(|cause| LogError::File { path: self.path.clone(), cause })
+    }
+
     /// Flush the file.
     pub fn finish(self) -> Result<(), LogError> {
         let path = self.path;

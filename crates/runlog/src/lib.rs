@@ -55,13 +55,13 @@ mod spill;
 #[cfg(test)]
 mod toy;
 
-pub use collect::{events, for_each_line, PRODUCER};
+pub use collect::{events, for_each_line, LiveLog, PRODUCER};
 pub use error::LogError;
 pub use event::{Candidate, Event, LogLine, RunHeader, Signature, Wall, EVENT_TYPES};
 pub use export::{
     builtin_schema, log_time, save_mcap, topic, write_mcap, McapSummary, McapWriter, RawChannel,
-    StateChannel, BUILTIN_TOPICS, TOPIC_COMMANDS, TOPIC_DECISIONS, TOPIC_ROLLOUTS, TOPIC_ROOTS,
-    TOPIC_RUN, TOPIC_STATE,
+    StateChannel, BUILTIN_TOPICS, CHUNK_MESSAGES, CHUNK_WALL, TOPIC_COMMANDS, TOPIC_DECISIONS,
+    TOPIC_ROLLOUTS, TOPIC_ROOTS, TOPIC_RUN, TOPIC_STATE,
 };
 pub use jsonl::{
     load_jsonl, open_jsonl, read_jsonl, save_jsonl, write_jsonl, JsonlFile, JsonlWriter, LineReader,
