@@ -20,6 +20,8 @@ pub enum RowError {
 
 /// The row of the log `lines`, labelled by its header (`fallback` if it
 /// has none); `check` sees every line (with its number) before it counts.
+/// A log cut short (a run killed midway: no trailer, perhaps half a last
+/// line) gives the row of what is there.
 pub fn row_from_lines<R: BufRead>(
     lines: runlog::LineReader<R>,
     fallback: String,
@@ -29,7 +31,10 @@ pub fn row_from_lines<R: BufRead>(
     let mut calls: Vec<CallSummary> = Vec::new();
     let mut current: Option<ClusterBuilder> = None;
     for item in lines {
-        let (k, line) = item?;
+        let (k, line) = match item {
+            Err(LogError::Truncated { .. }) => break,
+            item => item?,
+        };
         check(k, &line)?;
         match line.event {
             runlog::Event::Run { header, .. } => {

@@ -135,12 +135,21 @@ pub struct LineReader<R> {
     buf: Vec<u8>,
     failed: bool,
     checker: Checker,
+    /// Whether the line in `buf` ended the input without its `\n`.
+    unterminated: bool,
 }
 
 impl<R: BufRead> LineReader<R> {
     /// Read lines from `input`.
     pub fn new(input: R) -> Self {
-        LineReader { input, line: 0, buf: Vec::new(), failed: false, checker: Checker::default() }
+        LineReader {
+            input,
+            line: 0,
+            buf: Vec::new(),
+            failed: false,
+            checker: Checker::default(),
+            unterminated: false,
+        }
     }
 
     /// The number of the last line read.
@@ -161,7 +170,8 @@ impl<R: BufRead> LineReader<R> {
         if n == 0 {
             return Ok(None);
         }
-        if self.buf.last() == Some(&b'\n') {
+        self.unterminated = self.buf.last() != Some(&b'\n');
+        if !self.unterminated {
             self.buf.pop();
         } else if n as u64 == limit {
             return Err(LogError::TooLong { line, limit: MAX_LINE_BYTES });
@@ -190,7 +200,12 @@ impl<R: BufRead> LineReader<R> {
             if text.trim().is_empty() {
                 continue;
             }
-            let checked = serde_json::from_str(text)
+            let parsed = serde_json::from_str(text);
+            if parsed.is_err() && self.unterminated {
+                // Half a last line: the writer was stopped while writing it.
+                return Some(Err(LogError::Truncated { line: line - 1 }));
+            }
+            let checked = parsed
                 .map_err(|cause| {
                     // serde_json counts columns in characters from 1 on one line.
                     let offset: usize = text
@@ -370,6 +385,18 @@ mod tests {
         header.settings = long;
         let e = write_jsonl(Vec::new(), &lines).unwrap_err();
         assert!(matches!(e, LogError::LineTooLong { seq: 0, kind: "run", .. }), "{e}");
+    }
+
+    #[test]
+    fn half_a_last_line_is_a_cut_log() {
+        let t = text();
+        let cut = &t[..t.len() - 20];
+        let n = cut.lines().count();
+        let e = read_jsonl(cut.as_bytes()).unwrap_err();
+        assert!(matches!(e, LogError::Truncated { line } if line == n - 1), "{e}");
+        // Inside the text, a broken line is a parse error still.
+        let broken = t.replacen("\n", "}\n", 2);
+        assert!(matches!(read_jsonl(broken.as_bytes()), Err(LogError::Parse { .. })));
     }
 
     #[test]
