@@ -7,12 +7,14 @@ use anyhow::{Context, Result};
 use mobipick::{Mobipick, ObjectClass, Scenario, State};
 use mobipick_foxglove::{LineFeed, Truth, TruthLog};
 use rae::Platform;
+use rae::RunReport;
 use runlog::{JsonlFile, LogError, LogLine, McapWriter, RunHeader, StateChannel};
 use serde_json::{json, Value};
 use simrobot::{RunOptions, SimActor, TrialRun};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::PathBuf;
+use upom::RolloutRecord;
 
 /// Where to write a run's logs (both optional).
 #[derive(Clone, Default)]
@@ -84,56 +86,43 @@ impl LogFiles {
             return Ok(simrobot::run_observed(sc, opts, observe)?);
         }
         let channels = channels(sc);
-        let mut out = self.open(&channels)?;
-        let header = header(sc, opts, opts.seed.unwrap_or(sc.seed));
+        let mut rec = self.recorder(sc, opts, &channels)?;
+        let mut sink = rec.sink();
         let mut truth = TruthLog::default();
+        let mut observe = |actor: &SimActor<'_>| {
+            note_truth(&mut truth, actor);
+            observe(actor);
+            rec.observe(
+                actor.report(),
+                &|root| actor.record(root),
+                actor.platform().now().0,
+                Some(&truth),
+            );
+        };
+        let run = TrialRun::streamed(sc, opts, &mut observe, &mut sink)?;
+        rec.finish(&run.report, Some(&truth))?;
+        Ok(run)
+    }
+
+    /// The files of a run, created now (a path that cannot be written
+    /// fails before the run), their `run` header line written; feed it
+    /// with [`Recorder::observe`] after every actor step and the rollouts
+    /// through [`Recorder::sink`].
+    pub fn recorder<'c>(
+        &self,
+        sc: &Scenario,
+        opts: &RunOptions,
+        channels: &'c [StateChannel<'static, Mobipick>],
+    ) -> Result<Recorder<'c>> {
+        let mut out = self.open(channels)?;
+        let header = header(sc, opts, opts.seed.unwrap_or(sc.seed));
         let mut feed = LineFeed::new(sc, None);
-        let mut live = runlog::LiveLog::new(&header, &mut |l| {
+        let live = runlog::LiveLog::new(&header, &mut |l| {
             out.line(&l, &mut feed, None);
             Ok(())
         })?;
         out.flush();
-        let pending = std::cell::RefCell::new(Vec::new());
-        let mut failed = None;
-        let mut observe = |actor: &SimActor<'_>| {
-            note_truth(&mut truth, actor);
-            observe(actor);
-            for (k, records) in pending.borrow_mut().drain(..) {
-                live.rollouts(k, records);
-            }
-            if failed.is_some() {
-                return;
-            }
-            let now = actor.platform().now().0;
-            let record = |root| actor.record(root);
-            let mut written = false;
-            let wrote = live.advance(actor.report(), &record, now, &mut |l| {
-                out.line(&l, &mut feed, Some(&truth));
-                written = true;
-                Ok(())
-            });
-            match wrote {
-                Err(e) => failed = Some(e),
-                Ok(()) if written => out.flush(),
-                Ok(()) => out.flush_due(),
-            }
-        };
-        let run = TrialRun::streamed(sc, opts, &mut observe, &mut |k, records| {
-            pending.borrow_mut().push((k, records))
-        })?;
-        if let Some(e) = failed {
-            return Err(anyhow::Error::new(e).context("logging the run"));
-        }
-        for (k, records) in pending.into_inner() {
-            live.rollouts(k, records);
-        }
-        live.finish(&run.report, &mut |l| {
-            out.line(&l, &mut feed, Some(&truth));
-            Ok(())
-        })
-        .context("logging the run")?;
-        out.finish()?;
-        Ok(run)
+        Ok(Recorder { out, live, feed, failed: None, pending: Default::default() })
     }
 
     /// Write the logs of a finished run whose report holds its rollouts,
@@ -178,6 +167,77 @@ impl LogFiles {
             mcap_path: self.mcap.clone().unwrap_or_default(),
             scratch: Vec::new(),
         })
+    }
+}
+
+/// Rollouts handed over by the actor's sink, not yet given to the log.
+type Pending = std::rc::Rc<std::cell::RefCell<Vec<(usize, Vec<RolloutRecord>)>>>;
+
+/// A run's log and MCAP written as the run goes (see [`LogFiles::run`]).
+pub struct Recorder<'c> {
+    out: Outputs<'c>,
+    live: runlog::LiveLog,
+    feed: LineFeed<'static>,
+    failed: Option<LogError>,
+    pending: Pending,
+}
+
+impl<'c> Recorder<'c> {
+    /// The actor's rollout sink (`rae::Actor::with_rollout_sink`).
+    pub fn sink(&self) -> impl FnMut(usize, Vec<RolloutRecord>) + 'static {
+        let pending = self.pending.clone();
+        move |k, records| pending.borrow_mut().push((k, records))
+    }
+
+    fn take_rollouts(&mut self) {
+        for (k, records) in self.pending.borrow_mut().drain(..) {
+            self.live.rollouts(k, records);
+        }
+    }
+
+    /// After an actor step: write the lines before `now` (simulated or
+    /// robot time) not written yet, and flush; `record` gives a root's
+    /// record (`rae::Actor::record`), `truth` what the simulator noted.
+    pub fn observe<'r>(
+        &mut self,
+        report: &'r RunReport<Mobipick>,
+        record: &dyn Fn(usize) -> Option<&'r opmodel::Record<Mobipick>>,
+        now: f64,
+        truth: Option<&TruthLog>,
+    ) {
+        self.take_rollouts();
+        if self.failed.is_some() {
+            return;
+        }
+        let (out, feed) = (&mut self.out, &mut self.feed);
+        let mut written = false;
+        let wrote = self.live.advance(report, record, now, &mut |l| {
+            out.line(&l, feed, truth);
+            written = true;
+            Ok(())
+        });
+        match wrote {
+            Err(e) => self.failed = Some(e),
+            Ok(()) if written => out.flush(),
+            Ok(()) => out.flush_due(),
+        }
+    }
+
+    /// After the run: the rest of the lines and the trailer; the first
+    /// failure of either file (or of the log's lines) is the error.
+    pub fn finish(mut self, report: &RunReport<Mobipick>, truth: Option<&TruthLog>) -> Result<()> {
+        self.take_rollouts();
+        if let Some(e) = self.failed {
+            return Err(anyhow::Error::new(e).context("logging the run"));
+        }
+        let (out, feed) = (&mut self.out, &mut self.feed);
+        self.live
+            .finish(report, &mut |l| {
+                out.line(&l, feed, truth);
+                Ok(())
+            })
+            .context("logging the run")?;
+        self.out.finish()
     }
 }
 

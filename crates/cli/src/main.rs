@@ -594,18 +594,29 @@ fn run(cli: Cli) -> Result<()> {
             let sc = load_scenario(&file, &opts)?;
             ros2cmd::serve(&sc, &opts, &ros, wait_robot, max_goals)?;
         }
-        Cmd::Run { file, run: args, json, ros, wait_robot, fox, .. } if ros.ros2 => {
+        Cmd::Run { file, run: args, json, ros, wait_robot, fox, logs: LogArgs { log, mcap } }
+            if ros.ros2 =>
+        {
             check_wait(wait_robot)?;
             fox.check()?;
-            let opts = args.options(false)?;
+            let logfiles = logs::LogFiles { log, mcap };
+            let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
+            // Created before the robot is reached: an unwritable path fails at once.
+            let channels = logs::channels(&sc);
+            let rec = match logfiles.any() {
+                true => Some(logfiles.recorder(&sc, &opts, &channels)?),
+                false => None,
+            };
             let mut live = foxglove::Live::start(&fox, &sc)?;
             // The robot's truth is in its own process: the scene shows the belief.
-            let result = ros2cmd::run(&sc, &opts, &ros, wait_robot, &mut |report, s, now, u| {
-                if let Some(l) = &mut live {
-                    l.observe(report, s, now, u, None);
-                }
-            })?;
+            let result =
+                ros2cmd::run(&sc, &opts, &ros, wait_robot, rec, &mut |report, s, now, u| {
+                    if let Some(l) = &mut live {
+                        l.observe(report, s, now, u, None);
+                    }
+                })?;
             if let Some(l) = live {
                 l.stop();
             }

@@ -173,6 +173,7 @@ pub fn run(
     opts: &RunOptions,
     ros: &RosArgs,
     wait_robot: Option<f64>,
+    mut logs: Option<crate::logs::Recorder<'_>>,
     observe: &mut Observer<'_>,
 ) -> Result<TrialResult> {
     let cfg = ros.config()?;
@@ -181,12 +182,20 @@ pub fn run(
     let settings = actor_settings(sc, opts);
     let seed = settings.seed;
     let mut actor = Actor::new(&domain, sc.utility(), settings, platform, domain.initial_state())?;
+    if let Some(rec) = &logs {
+        actor = actor.with_rollout_sink(Box::new(rec.sink()));
+    }
     let start = actor.platform().now();
     actor.submit(Task::CollectAllObjs(domain.robot));
-    // On the robot's clock, as the report's times are.
+    // On the robot's clock, as the report's times are. The log holds what
+    // the actor knows: the robot's truth is in its own process.
     let mut look = |a: &Actor<'_, Mobipick, Ros2Platform<Mobipick, MobipickBindings>>| {
         let u = (0..a.report().roots.len()).map(|r| a.utility_so_far(r)).sum();
-        observe(a.report(), a.state(), a.platform().now().0, u);
+        let now = a.platform().now().0;
+        observe(a.report(), a.state(), now, u);
+        if let Some(rec) = logs.as_mut() {
+            rec.observe(a.report(), &|root| a.record(root), now, None);
+        }
     };
     look(&actor);
     // Observed after every step, the last too: it ends the root task.
@@ -198,6 +207,9 @@ pub fn run(
         }
     }
     let acting_s = (actor.platform().now() - start).0;
+    if let Some(rec) = logs {
+        rec.finish(actor.report(), None)?;
+    }
     let state = actor.state().clone();
     Ok(summarise(sc, seed, actor.report(), &state, acting_s))
 }
