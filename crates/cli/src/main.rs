@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod clash;
 mod eval;
 mod foxglove;
 mod live;
@@ -383,6 +384,8 @@ fn run(cli: Cli) -> Result<()> {
             let files = scenario_files(&dir)?;
             let scenarios: Vec<Scenario> =
                 files.iter().map(|f| load_scenario(f, &opts)).collect::<Result<_>>()?;
+            let trials: Vec<String> = scenarios.iter().map(|sc| sc.trial.clone()).collect();
+            logfiles.refuse_clashes(&files, Some(&trials))?;
             let progress = !json && std::io::stderr().is_terminal();
             for (k, (f, sc)) in files.iter().zip(scenarios).enumerate() {
                 if progress {
@@ -633,18 +636,29 @@ fn run(cli: Cli) -> Result<()> {
             let sc = load_scenario(&file, &opts)?;
             ros2cmd::serve(&sc, &opts, &ros, wait_robot, max_goals)?;
         }
-        Cmd::Run { file, run: args, json, ros, wait_robot, fox, .. } if ros.ros2 => {
+        Cmd::Run { file, run: args, json, ros, wait_robot, fox, logs: LogArgs { log, mcap } }
+            if ros.ros2 =>
+        {
             check_wait(wait_robot)?;
             fox.check()?;
-            let opts = args.options(false)?;
+            let logfiles = logs::LogFiles { log, mcap };
+            let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
+            // Created before the robot is reached: an unwritable path fails at once.
+            let channels = logs::channels(&sc);
+            let rec = match logfiles.any() {
+                true => Some(logfiles.recorder(&sc, &opts, &channels)?),
+                false => None,
+            };
             let mut live = foxglove::Live::start(&fox, &sc)?;
             // The robot's truth is in its own process: the scene shows the belief.
-            let result = ros2cmd::run(&sc, &opts, &ros, wait_robot, &mut |report, s, now, u| {
-                if let Some(l) = &mut live {
-                    l.observe(report, s, now, u, None);
-                }
-            })?;
+            let result =
+                ros2cmd::run(&sc, &opts, &ros, wait_robot, rec, &mut |report, s, now, u| {
+                    if let Some(l) = &mut live {
+                        l.observe(report, s, now, u, None);
+                    }
+                })?;
             if let Some(l) = live {
                 l.stop();
             }
@@ -659,6 +673,7 @@ fn run(cli: Cli) -> Result<()> {
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();
             let mut view = live::LiveView::default();
