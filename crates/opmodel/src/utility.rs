@@ -137,10 +137,12 @@ impl Utility {
 }
 
 impl Utility {
-    /// What a run cut off at the depth limit is worth with heuristic `h`:
-    /// efficiency combines them as the reference does (`e (+) h = e h / (e + h)`,
-    /// `h` alone before any cost, and so 0 with a zero heuristic: a cut is
-    /// no success), the others add `h`.
+    /// What a run cut off at the depth limit is worth with heuristic `h`,
+    /// combined as the reference combines utilities: efficiency by
+    /// `e (+) h = e h / (e + h)` (`h` alone before any cost, and so 0 with
+    /// a zero heuristic: a cut is no success), success ratio by product
+    /// (every command so far succeeded, so `1 x h = h`), the decayed reward
+    /// by adding `h` to what was earned.
     pub fn value_with_heuristic(&self, earned: &Earned, h: f64) -> f64 {
         match &self.kind {
             UtilityKind::Efficiency if h > 0.0 => {
@@ -152,7 +154,8 @@ impl Utility {
                 }
             }
             UtilityKind::Efficiency => 0.0,
-            _ => self.value(earned, true) + h,
+            UtilityKind::SuccessRatio => h,
+            UtilityKind::DecayedReward(_) => self.value(earned, true) + h,
         }
     }
 }
@@ -186,6 +189,18 @@ mod tests {
         assert!((u.value_with_heuristic(&earned, 0.1) - 0.05).abs() < 1e-12);
         assert_eq!(u.value_with_heuristic(&Earned::default(), 0.25), 0.25, "h alone");
         assert_eq!(u.value(&earned, true), 0.1, "a finished run is still 1/cost");
+    }
+
+    #[test]
+    fn a_cut_under_success_ratio_is_worth_the_heuristic_alone() {
+        let u = Utility::success_ratio();
+        let mut earned = Earned::default();
+        u.book(&mut earned, Seconds(10.0), 0.0, Seconds(10.0));
+        // The reference combines success ratios by product: 1 x h = h.
+        assert_eq!(u.value_with_heuristic(&earned, 0.0), 0.0, "a cut with h = 0 is no success");
+        assert_eq!(u.value_with_heuristic(&earned, 1.0), 1.0, "1 x 1, not 1 + 1");
+        assert_eq!(u.value_with_heuristic(&earned, 0.4), 0.4, "1 x 0.4");
+        assert_eq!(u.value(&earned, true), 1.0, "a finished run is still 1");
     }
 
     #[test]
