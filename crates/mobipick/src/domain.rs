@@ -431,7 +431,7 @@ impl Mobipick {
     /// The learning model of a look at `tb` from (pan, lift), by
     /// perceive_table or by the view of a `read` of another object: each
     /// object is found with the belief's chance that it stands there times
-    /// the detection estimate.
+    /// the detection estimate. Returns the objects it found.
     fn sample_look(
         &self,
         s: &mut State,
@@ -439,7 +439,8 @@ impl Mobipick {
         (pan, lift): (i16, i16),
         read: Option<ObjId>,
         rng: &mut Rng,
-    ) {
+    ) -> ObjSet {
+        let mut found = ObjSet::default();
         let look = self.look(s, tb, pan, lift);
         for o in Self::loose(s).filter(|&o| Some(o) != read).collect::<ObjSet>().iter() {
             // Nothing to find or learn where the belief puts no chance.
@@ -453,6 +454,7 @@ impl Mobipick {
                 continue;
             }
             if rng.chance(f64::from(p)) {
+                found.insert(o);
                 let b = s.obj(o);
                 // Found where it was not believed: the model knows no pose
                 // but a cell's, drawn by how likely it is there.
@@ -475,6 +477,7 @@ impl Mobipick {
             }
         }
         belief::add_look(s, tb, look.cover, look.side);
+        found
     }
 
     /// `o` seen in passing at `pose` by a read of another object.
@@ -530,6 +533,19 @@ impl Mobipick {
             }
         }
     }
+}
+
+/// A perception's outcome labelled by what it found, so that the planner's
+/// tree (under label keys) keeps a look that found a tool apart from one
+/// that did not: [`Label::OK`] or [`Label::FAILED`] when it found nothing
+/// (beyond, for a read, its own object: that is its success), else one
+/// label per set of objects found, `2 * set + failed` (at least 2, and
+/// under the 31 bits a tree key holds).
+fn found_label(sampled: Sampled, found: ObjSet) -> Sampled {
+    if found.is_empty() {
+        return sampled;
+    }
+    sampled.labelled(Label(u32::from(found.0) << 1 | u32::from(!sampled.ok)))
 }
 
 impl Domain for Mobipick {
@@ -595,8 +611,8 @@ impl Domain for Mobipick {
                 Sampled::success(e.arm_time)
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
-                self.sample_look(s, tb, (pan, lift), None, rng);
-                Sampled::success(e.perceive_time)
+                let found = self.sample_look(s, tb, (pan, lift), None, rng);
+                found_label(Sampled::success(e.perceive_time), found)
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
             Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
@@ -612,14 +628,13 @@ impl Domain for Mobipick {
                 }
                 // The view also shows the others on the table in front, as
                 // the robot's `ReadEnded` report does.
-                if let Some(tb) = s.at.and_then(Place::beside) {
-                    self.sample_look(s, tb, (pan, lift), Some(o), rng);
-                }
-                if ok {
-                    Sampled::success(e.read_time)
-                } else {
-                    Sampled::failure(e.read_time)
-                }
+                let seen = match s.at.and_then(Place::beside) {
+                    Some(tb) => self.sample_look(s, tb, (pan, lift), Some(o), rng),
+                    None => ObjSet::default(),
+                };
+                let read =
+                    if ok { Sampled::success(e.read_time) } else { Sampled::failure(e.read_time) };
+                found_label(read, seen)
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
                 if self.within_reach(s, o) && self.sees(s, o, pan, lift) {

@@ -171,8 +171,12 @@ pub enum Fault {
 pub struct PlannerSpec {
     /// Rollouts per decision.
     pub rollouts: u32,
-    /// Depth limit.
+    /// Depth limit, in steps (method choices and commands) from the decision point.
     pub depth: u32,
+    /// Where the depth limit cuts a rollout: `any_step` (a choice or a
+    /// command past it) or `task_entry` (only entering a task, as the
+    /// reference does).
+    pub depth_cut: upom::DepthCut,
     /// UCB exploration constant, on the scale `ucb` puts Q on: utility
     /// units for `raw`, the utility range seen for `normalised` (where
     /// [`upom::NORMALISED_EXPLORATION`], sqrt 2, is the textbook value).
@@ -194,6 +198,10 @@ pub struct PlannerSpec {
     /// Which nodes a rollout adds to the search tree: `all` (the reference)
     /// or `one` (classic MCTS: faster, and memory grows by one node per rollout).
     pub expansion: upom::Expansion,
+    /// What tells a command's sampled outcomes apart in the search tree:
+    /// `label` (the model's outcome label alone) or `state` (the label and
+    /// the resulting state, as the reference keys them).
+    pub outcome_keys: upom::OutcomeKeys,
 }
 
 impl Default for PlannerSpec {
@@ -201,12 +209,14 @@ impl Default for PlannerSpec {
         PlannerSpec {
             rollouts: 100,
             depth: 250,
+            depth_cut: upom::DepthCut::default(),
             exploration: 2.0,
             ucb: upom::Ucb::Raw,
             workers: 1,
             deadline_s: None,
             simulate_retries: true,
             expansion: upom::Expansion::All,
+            outcome_keys: upom::OutcomeKeys::default(),
         }
     }
 }

@@ -116,6 +116,8 @@ pub fn planner_settings(sc: &Scenario, opts: &RunOptions) -> upom::Settings {
         record_rollouts: opts.record_rollouts,
         simulate_retries: sc.planner.simulate_retries,
         expansion: sc.planner.expansion,
+        outcome_keys: sc.planner.outcome_keys,
+        depth_cut: sc.planner.depth_cut,
         ..upom::Settings::default()
     }
 }

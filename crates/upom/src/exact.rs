@@ -27,7 +27,7 @@ mod regret;
 
 pub use regret::{regret, regret_samples, RegretRow};
 
-use crate::{Decision, PlanError, Settings};
+use crate::{Decision, DepthCut, PlanError, Settings};
 use opmodel::fxhash::FxBuild;
 use opmodel::outcomes::{self, Branch, OutcomesError};
 use opmodel::{
@@ -52,6 +52,8 @@ pub struct ExactSettings {
     /// Depth limit over choices and commands from the decision point, as
     /// [`Settings::depth`].
     pub depth: u32,
+    /// Where the depth limit cuts, as [`Settings::depth_cut`].
+    pub depth_cut: DepthCut,
     /// Whether failed instances are retried, as [`Settings::simulate_retries`].
     pub simulate_retries: bool,
     /// Context calls one run may make, as [`Settings::step_budget`]; a run
@@ -81,6 +83,7 @@ impl Default for ExactSettings {
         ExactSettings {
             max_nodes: 1_000_000,
             depth: planner.depth,
+            depth_cut: planner.depth_cut,
             simulate_retries: planner.simulate_retries,
             step_budget: planner.step_budget,
             memo: true,
@@ -94,6 +97,7 @@ impl ExactSettings {
     pub fn matching(planner: &Settings) -> Self {
         ExactSettings {
             depth: planner.depth,
+            depth_cut: planner.depth_cut,
             simulate_retries: planner.simulate_retries,
             step_budget: planner.step_budget,
             ..ExactSettings::default()
@@ -305,6 +309,7 @@ struct Driver<D: Domain> {
     /// Steps counted for the depth limit, as the planner's `Sim` counts them.
     depth: u32,
     max_depth: u32,
+    depth_cut: DepthCut,
     retries: bool,
     limit: Option<Seconds>,
     /// Whether the first step of this run was a choice (`None`: no step yet).
@@ -327,6 +332,7 @@ impl<D: Domain> Driver<D> {
             at: 0,
             depth: 0,
             max_depth: settings.depth,
+            depth_cut: settings.depth_cut,
             retries: settings.simulate_retries,
             limit,
             first_choice: None,
@@ -352,11 +358,7 @@ impl<D: Domain> Driver<D> {
     fn deeper(&mut self, choice: bool) -> Result<(), AbortKind> {
         self.first_choice.get_or_insert(choice);
         self.depth += 1;
-        if self.depth > self.max_depth {
-            Err(AbortKind::Depth)
-        } else {
-            Ok(())
-        }
+        crate::sim::depth_check(self.depth, self.max_depth, self.depth_cut, choice)
     }
 
     /// Stop the run on `error`.

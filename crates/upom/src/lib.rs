@@ -43,7 +43,7 @@ pub use plan::{
 };
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
 pub use settings::{
-    Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
+    DepthCut, Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
     NORMALISED_EXPLORATION,
 };
 pub use sim::{ucb, ucb_normalised};

@@ -258,6 +258,7 @@ fn work<D: Domain>(
         settings.expansion,
     )
     .with_outcome_keys(settings.outcome_keys)
+    .with_depth_cut(settings.depth_cut)
     .with_ucb(settings.ucb);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)

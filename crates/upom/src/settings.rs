@@ -28,8 +28,12 @@ pub struct Settings {
     /// search's utility range for [`Ucb::Normalised`] (see
     /// [`Ucb::default_exploration`]).
     pub exploration: f64,
-    /// Depth limit over tasks and commands, counted from the decision point.
+    /// Depth limit over tasks and commands, counted from the decision point;
+    /// where it may cut a rollout is [`Settings::depth_cut`].
     pub depth: u32,
+    /// Where the depth limit cuts: at any step past it, or only on
+    /// entering a task (the reference).
+    pub depth_cut: DepthCut,
     /// Context calls one rollout may make before it is stopped (runaway bodies).
     pub step_budget: u64,
     /// Whether rollouts retry failed instances like the actor does; the
@@ -107,6 +111,24 @@ pub enum OutcomeKeys {
     State,
 }
 
+/// Where a rollout past the depth limit is cut. Both count every method
+/// choice (a task entered, or entered again to retry) and every command
+/// from the decision point; they differ in which steps check the count.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DepthCut {
+    /// At the first step past the limit, a choice or a command: a body
+    /// that runs many commands is cut in the middle, with the heuristic of
+    /// the task whose body it is.
+    #[default]
+    AnyStep,
+    /// Only on entering a task past the limit, as the reference does (its
+    /// `do_command` counts the step, only `DoTaskUPOM` checks): commands
+    /// past the limit still run, and the cut takes the entered task's
+    /// heuristic. A body that never enters a task is never cut.
+    TaskEntry,
+}
+
 /// Which nodes a rollout adds to the search tree.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -126,6 +148,7 @@ impl Default for Settings {
             deadline_s: None,
             exploration: Ucb::Raw.default_exploration(),
             depth: 50,
+            depth_cut: DepthCut::AnyStep,
             step_budget: 100_000,
             simulate_retries: false,
             workers: 1,

@@ -1,7 +1,7 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
-use crate::settings::{Expansion, OutcomeKeys, Ucb};
+use crate::settings::{DepthCut, Expansion, OutcomeKeys, Ucb};
 use crate::tree::{Tree, NONE};
 use opmodel::{AbortKind, Domain, Executed, Instance, Label, Live, MethodInstance, Rng, Seconds};
 use std::hash::Hasher;
@@ -27,6 +27,7 @@ pub(crate) struct Sim<P> {
     cursor: u32,
     depth: u32,
     max_depth: u32,
+    depth_cut: DepthCut,
     exploration: f64,
     retries: bool,
     limit: Option<Seconds>,
@@ -86,6 +87,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             cursor: 0,
             depth: 0,
             max_depth,
+            depth_cut: DepthCut::AnyStep,
             exploration,
             retries,
             limit,
@@ -143,6 +145,12 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     /// The same search, keying command outcomes by `keys`.
     pub fn with_outcome_keys(mut self, keys: OutcomeKeys) -> Self {
         self.outcome_keys = keys;
+        self
+    }
+
+    /// The same search, cutting at the depth limit where `cut` says.
+    pub fn with_depth_cut(mut self, cut: DepthCut) -> Self {
+        self.depth_cut = cut;
         self
     }
 
@@ -241,13 +249,27 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         }
     }
 
-    fn deeper(&mut self) -> Result<(), AbortKind> {
+    /// Count a step (a choice when `choice`) and cut past the limit where
+    /// [`DepthCut`] says.
+    fn deeper(&mut self, choice: bool) -> Result<(), AbortKind> {
         self.depth += 1;
-        if self.depth > self.max_depth {
-            Err(AbortKind::Depth)
-        } else {
-            Ok(())
-        }
+        depth_check(self.depth, self.max_depth, self.depth_cut, choice)
+    }
+}
+
+/// Whether a step at `depth` (a choice when `choice`) is cut under `cut`
+/// with limit `max` (shared by the rollouts and the exact search).
+pub(crate) fn depth_check(
+    depth: u32,
+    max: u32,
+    cut: DepthCut,
+    choice: bool,
+) -> Result<(), AbortKind> {
+    let checks = choice || cut == DepthCut::AnyStep;
+    if checks && depth > max {
+        Err(AbortKind::Depth)
+    } else {
+        Ok(())
     }
 }
 
@@ -287,7 +309,7 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         _state: &D::State,
     ) -> Result<usize, AbortKind> {
         self.first.get_or_insert(First::Choice);
-        self.deeper()?;
+        self.deeper(true)?;
         let node = self.cursor;
         if node == 0 && self.root.is_none() {
             self.root = Some(candidates.to_vec());
@@ -346,7 +368,7 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         state: &mut D::State,
     ) -> Result<Executed, AbortKind> {
         self.first.get_or_insert(First::Command);
-        self.deeper()?;
+        self.deeper(false)?;
         let s = domain.model(command, state, &mut self.rng);
         let key = match self.outcome_keys {
             OutcomeKeys::Label => s.label,

@@ -510,6 +510,48 @@ mod tests {
         TRIAL_1_1.replacen("\n[planner]\n", &format!("\n[planner]\n{line}\n"), 1)
     }
 
+    /// `key = "value"` in trial 1.1's `[planner]`: parsed, or the parse
+    /// error's line and message.
+    fn planner_value(key: &str, value: &str) -> Result<Scenario, (usize, usize, String)> {
+        let text = with_planner_line(&format!("{key} = \"{value}\""));
+        let want = text.lines().position(|l| l.starts_with(key)).map_or(0, |i| i + 1);
+        match Scenario::parse("1.1.toml", &text) {
+            Ok(sc) => Ok(sc),
+            Err(ScenarioError::Parse { line, message, .. }) => Err((line, want, message)),
+            Err(other) => panic!("{key} = {value}: not a parse error: {other}"),
+        }
+    }
+
+    #[test]
+    fn outcome_keys_are_a_planner_setting_of_two_names() {
+        let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
+        assert_eq!(sc.planner.outcome_keys, upom::Settings::default().outcome_keys, "the default");
+        for (name, keys) in
+            [("label", upom::OutcomeKeys::Label), ("state", upom::OutcomeKeys::State)]
+        {
+            let sc = planner_value("outcome_keys", name).expect("a named key parses");
+            assert_eq!(sc.planner.outcome_keys, keys);
+        }
+        let (line, want, message) = planner_value("outcome_keys", "hash").expect_err("refused");
+        assert_eq!(line, want, "{message}");
+        assert!(message.contains("`label`") && message.contains("`state`"), "{message}");
+    }
+
+    #[test]
+    fn the_depth_cut_is_a_planner_setting_of_two_names() {
+        let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
+        assert_eq!(sc.planner.depth_cut, upom::DepthCut::AnyStep, "today's rule by default");
+        for (name, cut) in
+            [("any_step", upom::DepthCut::AnyStep), ("task_entry", upom::DepthCut::TaskEntry)]
+        {
+            let sc = planner_value("depth_cut", name).expect("a named cut parses");
+            assert_eq!(sc.planner.depth_cut, cut);
+        }
+        let (line, want, message) = planner_value("depth_cut", "tasks").expect_err("refused");
+        assert_eq!(line, want, "{message}");
+        assert!(message.contains("`any_step`") && message.contains("`task_entry`"), "{message}");
+    }
+
     #[test]
     fn the_ucb_rule_is_raw_unless_the_file_names_another() {
         let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
