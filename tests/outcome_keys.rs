@@ -1,7 +1,8 @@
 //! What keys a command's sampled outcomes in UPOM's tree: the outcome label
-//! (the reference, the default) merges every outcome under one label into
-//! one node, whatever state it left; keying by the resulting state too
-//! keeps outcomes of different value apart.
+//! alone merges every outcome under one label into one node, whatever
+//! state it left; keying by the resulting state too (as the reference's
+//! UPOM does, `FindAmongChildren(nextState)`) keeps outcomes of different
+//! value apart.
 //!
 //! The domain: `Go` samples a value `x` into the state (always labelled
 //! `OK`), then `Cash` earns `x`. Under one label, the planner's tree holds

@@ -500,6 +500,44 @@ fn the_depth_cut_adds_the_heuristic_of_the_task_where_it_happens() {
     }
 }
 
+/// `s` with `depth_cut` set by its name in settings files (as a scenario's
+/// `[planner] depth_cut` reads it).
+fn with_depth_cut(s: Settings, cut: &str) -> Settings {
+    let mut v = serde_json::to_value(&s).expect("settings serialise");
+    v["depth_cut"] = serde_json::Value::String(cut.into());
+    serde_json::from_value(v).expect("depth_cut is a setting")
+}
+
+#[test]
+fn under_task_entry_only_entering_a_task_is_cut_as_in_the_reference() {
+    let d = bench();
+    // Commands count, but only a choice checks the count: at depth 7 the
+    // Step inside Walk(3) (step 8) runs, and the choice for Walk(4) (step
+    // 9) is cut: 4 rewards + h(Walk(4), 4 steps) = 4 + 1000 + 40 + 4, where
+    // any_step cuts at the Step (1036, the test above).
+    for depth in [7u32, 8] {
+        let s = with_depth_cut(Settings { depth, ..recorded(settings(20, 3)) }, "task_entry");
+        let a = run(&d, &reward_sum(), &fresh(Task::Walk(0)), &s);
+        for r in &a.records {
+            assert_eq!(r.end, RolloutEnd::DepthCut, "depth {depth}");
+            assert!(close(r.utility, 1048.0, 1e-12), "depth {depth}: utility {}", r.utility);
+        }
+    }
+    let any = with_depth_cut(Settings { depth: 7, ..recorded(settings(20, 3)) }, "any_step");
+    assert_eq!(
+        any,
+        Settings { depth: 7, ..recorded(settings(20, 3)) },
+        "today's rule, the default"
+    );
+    // A body that only runs commands is never cut under task entry: the
+    // step budget stops it (a failure), where any_step cuts it.
+    let s = Settings { depth: 4, step_budget: 200, ..recorded(settings(10, 1)) };
+    for (cut, end) in [("any_step", RolloutEnd::DepthCut), ("task_entry", RolloutEnd::StepBudget)] {
+        let a = run(&d, &reward_sum(), &fresh(Task::Stubborn), &with_depth_cut(s.clone(), cut));
+        assert!(a.records.iter().all(|r| r.end == end), "{cut}: {:?}", a.records[0].end);
+    }
+}
+
 fn walk_prefix(d: &Bench, levels: u32) -> Decision<Bench> {
     let mut record = Record::new(Task::Walk(0), State::default());
     let mut state = State::default();

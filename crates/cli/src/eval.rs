@@ -86,6 +86,15 @@ struct RunFlags {
     /// sets another constant, e.g. raw:2,raw:15 [default: raw].
     #[arg(long, value_delimiter = ',', value_name = "RULE[:C]")]
     ucb: Vec<String>,
+    /// What keys a command's outcomes in UPOM's tree, for every generated
+    /// scenario: label (the model's outcome label) or state (the label and
+    /// the resulting state, as the reference) [default: the planner's].
+    #[arg(long, value_name = "KEYS")]
+    outcome_keys: Option<String>,
+    /// Where UPOM's depth limit cuts, for every generated scenario:
+    /// any_step or task_entry (the reference) [default: the planner's].
+    #[arg(long, value_name = "CUT")]
+    depth_cut: Option<String>,
     /// Parallel runs [default: the cores].
     #[arg(long)]
     jobs: Option<usize>,
@@ -185,8 +194,20 @@ fn plan(f: &RunFlags) -> Result<Plan> {
             }
         }
     }
-    let generator = mobipick::generate::GeneratorSettings::default();
+    let mut generator = mobipick::generate::GeneratorSettings::default();
+    if let Some(keys) = &f.outcome_keys {
+        generator.planner.outcome_keys = named("--outcome-keys", keys)?;
+    }
+    if let Some(cut) = &f.depth_cut {
+        generator.planner.depth_cut = named("--depth-cut", cut)?;
+    }
     Plan::new(f.seed, scenarios, seeds as usize, &arms, generator).map_err(classify)
+}
+
+/// A planner setting named as in scenario files (`state`, `task_entry`).
+fn named<T: serde::de::DeserializeOwned>(flag: &str, name: &str) -> Result<T> {
+    serde_json::from_value(serde_json::Value::String(name.to_string()))
+        .map_err(|e| BadInput(format!("{flag}: {e}")).into())
 }
 
 fn evaluate(f: &RunFlags) -> Result<()> {

@@ -155,12 +155,12 @@ pub trait Domain: Send + Sync + Sized + 'static {
 /// A discrete outcome label for a sampled command, so that the planner can
 /// share statistics between rollouts whose sampled values are continuous.
 ///
-/// The planner's tree keys a command's children by it (by default,
-/// `upom::OutcomeKeys::Label`): every outcome sampled under one label
-/// shares a node, whatever state it left, so two outcomes of different
-/// value under one label are merged into one mean. Give the outcomes that
-/// matter labels of their own, or plan with `upom::OutcomeKeys::State`,
-/// which keys by the resulting state too.
+/// Under `upom::OutcomeKeys::Label` the planner's tree keys a command's
+/// children by it alone: every outcome sampled under one label shares a
+/// node, whatever state it left, so two outcomes of different value under
+/// one label are merged into one mean. Give the outcomes that matter labels
+/// of their own, or plan with `upom::OutcomeKeys::State`, which keys by the
+/// resulting state too (as the reference's UPOM does: it knows no labels).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct Label(pub u32);

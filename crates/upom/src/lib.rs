@@ -9,9 +9,12 @@
 //! Faithful to the reference implementation: untried children first,
 //! uniformly at random; then UCB1 `Q + C sqrt(ln N / n)` with C = 2; Q the
 //! running mean of whole-rollout utilities at every task node on the path;
-//! statistics keyed by tree path (instances at task nodes, outcome labels at
-//! command nodes); a depth limit from the decision point with a per-task
-//! heuristic at the cut-off. [`Settings::ucb`] can instead normalise Q by
+//! statistics keyed by tree path (instances at task nodes; at command nodes
+//! the outcome's label, or, with [`OutcomeKeys::State`], its label and the
+//! state it left, as the reference keys them); a depth limit from the
+//! decision point with a per-task heuristic at the cut-off, checked at every
+//! step or, with [`DepthCut::TaskEntry`], only on entering a task, as the
+//! reference does. [`Settings::ucb`] can instead normalise Q by
 //! the range of utilities seen ([`Ucb::Normalised`]), so that the
 //! exploration constant needs no tuning to a domain's utility scale.
 //!

@@ -98,16 +98,18 @@ impl Ucb {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum OutcomeKeys {
-    /// The model's outcome label (the reference): every outcome sampled
-    /// under one label shares a node and its statistics, whatever state it
-    /// left; two outcomes of different value under one label are merged.
+    /// The model's outcome label alone: every outcome sampled under one
+    /// label shares a node and its statistics, whatever state it left; two
+    /// outcomes of different value under one label are merged.
     #[default]
     Label,
-    /// The label and the resulting state (a hash of its serialised form):
-    /// outcomes that leave different states get nodes of their own. For
-    /// models that sample continuous values, whose states rarely repeat,
-    /// the tree then grows by a node per such outcome; serialising each
-    /// sampled state costs time.
+    /// The label and the resulting state (a hash of its serialised form),
+    /// as the reference keys them (its UPOM finds a command's child by the
+    /// state the command left, `FindAmongChildren(nextState)`): outcomes
+    /// that leave different states get nodes of their own. For models that
+    /// sample continuous values, whose states rarely repeat, the tree then
+    /// grows by a node per such outcome; serialising each sampled state
+    /// costs time.
     State,
 }
 
