@@ -9,7 +9,7 @@
 //! one child below `Go` whatever `x` was drawn; keyed by state, one per
 //! distinct `x`.
 
-use opmodel::{Context, Decay, Domain, Method, Rng, Sampled, Seconds, Utility};
+use opmodel::{Context, Decay, Domain, Label, Method, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
 use upom::{plan, Decision, OutcomeKeys, Settings};
 
@@ -34,6 +34,9 @@ enum Cmd {
 enum Draw {
     /// 1 or 5, even odds: two outcomes of different value.
     TwoValues,
+    /// The same, each outcome labelled by the value it drew (as Mobipick's
+    /// perceptions are labelled by what they found).
+    TwoValuesLabelled,
     /// Uniform in 0..10: a continuous value.
     Continuous,
 }
@@ -70,10 +73,13 @@ impl Domain for Lottery {
     fn model(&self, c: &Cmd, s: &mut State, rng: &mut Rng) -> Sampled {
         if *c == Cmd::Go {
             s.x = match self.draw {
-                Draw::TwoValues if rng.chance(0.5) => 1.0,
-                Draw::TwoValues => 5.0,
+                Draw::TwoValues | Draw::TwoValuesLabelled if rng.chance(0.5) => 1.0,
+                Draw::TwoValues | Draw::TwoValuesLabelled => 5.0,
                 Draw::Continuous => rng.uniform(0.0, 10.0),
             };
+            if matches!(self.draw, Draw::TwoValuesLabelled) {
+                return Sampled::success(1.0).labelled(Label(2 + s.x as u32));
+            }
         }
         Sampled::success(1.0)
     }
@@ -112,6 +118,14 @@ fn label_keys_merge_outcomes_of_different_value_and_state_keys_do_not() {
     assert_eq!(state, label + 2 * 2, "label {label}, state {state}");
     // More rollouts add nothing: two values, two nodes each.
     assert_eq!(nodes(Draw::TwoValues, OutcomeKeys::State, 2000), state);
+}
+
+#[test]
+fn labels_that_say_what_was_drawn_keep_the_outcomes_apart_under_label_keys() {
+    // Labelled by the value drawn, label keys branch as state keys do.
+    let state = nodes(Draw::TwoValues, OutcomeKeys::State, 200);
+    assert_eq!(nodes(Draw::TwoValuesLabelled, OutcomeKeys::Label, 200), state);
+    assert_eq!(nodes(Draw::TwoValuesLabelled, OutcomeKeys::State, 200), state);
 }
 
 #[test]

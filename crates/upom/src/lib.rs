@@ -38,6 +38,7 @@ mod plan;
 mod pool;
 mod settings;
 mod sim;
+mod statehash;
 mod tree;
 
 pub use decision::{json_path_at, Decision, MAX_DECISION_BYTES};

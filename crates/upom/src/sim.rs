@@ -56,8 +56,9 @@ fn state_key<S: serde::Serialize>(label: Label, state: &S) -> Label {
     let mut h = opmodel::fxhash::FxHasher::default();
     h.write_u32(label.0);
     // A state that cannot be serialised keys by its label alone.
-    if let Ok(bytes) = serde_json::to_vec(state) {
-        h.write(&bytes);
+    let mut whole = h.clone();
+    if crate::statehash::hash_of(state, &mut whole).is_some() {
+        h = whole;
     }
     let x = h.finish();
     Label(((x ^ (x >> 32)) as u32) & 0x7FFF_FFFF)
