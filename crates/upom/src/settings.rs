@@ -101,15 +101,17 @@ pub enum OutcomeKeys {
     /// The model's outcome label alone: every outcome sampled under one
     /// label shares a node and its statistics, whatever state it left; two
     /// outcomes of different value under one label are merged.
-    #[default]
     Label,
     /// The label and the resulting state (a hash of its serialised form),
     /// as the reference keys them (its UPOM finds a command's child by the
     /// state the command left, `FindAmongChildren(nextState)`): outcomes
     /// that leave different states get nodes of their own. For models that
     /// sample continuous values, whose states rarely repeat, the tree then
-    /// grows by a node per such outcome; serialising each sampled state
-    /// costs time.
+    /// grows by a node per such outcome; hashing each sampled state costs
+    /// time. The default: on Mobipick it planned as well as labels (within
+    /// the intervals, EVALUATION.md "Outcome keys and depth"), and it is
+    /// the reference's.
+    #[default]
     State,
 }
 
@@ -158,7 +160,7 @@ impl Default for Settings {
             record_rollouts: false,
             max_tree_nodes: 4_000_000,
             expansion: Expansion::All,
-            outcome_keys: OutcomeKeys::Label,
+            outcome_keys: OutcomeKeys::State,
             ucb: Ucb::Raw,
         }
     }

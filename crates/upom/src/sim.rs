@@ -56,7 +56,7 @@ fn state_key<S: serde::Serialize>(label: Label, state: &S) -> Label {
     let mut h = opmodel::fxhash::FxHasher::default();
     h.write_u32(label.0);
     // A state that cannot be serialised keys by its label alone.
-    let mut whole = h.clone();
+    let mut whole = h;
     if crate::statehash::hash_of(state, &mut whole).is_some() {
         h = whole;
     }

@@ -73,6 +73,16 @@ const SEQ: u8 = 3;
 const MAP: u8 = 4;
 const VARIANT: u8 = 5;
 
+/// Integers go into the hasher as they are.
+macro_rules! numbers {
+    ($($method:ident($t:ty) $write:ident),*) => {$(
+        fn $method(self, v: $t) -> Result<(), Failed> {
+            self.0.$write(v);
+            Ok(())
+        }
+    )*};
+}
+
 impl<'h, H: Hasher> ser::Serializer for Feed<'h, H> {
     type Ok = ();
     type Error = Failed;
@@ -88,38 +98,16 @@ impl<'h, H: Hasher> ser::Serializer for Feed<'h, H> {
         self.0.write_u8(v as u8);
         Ok(())
     }
-    fn serialize_i8(self, v: i8) -> Result<(), Failed> {
-        self.0.write_i8(v);
-        Ok(())
-    }
-    fn serialize_i16(self, v: i16) -> Result<(), Failed> {
-        self.0.write_i16(v);
-        Ok(())
-    }
-    fn serialize_i32(self, v: i32) -> Result<(), Failed> {
-        self.0.write_i32(v);
-        Ok(())
-    }
-    fn serialize_i64(self, v: i64) -> Result<(), Failed> {
-        self.0.write_i64(v);
-        Ok(())
-    }
-    fn serialize_u8(self, v: u8) -> Result<(), Failed> {
-        self.0.write_u8(v);
-        Ok(())
-    }
-    fn serialize_u16(self, v: u16) -> Result<(), Failed> {
-        self.0.write_u16(v);
-        Ok(())
-    }
-    fn serialize_u32(self, v: u32) -> Result<(), Failed> {
-        self.0.write_u32(v);
-        Ok(())
-    }
-    fn serialize_u64(self, v: u64) -> Result<(), Failed> {
-        self.0.write_u64(v);
-        Ok(())
-    }
+    numbers!(
+        serialize_i8(i8) write_i8,
+        serialize_i16(i16) write_i16,
+        serialize_i32(i32) write_i32,
+        serialize_i64(i64) write_i64,
+        serialize_u8(u8) write_u8,
+        serialize_u16(u16) write_u16,
+        serialize_u32(u32) write_u32,
+        serialize_u64(u64) write_u64
+    );
     fn serialize_f32(self, v: f32) -> Result<(), Failed> {
         self.0.write_u32(v.to_bits());
         Ok(())
@@ -226,49 +214,57 @@ impl<'h, H: Hasher> ser::Serializer for Feed<'h, H> {
     }
 }
 
-impl<H: Hasher> ser::SerializeSeq for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
+/// The compounds written element by element, each under its trait's name
+/// for the element call.
+macro_rules! elements {
+    ($($tr:ident :: $method:ident),*) => {$(
+        impl<H: Hasher> ser::$tr for Compound<'_, H> {
+            type Ok = ();
+            type Error = Failed;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
+                self.element(value)
+            }
+            fn end(self) -> Result<(), Failed> {
+                Compound::end(self)
+            }
+        }
+    )*};
 }
 
-impl<H: Hasher> ser::SerializeTuple for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
+elements!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
+
+/// The compounds of named fields: the names are the type's, not the value's.
+macro_rules! fields {
+    ($($tr:ident),*) => {$(
+        impl<H: Hasher> ser::$tr for Compound<'_, H> {
+            type Ok = ();
+            type Error = Failed;
+            fn serialize_field<T: Serialize + ?Sized>(
+                &mut self,
+                _key: &'static str,
+                value: &T,
+            ) -> Result<(), Failed> {
+                self.element(value)
+            }
+            fn skip_field(&mut self, _key: &'static str) -> Result<(), Failed> {
+                // A skipped field counts as a field written as nothing.
+                self.n += 1;
+                self.h.write_u8(NONE);
+                Ok(())
+            }
+            fn end(self) -> Result<(), Failed> {
+                Compound::end(self)
+            }
+        }
+    )*};
 }
 
-impl<H: Hasher> ser::SerializeTupleStruct for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl<H: Hasher> ser::SerializeTupleVariant for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
+fields!(SerializeStruct, SerializeStructVariant);
 
 impl<H: Hasher> ser::SerializeMap for Compound<'_, H> {
     type Ok = ();
@@ -278,42 +274,6 @@ impl<H: Hasher> ser::SerializeMap for Compound<'_, H> {
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
         value.serialize(Feed(&mut *self.h))
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl<H: Hasher> ser::SerializeStruct for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        _key: &'static str,
-        value: &T,
-    ) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn skip_field(&mut self, _key: &'static str) -> Result<(), Failed> {
-        // A skipped field counts as a field written as nothing.
-        self.n += 1;
-        self.h.write_u8(NONE);
-        Ok(())
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl<H: Hasher> ser::SerializeStructVariant for Compound<'_, H> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        _key: &'static str,
-        value: &T,
-    ) -> Result<(), Failed> {
-        self.element(value)
     }
     fn end(self) -> Result<(), Failed> {
         Compound::end(self)

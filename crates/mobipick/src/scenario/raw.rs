@@ -522,34 +522,35 @@ mod tests {
         }
     }
 
-    #[test]
-    fn outcome_keys_are_a_planner_setting_of_two_names() {
-        let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
-        assert_eq!(sc.planner.outcome_keys, upom::Settings::default().outcome_keys, "the default");
-        for (name, keys) in
-            [("label", upom::OutcomeKeys::Label), ("state", upom::OutcomeKeys::State)]
-        {
-            let sc = planner_value("outcome_keys", name).expect("a named key parses");
-            assert_eq!(sc.planner.outcome_keys, keys);
+    /// `[planner] key` takes each of `named` to its value (read back by
+    /// `get`), and refuses `bad` on its line naming the accepted names.
+    fn two_names<T: PartialEq + std::fmt::Debug>(
+        key: &str,
+        named: [(&str, T); 2],
+        bad: &str,
+        get: impl Fn(&Scenario) -> T,
+    ) {
+        for (name, want) in named.iter() {
+            let sc = planner_value(key, name).expect("a named value parses");
+            assert_eq!(&get(&sc), want, "{key} = {name}");
         }
-        let (line, want, message) = planner_value("outcome_keys", "hash").expect_err("refused");
+        let (line, want, message) = planner_value(key, bad).expect_err("refused");
         assert_eq!(line, want, "{message}");
-        assert!(message.contains("`label`") && message.contains("`state`"), "{message}");
+        for (name, _) in named {
+            assert!(message.contains(&format!("`{name}`")), "{message}");
+        }
     }
 
     #[test]
-    fn the_depth_cut_is_a_planner_setting_of_two_names() {
+    fn outcome_keys_and_the_depth_cut_are_planner_settings_of_two_names() {
         let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
+        assert_eq!(sc.planner.outcome_keys, upom::Settings::default().outcome_keys, "the default");
         assert_eq!(sc.planner.depth_cut, upom::DepthCut::AnyStep, "today's rule by default");
-        for (name, cut) in
-            [("any_step", upom::DepthCut::AnyStep), ("task_entry", upom::DepthCut::TaskEntry)]
-        {
-            let sc = planner_value("depth_cut", name).expect("a named cut parses");
-            assert_eq!(sc.planner.depth_cut, cut);
-        }
-        let (line, want, message) = planner_value("depth_cut", "tasks").expect_err("refused");
-        assert_eq!(line, want, "{message}");
-        assert!(message.contains("`any_step`") && message.contains("`task_entry`"), "{message}");
+        let keys = [("label", upom::OutcomeKeys::Label), ("state", upom::OutcomeKeys::State)];
+        two_names("outcome_keys", keys, "hash", |sc| sc.planner.outcome_keys);
+        let cuts =
+            [("any_step", upom::DepthCut::AnyStep), ("task_entry", upom::DepthCut::TaskEntry)];
+        two_names("depth_cut", cuts, "tasks", |sc| sc.planner.depth_cut);
     }
 
     #[test]
