@@ -75,6 +75,29 @@ fn an_io_error_keeps_its_path_and_says_its_cause_once() {
 }
 
 #[test]
+fn check_accepts_the_planner_settings_named_in_a_scenario_and_refuses_other_names() {
+    let text = std::fs::read_to_string(root().join("scenarios/1.1-box-used.toml")).expect("1.1");
+    let with = |line: &str, name: &str| {
+        let path = temp(name);
+        std::fs::write(&path, text.replacen("\n[planner]\n", &format!("\n[planner]\n{line}\n"), 1))
+            .expect("write");
+        path
+    };
+    for line in
+        [r#"outcome_keys = "label""#, r#"outcome_keys = "state""#, r#"depth_cut = "task_entry""#]
+    {
+        let path = with(line, "planner-ok.toml");
+        let (code, out, err) = rae(&["check", path.to_str().expect("utf-8")]);
+        assert_eq!(code, 0, "{line}: {err}");
+        assert!(out.contains("valid"), "{line}: {out}");
+    }
+    let path = with(r#"outcome_keys = "hash""#, "planner-bad.toml");
+    let (code, _, err) = rae(&["check", path.to_str().expect("utf-8")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("planner.outcome_keys") && err.contains("`state`"), "{err}");
+}
+
+#[test]
 fn a_byte_order_mark_is_accepted() {
     let text = std::fs::read(root().join("scenarios/1.1-box-used.toml")).expect("1.1");
     let path = temp("bom.toml");
