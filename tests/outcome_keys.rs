@@ -1,14 +1,15 @@
 //! What keys a command's sampled outcomes in UPOM's tree: the outcome label
-//! (the reference, the default) merges every outcome under one label into
-//! one node, whatever state it left; keying by the resulting state too
-//! keeps outcomes of different value apart.
+//! alone merges every outcome under one label into one node, whatever
+//! state it left; keying by the resulting state too (as the reference's
+//! UPOM does, `FindAmongChildren(nextState)`) keeps outcomes of different
+//! value apart.
 //!
 //! The domain: `Go` samples a value `x` into the state (always labelled
 //! `OK`), then `Cash` earns `x`. Under one label, the planner's tree holds
 //! one child below `Go` whatever `x` was drawn; keyed by state, one per
 //! distinct `x`.
 
-use opmodel::{Context, Decay, Domain, Method, Rng, Sampled, Seconds, Utility};
+use opmodel::{Context, Decay, Domain, Label, Method, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
 use upom::{plan, Decision, OutcomeKeys, Settings};
 
@@ -33,6 +34,9 @@ enum Cmd {
 enum Draw {
     /// 1 or 5, even odds: two outcomes of different value.
     TwoValues,
+    /// The same, each outcome labelled by the value it drew (as Mobipick's
+    /// perceptions are labelled by what they found).
+    TwoValuesLabelled,
     /// Uniform in 0..10: a continuous value.
     Continuous,
 }
@@ -69,10 +73,13 @@ impl Domain for Lottery {
     fn model(&self, c: &Cmd, s: &mut State, rng: &mut Rng) -> Sampled {
         if *c == Cmd::Go {
             s.x = match self.draw {
-                Draw::TwoValues if rng.chance(0.5) => 1.0,
-                Draw::TwoValues => 5.0,
+                Draw::TwoValues | Draw::TwoValuesLabelled if rng.chance(0.5) => 1.0,
+                Draw::TwoValues | Draw::TwoValuesLabelled => 5.0,
                 Draw::Continuous => rng.uniform(0.0, 10.0),
             };
+            if matches!(self.draw, Draw::TwoValuesLabelled) {
+                return Sampled::success(1.0).labelled(Label(2 + s.x as u32));
+            }
         }
         Sampled::success(1.0)
     }
@@ -114,6 +121,14 @@ fn label_keys_merge_outcomes_of_different_value_and_state_keys_do_not() {
 }
 
 #[test]
+fn labels_that_say_what_was_drawn_keep_the_outcomes_apart_under_label_keys() {
+    // Labelled by the value drawn, label keys branch as state keys do.
+    let state = nodes(Draw::TwoValues, OutcomeKeys::State, 200);
+    assert_eq!(nodes(Draw::TwoValuesLabelled, OutcomeKeys::Label, 200), state);
+    assert_eq!(nodes(Draw::TwoValuesLabelled, OutcomeKeys::State, 200), state);
+}
+
+#[test]
 fn a_continuous_value_grows_the_tree_only_under_state_keys() {
     let label = [200, 2000].map(|n| nodes(Draw::Continuous, OutcomeKeys::Label, n));
     assert_eq!(label[0], label[1], "one outcome node per candidate, however many rollouts");
@@ -122,10 +137,10 @@ fn a_continuous_value_grows_the_tree_only_under_state_keys() {
 }
 
 #[test]
-fn the_setting_reads_from_files_and_defaults_to_labels() {
-    assert_eq!(Settings::default().outcome_keys, OutcomeKeys::Label);
-    let s: Settings = serde_json::from_str(r#"{"outcome_keys": "state"}"#).expect("parses");
-    assert_eq!(s.outcome_keys, OutcomeKeys::State);
+fn the_setting_reads_from_files_and_defaults_to_the_references_state_keys() {
+    assert_eq!(Settings::default().outcome_keys, OutcomeKeys::State);
+    let s: Settings = serde_json::from_str(r#"{"outcome_keys": "label"}"#).expect("parses");
+    assert_eq!(s.outcome_keys, OutcomeKeys::Label);
     let bad = serde_json::from_str::<Settings>(r#"{"outcome_keys": "hash"}"#);
     assert!(bad.expect_err("refused").to_string().contains("hash"));
 }

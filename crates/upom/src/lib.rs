@@ -9,9 +9,12 @@
 //! Faithful to the reference implementation: untried children first,
 //! uniformly at random; then UCB1 `Q + C sqrt(ln N / n)` with C = 2; Q the
 //! running mean of whole-rollout utilities at every task node on the path;
-//! statistics keyed by tree path (instances at task nodes, outcome labels at
-//! command nodes); a depth limit from the decision point with a per-task
-//! heuristic at the cut-off. [`Settings::ucb`] can instead normalise Q by
+//! statistics keyed by tree path (instances at task nodes; at command nodes
+//! the outcome's label, or, with [`OutcomeKeys::State`], its label and the
+//! state it left, as the reference keys them); a depth limit from the
+//! decision point with a per-task heuristic at the cut-off, checked at every
+//! step or, with [`DepthCut::TaskEntry`], only on entering a task, as the
+//! reference does. [`Settings::ucb`] can instead normalise Q by
 //! the range of utilities seen ([`Ucb::Normalised`]), so that the
 //! exploration constant needs no tuning to a domain's utility scale.
 //!
@@ -35,6 +38,7 @@ mod plan;
 mod pool;
 mod settings;
 mod sim;
+mod statehash;
 mod tree;
 
 pub use decision::{json_path_at, Decision, MAX_DECISION_BYTES};
@@ -43,7 +47,7 @@ pub use plan::{
 };
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
 pub use settings::{
-    Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
+    DepthCut, Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
     NORMALISED_EXPLORATION,
 };
 pub use sim::{ucb, ucb_normalised};

@@ -536,6 +536,49 @@ mod tests {
         TRIAL_1_1.replacen("\n[planner]\n", &format!("\n[planner]\n{line}\n"), 1)
     }
 
+    /// `key = "value"` in trial 1.1's `[planner]`: parsed, or the parse
+    /// error's line and message.
+    fn planner_value(key: &str, value: &str) -> Result<Scenario, (usize, usize, String)> {
+        let text = with_planner_line(&format!("{key} = \"{value}\""));
+        let want = text.lines().position(|l| l.starts_with(key)).map_or(0, |i| i + 1);
+        match Scenario::parse("1.1.toml", &text) {
+            Ok(sc) => Ok(sc),
+            Err(ScenarioError::Parse { line, message, .. }) => Err((line, want, message)),
+            Err(other) => panic!("{key} = {value}: not a parse error: {other}"),
+        }
+    }
+
+    /// `[planner] key` takes each of `named` to its value (read back by
+    /// `get`), and refuses `bad` on its line naming the accepted names.
+    fn two_names<T: PartialEq + std::fmt::Debug>(
+        key: &str,
+        named: [(&str, T); 2],
+        bad: &str,
+        get: impl Fn(&Scenario) -> T,
+    ) {
+        for (name, want) in named.iter() {
+            let sc = planner_value(key, name).expect("a named value parses");
+            assert_eq!(&get(&sc), want, "{key} = {name}");
+        }
+        let (line, want, message) = planner_value(key, bad).expect_err("refused");
+        assert_eq!(line, want, "{message}");
+        for (name, _) in named {
+            assert!(message.contains(&format!("`{name}`")), "{message}");
+        }
+    }
+
+    #[test]
+    fn outcome_keys_and_the_depth_cut_are_planner_settings_of_two_names() {
+        let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
+        assert_eq!(sc.planner.outcome_keys, upom::Settings::default().outcome_keys, "the default");
+        assert_eq!(sc.planner.depth_cut, upom::DepthCut::AnyStep, "today's rule by default");
+        let keys = [("label", upom::OutcomeKeys::Label), ("state", upom::OutcomeKeys::State)];
+        two_names("outcome_keys", keys, "hash", |sc| sc.planner.outcome_keys);
+        let cuts =
+            [("any_step", upom::DepthCut::AnyStep), ("task_entry", upom::DepthCut::TaskEntry)];
+        two_names("depth_cut", cuts, "tasks", |sc| sc.planner.depth_cut);
+    }
+
     #[test]
     fn the_ucb_rule_is_raw_unless_the_file_names_another() {
         let sc = Scenario::parse("1.1.toml", TRIAL_1_1).expect("the shipped trial parses");
