@@ -296,12 +296,13 @@ fn root_tasks_arrive_at_their_times_on_the_simulated_clock() {
     actor.submit(Task::Job(1));
     // Two arrivals at one time start in submission order; one from another
     // thread through the queue; one already due starts at once.
-    actor.submit_at(Task::Job(2), Seconds(20.0));
-    actor.submit_at(Task::Job(1), Seconds(20.0));
+    actor.submit_at(Task::Job(2), Seconds(20.0)).expect("a finite time");
+    actor.submit_at(Task::Job(1), Seconds(20.0)).expect("a finite time");
     let queue = actor.queue();
     std::thread::spawn(move || queue.submit_at(Task::Job(2), Seconds(4.0)))
         .join()
-        .expect("submitting thread");
+        .expect("submitting thread")
+        .expect("a finite time");
     assert_eq!(actor.pending_arrivals(), 2);
     actor.run_until_idle().expect("simulated run");
     assert_eq!(actor.pending_arrivals(), 0);

@@ -3,9 +3,13 @@
 
 mod actor_support;
 
+use actor_support::clock::{Clock, Clocked};
 use actor_support::{drive_method, ops_method, settings, Cmd, State, Task, TestDomain};
-use opmodel::Seconds;
-use rae::{Actor, ChannelPlatform, Mode, Platform, Problem, RobotLink, Status};
+use opmodel::{Sampled, Seconds};
+use rae::{
+    Actor, ActorSettings, ChannelPlatform, Mode, Platform, Problem, RobotLink, Status, TaskQueue,
+};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 /// A robot on the far end of a channel: `Op(n)` answers after `n` × 10 ms,
@@ -36,36 +40,122 @@ fn domain() -> TestDomain {
     ])
 }
 
-/// When Job(1)'s command (50 ms) ended, as the actor booked it, relative
-/// to the start of Go's planner call (400 ms of planning).
+/// Go plans among three routes; each rollout's drive moves the platform's
+/// clock by 0.01 s (40 rollouts: 0.4 s of planning). `hook` runs at each
+/// model call with the clock, after it moved.
+fn slow_go(
+    clock: &Clock,
+    hook: impl Fn(&Clock) + Send + Sync + 'static,
+) -> (TestDomain, upom::Settings) {
+    let moved = clock.clone();
+    let d = domain().with_model(move |_, _, _| {
+        moved.advance(0.01);
+        hook(&moved);
+        Sampled::success(1.0)
+    });
+    (d, upom::Settings::default().with_rollouts(40))
+}
+
+/// Long enough that only a broken actor reaches it.
+const HOLD: Duration = Duration::from_secs(5);
+
+/// When Job(1)'s command (0.05 s of the clock) ended, as the actor booked
+/// it, on the clock, relative to the start of Go's planner call; and when
+/// that call ended. Beside the loop, the planner's model waits at 0.2 s
+/// until the actor has taken the status (it would wait in vain inline).
 fn job_end_during_planning(beside: bool) -> (f64, f64) {
-    let d = domain();
-    let planner =
-        upom::Settings { rollouts: None, deadline_s: Some(0.4), ..upom::Settings::default() };
+    let clock = Clock::default();
+    let (d, planner) = slow_go(&clock, move |c| {
+        if beside && c.seen().now >= 0.2 {
+            c.hold_until(HOLD, |s| s.delivered > 0);
+        }
+    });
     let mut s = settings(Mode::Plan(planner), 1);
     s.plan_beside = beside;
-    let (platform, link) = ChannelPlatform::new();
-    let robot = robot(link);
+    let platform = Clocked::new(clock.clone()).duration(Cmd::Op(5), Some(0.05));
     let mut actor = Actor::new(&d, opmodel::Utility::efficiency(), s, platform, State::default())
         .expect("valid settings");
     actor.submit(Task::Job(1));
     actor.submit(Task::Go);
-    actor.run_until_idle().expect("the channel holds");
+    actor.run_until_idle().expect("the clocked platform holds");
     let report = actor.into_report();
-    drop(robot);
     let job = report.commands.iter().find(|c| c.command == Cmd::Op(5)).expect("Job(1)'s command");
     let decision = report.decisions.iter().find(|x| x.task == Task::Go).expect("Go's decision");
-    (job.ended.expect("it ended").0 - decision.at.0, decision.planning_s)
+    let drive = report.commands.iter().find(|c| matches!(c.command, Cmd::Drive(_)));
+    let planned = drive.expect("Go drove").dispatched.0 - decision.at.0;
+    (job.ended.expect("it ended").0 - decision.at.0, planned)
 }
 
 #[test]
 fn statuses_are_adopted_while_the_planner_thinks_beside_the_loop() {
-    let (ended, planning) = job_end_during_planning(true);
-    assert!(planning >= 0.35, "the planner thought {planning} s");
-    assert!(ended < 0.25, "beside the loop, Job(1)'s end is booked when it comes: {ended} s after");
+    let (ended, planned) = job_end_during_planning(true);
+    assert!(planned >= 0.4 - 1e-9, "the planner thought {planned} s of the clock");
+    assert!(ended < 0.2 + 1e-9, "beside the loop, Job(1)'s end is booked when it comes: {ended} s");
     // Without it, the same end waits for the planner: the test can tell.
-    let (ended, _) = job_end_during_planning(false);
-    assert!(ended >= 0.35, "inline planning books it only after the call: {ended} s");
+    let (ended, planned) = job_end_during_planning(false);
+    assert!(ended >= planned - 1e-9, "inline planning books it only after the call: {ended} s");
+}
+
+#[test]
+fn timeouts_cancels_and_pauses_are_served_while_the_planner_thinks_beside_the_loop() {
+    // Job(3)'s Op(99) never answers; the operator acts through the queue at
+    // 0.1 s of the clock, and the planner's model waits (from `hold_at` on)
+    // until the actor has cancelled Op(99) on the platform.
+    let run = |timeout: Option<f64>, hold_at: f64, operator: fn(&TaskQueue<TestDomain>)| {
+        let clock = Clock::default();
+        let queue: Arc<Mutex<Option<TaskQueue<TestDomain>>>> = Arc::default();
+        let q = queue.clone();
+        let (d, planner) = slow_go(&clock, move |c| {
+            if c.seen().now >= 0.1 {
+                if let Some(q) = q.lock().expect("queue slot").take() {
+                    operator(&q);
+                }
+            }
+            if c.seen().now >= hold_at {
+                c.hold_until(HOLD, |s| s.cancelled > 0);
+            }
+        });
+        let d = match timeout {
+            Some(t) => d.with_timeout(Cmd::Op(99), t),
+            None => d,
+        };
+        let s = ActorSettings { plan_beside: true, ..settings(Mode::Plan(planner), 1) };
+        let platform = Clocked::new(clock.clone()).duration(Cmd::Op(99), None);
+        let mut actor =
+            Actor::new(&d, opmodel::Utility::efficiency(), s, platform, State::default())
+                .expect("valid settings");
+        *queue.lock().expect("queue slot") = Some(actor.queue());
+        actor.submit(Task::Job(3));
+        actor.submit(Task::Go);
+        actor.run_until_idle().expect("the clocked platform holds");
+        let paused = actor.paused();
+        actor.set_paused(false);
+        let dispatched_while_paused = actor.report().commands.len();
+        actor.run_until_idle().expect("the clocked platform holds");
+        (actor.into_report(), paused, dispatched_while_paused)
+    };
+    let planned_at = |r: &rae::RunReport<TestDomain>| {
+        let drive = r.commands.iter().find(|c| matches!(c.command, Cmd::Drive(_)));
+        drive.expect("Go drove").dispatched.0
+    };
+    // A timeout of 0.05 s fires at its deadline, not when the planner returns.
+    let (r, _, _) = run(Some(0.05), 0.05, |_| {});
+    let wait = r.commands.iter().find(|c| c.command == Cmd::Op(99)).expect("Op(99)");
+    let ended = wait.ended.expect("timed out").0;
+    // Within one model step (0.01 s of the clock) of its deadline.
+    assert!(wait.timed_out && (0.05..0.07).contains(&ended), "timed out at {ended} s");
+    assert!(planned_at(&r) >= 0.4 - 1e-9, "while the planner thought");
+    // An operator's cancel, sent while the planner thinks, is served then.
+    let (r, _, _) = run(None, 0.1, |q| assert!(q.cancel_root(0, "the operator said so")));
+    let ended = r.roots[0].ended.expect("cancelled").0;
+    assert!(ended < 0.2 + 1e-9, "root 0 was cancelled at {ended} s, before the planner returned");
+    assert!(r.problems.iter().any(|p| matches!(p, Problem::Cancelled { root: 0, .. })));
+    assert_eq!(r.roots[1].outcome, Some(Ok(())), "Go went on");
+    // A pause, sent while the planner thinks, holds Go's drive back.
+    let (r, paused, before) = run(Some(0.05), 0.05, |q| assert!(q.set_paused(true)));
+    assert!(paused, "the actor was paused when its run went idle");
+    assert_eq!(before, 1, "only Job(3)'s command went out while paused");
+    assert_eq!(r.roots[1].outcome, Some(Ok(())), "Go drove once resumed");
 }
 
 /// An actor taking the first instance, on a channel to [`robot`].

@@ -7,6 +7,8 @@
 
 #![allow(dead_code)]
 
+pub mod clock;
+
 use opmodel::{Context, Domain, Entry, Fail, Instance, Method, Outcome, Rng, Sampled, Seconds};
 use rae::{Actor, ActorSettings, CommandId, Mode, Platform, Report, RunReport, SimPlatform, World};
 use serde::{Deserialize, Serialize};
@@ -78,6 +80,7 @@ pub struct TestDomain {
     rewards: Vec<(Cmd, f64)>,
     costs: Vec<(Cmd, f64)>,
     waits: Vec<(Cmd, u8)>,
+    classes: Option<fn(&Task) -> Option<u16>>,
 }
 
 impl TestDomain {
@@ -92,7 +95,14 @@ impl TestDomain {
             rewards: Vec::new(),
             costs: Vec::new(),
             waits: Vec::new(),
+            classes: None,
         }
+    }
+
+    /// The domain's `task_class` (none by default).
+    pub fn with_task_class(mut self, class: fn(&Task) -> Option<u16>) -> Self {
+        self.classes = Some(class);
+        self
     }
 
     /// `command` is a wait on the belief: until the robot has reported
@@ -167,6 +177,10 @@ impl Domain for TestDomain {
     fn wait_condition(&self, command: &Cmd, state: &State) -> Option<bool> {
         let x = self.waits.iter().find(|(c, _)| c == command)?.1;
         Some(state.seen.contains(&x))
+    }
+
+    fn task_class(&self, task: &Task) -> Option<u16> {
+        self.classes.and_then(|class| class(task))
     }
 
     fn cost(&self, command: &Cmd, _ok: bool) -> Option<Seconds> {

@@ -43,6 +43,7 @@ pub fn command_entry<D: Domain>(
         cost: Seconds(cost),
         reward,
         time_after: Seconds(time_after),
+        ended_at: None,
         state_after: Arc::new(state_after),
     })
 }

@@ -155,6 +155,7 @@ fn cmd(c: Cmd, ok: bool, t: f64) -> Entry<Toy> {
         cost: Seconds(1.0),
         reward: 0.0,
         time_after: Seconds(t),
+        ended_at: None,
         state_after: Arc::new(()),
     })
 }

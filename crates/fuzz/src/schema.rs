@@ -160,7 +160,7 @@ fn entry(rest: &[Seg], is_key: bool) -> Meta {
         ("choose", "params") => variant_value(&rest[2..], is_key),
         ("command", "command") => variant_value(&rest[2..], is_key),
         ("command", "state_after") => state(&rest[2..], is_key),
-        ("command", "cost" | "time_after") => Meta::number(Meaning::Magnitude),
+        ("command", "cost" | "time_after" | "ended_at") => Meta::number(Meaning::Magnitude),
         _ => Meta::PLAIN,
     }
 }

@@ -207,6 +207,17 @@ fn check_command_record<D: Domain>(
             format!("{after} s since the root started, but the command alone took {cost} s"),
         ));
     }
+    if let Some(ended) = c.ended_at {
+        // The command ended after the body's previous resumption and no
+        // later than this one.
+        let ended = within_range("ended_at", ended.0, 0.0, MAX_SECONDS)?;
+        if ended < previous || ended > after {
+            return Err(Invalid::new(
+                "ended_at",
+                format!("{ended} s is not between the previous resumption ({previous} s) and this one ({after} s)"),
+            ));
+        }
+    }
     domain.check_state(&c.state_after).map_err(|e| e.within("state_after"))?;
     let reward = within_range("reward", c.reward, -MAX_REWARD, MAX_REWARD)?;
     // The actor books the domain's reward for the command in the state it
@@ -303,6 +314,7 @@ mod tests {
             cost: Seconds(1.0),
             reward: f64::from(c),
             time_after: Seconds(time_after),
+            ended_at: None,
             state_after: Arc::new(0.5),
         })
     }
@@ -332,7 +344,7 @@ mod tests {
         check_record(&d, &good()).expect("valid");
         check_record(&d, &Record::new(T::Root, 0.0)).expect("an empty record is valid");
         type Edit = fn(&mut Record<Toy>);
-        let broken: [(&str, Edit); 12] = [
+        let broken: [(&str, Edit); 13] = [
             ("root.Sub", |r| r.root = T::Sub(9)),
             ("start", |r| r.start = Arc::new(f64::NAN)),
             ("entries[0]", |r| r.entries[0] = Entry::Task(T::Sub(0))),
@@ -343,6 +355,11 @@ mod tests {
             ("entries[4].command.command", |r| r.entries[4] = command(5, 1.0)),
             ("entries[4].command.time_after", |r| r.entries[4] = command(2, -1.0)),
             ("entries[4].command.time_after", |r| r.entries[4] = command(2, 0.5)),
+            ("entries[4].command.ended_at", |r| {
+                if let Entry::Command(c) = &mut r.entries[4] {
+                    c.ended_at = Some(c.time_after + Seconds(1.0));
+                }
+            }),
             ("entries[4].command.reward", |r| {
                 if let Entry::Command(c) = &mut r.entries[4] {
                     c.reward = 7.0;

@@ -238,6 +238,7 @@
 mod attempts;
 pub mod check;
 pub mod context;
+pub mod cost;
 pub mod domain;
 mod enumerate;
 pub mod fxhash;
@@ -253,6 +254,7 @@ pub mod utility;
 
 pub use check::{check_instance, check_record, Invalid, MAX_SECONDS};
 pub use context::{Context, Fail, Outcome};
+pub use cost::{ActingCost, CostRule};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };

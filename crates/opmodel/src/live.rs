@@ -80,6 +80,13 @@ pub trait Live<D: Domain> {
         None
     }
 
+    /// The cost booked for `command`, which ended (`ok` or not) after
+    /// `took` seconds: `took` unless the driver books by another rule (the
+    /// planner's rollouts book by the actor's [`crate::CostRule`]).
+    fn booked_cost(&self, _domain: &D, _command: &D::Command, _ok: bool, took: Cost) -> Cost {
+        took
+    }
+
     /// Choose one of `candidates` (never empty) for `task` in `state`.
     fn choose(
         &mut self,

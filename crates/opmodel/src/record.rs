@@ -48,10 +48,25 @@ pub struct CommandRecord<D: Domain> {
     pub cost: Cost,
     /// The reward it earned.
     pub reward: f64,
-    /// Time since the root task started, when the body resumed.
+    /// Time since the root task started, when the body resumed: what the
+    /// body reads on replay ([`crate::Context::time`]).
     pub time_after: Seconds,
+    /// Time since the root task started, when the command ended, if the
+    /// body resumed later (the actor was paused, or planned for another
+    /// root task first); `None`: at `time_after`. Its reward counts at this
+    /// time ([`CommandRecord::ended`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ended_at: Option<Seconds>,
     /// The state the body resumed with.
     pub state_after: Arc<D::State>,
+}
+
+impl<D: Domain> CommandRecord<D> {
+    /// Time since the root task started, when the command ended: where its
+    /// reward is booked.
+    pub fn ended(&self) -> Seconds {
+        self.ended_at.unwrap_or(self.time_after)
+    }
 }
 
 impl<D: Domain> Record<D> {
@@ -94,6 +109,7 @@ impl<D: Domain> Clone for CommandRecord<D> {
             cost: self.cost,
             reward: self.reward,
             time_after: self.time_after,
+            ended_at: self.ended_at,
             state_after: self.state_after.clone(),
         }
     }

@@ -482,7 +482,7 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                 Entry::Command(rec) if rec.command == command => {
                     self.snapshot = Some(&rec.state_after);
                     self.time = rec.time_after;
-                    self.utility.book(&mut self.earned, rec.cost, rec.reward, rec.time_after);
+                    self.utility.book(&mut self.earned, rec.cost, rec.reward, rec.ended());
                     self.consume();
                     if rec.ok {
                         Ok(())
@@ -516,14 +516,18 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
                     0.0
                 }
             };
-        self.utility.book(&mut self.earned, executed.cost, reward, self.time);
+        // The clock moves by the time the command took; the utility counts
+        // what the driver's cost rule books for it.
+        let cost = self.live.booked_cost(domain, &command, executed.ok, executed.cost);
+        self.utility.book(&mut self.earned, cost, reward, self.time);
         if self.record_tail {
             self.tail.push(Entry::Command(CommandRecord {
                 command,
                 ok: executed.ok,
-                cost: executed.cost,
+                cost,
                 reward,
                 time_after: self.time,
+                ended_at: None,
                 state_after: Arc::new(self.state.clone()),
             }));
         }

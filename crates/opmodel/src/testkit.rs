@@ -194,27 +194,59 @@ pub fn check_domain<D: Domain>(
 
 /// Every pair of `tasks` of one class is refined by the same methods.
 fn task_classes<D: Domain>(domain: &D, tasks: &[D::Task]) -> Result<(), ContractBreak> {
-    let mut first: Vec<(u16, &D::Task)> = Vec::new();
-    for t in tasks {
-        let Some(class) = domain.task_class(t) else { continue };
-        let Some(&(_, a)) = first.iter().find(|(c, _)| *c == class) else {
-            first.push((class, t));
-            continue;
+    let mut classes = TaskClasses::new();
+    tasks.iter().try_for_each(|t| classes.check(domain, t))
+}
+
+/// The `task_class` contract, checked task by task: the first task met of
+/// each class stands for it, and every later one of that class must be
+/// refined by the same methods. The test kit checks the tasks of its runs
+/// with it; the actor (in debug builds) the tasks of a real run.
+pub struct TaskClasses<D: Domain> {
+    first: Vec<(u16, D::Task)>,
+    /// Classes already found broken (each is named once).
+    broken: Vec<u16>,
+}
+
+impl<D: Domain> Default for TaskClasses<D> {
+    fn default() -> Self {
+        TaskClasses { first: Vec::new(), broken: Vec::new() }
+    }
+}
+
+impl<D: Domain> TaskClasses<D> {
+    /// No task met yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Check `task` against the first task met of its class; a class found
+    /// broken is not checked again.
+    pub fn check(&mut self, domain: &D, task: &D::Task) -> Result<(), ContractBreak> {
+        let Some(class) = domain.task_class(task) else { return Ok(()) };
+        if self.broken.contains(&class) {
+            return Ok(());
+        }
+        let Some((_, a)) = self.first.iter().find(|(c, _)| *c == class) else {
+            self.first.push((class, task.clone()));
+            return Ok(());
         };
         for m in domain.methods() {
-            let (ra, rt) = (m.refines(a), m.refines(t));
+            let (ra, rt) = (m.refines(a), m.refines(task));
             if ra != rt {
-                let (yes, no) = if ra { (a, t) } else { (t, a) };
-                return Err(ContractBreak::TaskClass {
+                let (yes, no) = if ra { (a, task) } else { (task, a) };
+                let broke = ContractBreak::TaskClass {
                     method: m.name().to_string(),
                     class,
                     refines: format!("{yes:?}"),
                     not: format!("{no:?}"),
-                });
+                };
+                self.broken.push(class);
+                return Err(broke);
             }
         }
+        Ok(())
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -5,9 +5,10 @@ use crate::platform::{CommandId, Platform, PlatformError, Status};
 use crate::report::{
     CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport,
 };
+pub use opmodel::ActingCost;
 use opmodel::{
-    describe, AbortKind, CommandRecord, Domain, Ended, Entry, Executed, Fail, Instance, Live,
-    Outcome, Record, Rng, Runner, Seconds, Utility,
+    describe, AbortKind, CommandRecord, CostRule, Domain, Ended, Entry, Executed, Fail, Instance,
+    Live, Outcome, Record, Rng, Runner, Seconds, Utility,
 };
 use serde::{Deserialize, Serialize};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -17,6 +18,10 @@ use thiserror::Error;
 
 mod control;
 mod faults;
+mod queue;
+
+use queue::Inbox;
+pub use queue::{SubmitError, TaskQueue};
 
 /// How the actor chooses between several applicable instances.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,21 +58,10 @@ pub struct ActorSettings {
     #[serde(default)]
     pub acting_cost: ActingCost,
     /// The cost booked for a failed command instead (the reference books
-    /// 20), if set.
+    /// 20), if set. A command the robot refused did not run and costs
+    /// nothing even so (see [`CostRule`] and the actor's `fail_at_once`).
     #[serde(default)]
     pub failure_cost: Option<Seconds>,
-}
-
-/// How the actor books a command's cost.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ActingCost {
-    /// The platform's time from dispatch to answer.
-    #[default]
-    Measured,
-    /// The domain's own figure ([`opmodel::Domain::cost`]), as its model
-    /// books it; the measured time for a command it gives none for.
-    Model,
 }
 
 impl ActorSettings {
@@ -83,6 +77,12 @@ impl ActorSettings {
             failure_cost: None,
         }
     }
+
+    /// The rule the actor books command costs by; every planner call books
+    /// its rollouts by it too.
+    pub fn cost_rule(&self) -> CostRule {
+        CostRule { acting: self.acting_cost, failure: self.failure_cost }
+    }
 }
 
 /// Why the actor could not go on.
@@ -94,30 +94,6 @@ pub enum ActorError {
     /// The planner settings make no sense.
     #[error("bad planner settings: {0}")]
     Settings(String),
-}
-
-/// Submit root tasks to a running actor (cloneable, usable from any thread).
-pub struct TaskQueue<D: Domain> {
-    tx: Sender<(D::Task, Option<Seconds>)>,
-}
-
-impl<D: Domain> Clone for TaskQueue<D> {
-    fn clone(&self) -> Self {
-        TaskQueue { tx: self.tx.clone() }
-    }
-}
-
-impl<D: Domain> TaskQueue<D> {
-    /// Put a task on the queue; false if the actor is gone.
-    pub fn submit(&self, task: D::Task) -> bool {
-        self.tx.send((task, None)).is_ok()
-    }
-
-    /// Put a task on the queue to arrive at platform time `at` (at once if
-    /// that has passed); false if the actor is gone.
-    pub fn submit_at(&self, task: D::Task, at: Seconds) -> bool {
-        self.tx.send((task, Some(at))).is_ok()
-    }
 }
 
 enum StackState {
@@ -206,8 +182,8 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     platform: P,
     state: D::State,
     stacks: Vec<Stack<D>>,
-    tasks: Receiver<(D::Task, Option<Seconds>)>,
-    queue: Sender<(D::Task, Option<Seconds>)>,
+    tasks: Receiver<Inbox<D>>,
+    queue: Sender<Inbox<D>>,
     /// Root tasks to start at a platform time, in time order (ties in the
     /// order they were submitted).
     arrivals: Vec<(Seconds, D::Task)>,
@@ -216,6 +192,11 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     report: RunReport<D>,
     sink: Option<RolloutSink<'d>>,
     paused: bool,
+    /// The robot link was lost while the planner thought beside the loop:
+    /// the run ends once the decision is booked.
+    lost: Option<PlatformError>,
+    /// The tasks met so far, by class (checked in debug builds).
+    classes: opmodel::testkit::TaskClasses<D>,
 }
 
 impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
@@ -231,6 +212,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             if let Some(problem) = s.problem() {
                 return Err(ActorError::Settings(problem));
             }
+        }
+        if let Some(problem) = settings.cost_rule().problem() {
+            return Err(ActorError::Settings(problem));
         }
         let (queue, tasks) = mpsc::channel();
         let rng = Rng::stream(settings.seed, 0xAC70);
@@ -249,6 +233,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             report: RunReport::default(),
             sink: None,
             paused: false,
+            lost: None,
+            classes: opmodel::testkit::TaskClasses::new(),
         })
     }
 
@@ -257,44 +243,6 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     pub fn with_rollout_sink(mut self, sink: RolloutSink<'d>) -> Self {
         self.sink = Some(sink);
         self
-    }
-
-    /// The task queue, for submitting root tasks while the actor runs.
-    pub fn queue(&self) -> TaskQueue<D> {
-        TaskQueue { tx: self.queue.clone() }
-    }
-
-    /// Submit a root task; its index among the run's roots.
-    pub fn submit(&mut self, task: D::Task) -> usize {
-        self.start_root(task, false);
-        self.stacks.len() - 1
-    }
-
-    /// Submit a root task that arrives at platform time `at`: it starts in
-    /// the first round at or after `at` (at once if that has passed), and
-    /// the actor waits for it as for a command. Tasks due at one time start
-    /// in the order they were submitted.
-    pub fn submit_at(&mut self, task: D::Task, at: Seconds) {
-        if at.0 <= self.platform.now().0 {
-            self.start_root(task, false);
-            return;
-        }
-        let k = self.arrivals.iter().position(|(t, _)| t.0 > at.0).unwrap_or(self.arrivals.len());
-        self.arrivals.insert(k, (at, task));
-    }
-
-    /// Root tasks submitted to arrive later and not started yet.
-    pub fn pending_arrivals(&self) -> usize {
-        self.arrivals.len()
-    }
-
-    /// Start every arrival that is due.
-    fn start_arrivals(&mut self) {
-        let now = self.platform.now();
-        let due = self.arrivals.iter().take_while(|(t, _)| t.0 <= now.0).count();
-        for (_, task) in self.arrivals.drain(..due).collect::<Vec<_>>() {
-            self.start_root(task, false);
-        }
     }
 
     /// What the actor believes now.
@@ -326,7 +274,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let Some(s) = self.stacks.get(root) else { return 0.0 };
         let mut earned = opmodel::Earned::default();
         for c in s.record.commands() {
-            self.utility.book(&mut earned, c.cost, c.reward, c.time_after);
+            self.utility.book(&mut earned, c.cost, c.reward, c.ended());
         }
         self.utility.value(&earned, true)
     }
@@ -376,21 +324,24 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     }
 
     fn round(&mut self, until: Seconds) -> Result<bool, PlatformError> {
-        while let Ok((task, at)) = self.tasks.try_recv() {
-            match at {
-                Some(at) => self.submit_at(task, at),
-                None => self.start_root(task, false),
-            }
-        }
+        self.serve_queue();
         self.start_arrivals();
         self.end_waits();
         let finished = |stacks: &[Stack<D>]| {
             stacks.iter().filter(|s| matches!(s.state, StackState::Finished)).count()
         };
         let before = finished(&self.stacks);
-        for i in 0..self.stacks.len() {
-            if !self.paused && matches!(self.stacks[i].state, StackState::Runnable) {
-                self.advance(i)?;
+        // A body may make another root's wait hold: that wait ends when the
+        // body wrote, and its root goes on in this round, at this time.
+        let mut advanced = true;
+        while advanced && !self.paused {
+            advanced = false;
+            for i in 0..self.stacks.len() {
+                if !self.paused && matches!(self.stacks[i].state, StackState::Runnable) {
+                    self.advance(i)?;
+                    self.end_waits();
+                    advanced = true;
+                }
             }
         }
         // A root task ended: let a caller with a finite `until` see it now
@@ -503,7 +454,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             return;
         };
         self.adopt(observations);
-        self.resume(i, ok, false);
+        self.resume(i, ok, false, true);
     }
 
     fn time_out(&mut self) {
@@ -514,7 +465,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                     if !on_belief {
                         self.platform.cancel(id);
                     }
-                    self.resume(i, false, true);
+                    self.resume(i, false, true, true);
                 }
             }
         }
@@ -539,13 +490,15 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     fn end_waits(&mut self) {
         for i in 0..self.stacks.len() {
             if self.holds_for(i) {
-                self.resume(i, true, false);
+                self.resume(i, true, false, true);
             }
         }
     }
 
-    /// Book the end of stack `i`'s command and make it runnable again.
-    fn resume(&mut self, i: usize, ok: bool, timed_out: bool) {
+    /// Book the end of stack `i`'s command and make it runnable again; a
+    /// command that did not `run` (refused, or without a valid timeout)
+    /// costs nothing.
+    fn resume(&mut self, i: usize, ok: bool, timed_out: bool, ran: bool) {
         let now = self.platform.now();
         let StackState::Waiting { dispatched, log, .. } = self.stacks[i].state else { return };
         let stack = &mut self.stacks[i];
@@ -554,18 +507,10 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let state = &self.state;
         let reward =
             catch_unwind(AssertUnwindSafe(|| domain.reward(&command, ok, state))).unwrap_or(0.0);
-        let measured = now - dispatched;
-        let booked = match self.settings.acting_cost {
-            ActingCost::Measured => measured,
-            // A panic in the domain's figure counts as no figure.
-            ActingCost::Model => catch_unwind(AssertUnwindSafe(|| domain.cost(&command, ok)))
-                .ok()
-                .flatten()
-                .unwrap_or(measured),
-        };
-        let cost = match self.settings.failure_cost {
-            Some(c) if !ok => c,
-            _ => booked,
+        let cost = if ran {
+            self.settings.cost_rule().book(domain, &command, ok, now - dispatched)
+        } else {
+            Seconds::ZERO
         };
         stack.record.entries.push(Entry::Command(CommandRecord {
             command,
@@ -573,6 +518,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             cost,
             reward,
             time_after: now - stack.started,
+            ended_at: None,
             state_after: Arc::new(self.state.clone()),
         }));
         stack.state = StackState::Runnable;
@@ -634,6 +580,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 };
                 self.log_decision(i, task, &cands, None, pick, by, now);
             }
+            if cfg!(debug_assertions) {
+                self.check_task_classes(i, &tail);
+            }
             self.stacks[i].record.entries.extend(tail);
             if let Some(s) = stop_state.or(end_state) {
                 self.state = s;
@@ -647,6 +596,13 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 }
                 (Ended::Aborted(AbortKind::Stop), Some(Request::Decide { task, candidates })) => {
                     self.decide(i, task, candidates, now);
+                    if let Some(e) = self.lost.take() {
+                        return Err(e);
+                    }
+                    // Cancelled (or paused) while the planner thought beside the loop.
+                    if !matches!(self.stacks[i].state, StackState::Runnable) || self.paused {
+                        return Ok(());
+                    }
                 }
                 (Ended::Done(outcome), _) => {
                     self.finish(i, outcome, now);
@@ -672,7 +628,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
 
     /// The body of stack `i` resumes now: what it reads at this point of its
     /// record is the state and time of now, not of when its last event was
-    /// booked (other stacks may have run in between).
+    /// booked (other stacks may have run in between, or the actor was
+    /// paused). The command's end stays where its reward is booked.
     fn resumes_now(&mut self, i: usize) {
         let now = self.platform.now();
         let stack = &mut self.stacks[i];
@@ -680,7 +637,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             None => stack.record.start = Arc::new(self.state.clone()),
             Some(Entry::Command(c)) => {
                 c.state_after = Arc::new(self.state.clone());
-                c.time_after = now - stack.started;
+                let resumed = now - stack.started;
+                if resumed != c.time_after {
+                    c.ended_at.get_or_insert(c.time_after);
+                    c.time_after = resumed;
+                }
             }
             Some(_) => {}
         }
@@ -729,7 +690,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         match refused {
             // A wait whose condition holds already ends at once.
             None if on_belief && self.holds_for(i) => {
-                self.resume(i, true, false);
+                self.resume(i, true, false, true);
                 Ok(false)
             }
             None => Ok(true),
@@ -750,6 +711,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             time: now - stack.started,
         };
         let mut settings = settings.clone();
+        // The rollouts book what the actor will book.
+        settings.cost = self.settings.cost_rule();
         settings.seed =
             Rng::stream(self.settings.seed, self.report.decisions.len() as u64 + 1).next_u64();
         let planned = if self.settings.plan_beside {
@@ -757,6 +720,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         } else {
             upom::plan(self.domain, &self.utility, &decision, &settings)
         };
+        // Cancelled while the planner thought beside the loop: its answer
+        // has no root left to act on.
+        if matches!(self.stacks[i].state, StackState::Finished) {
+            return;
+        }
         match planned {
             Ok(answer) => {
                 let stats: Vec<_> = answer.candidates.iter().map(|c| (c.q, c.visits)).collect();
@@ -831,12 +799,41 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         });
     }
 
+    /// Check the tasks stack `i` just met (its root on its first run, then
+    /// the sub-tasks its bodies asked for) against the others of their
+    /// class: a wrong [`Domain::task_class`] makes the planner and the
+    /// actor enumerate the wrong methods, silently. Reported once per class.
+    fn check_task_classes(&mut self, i: usize, tail: &[Entry<D>]) {
+        let (domain, classes) = (self.domain, &mut self.classes);
+        for e in tail {
+            let Entry::Task(task) = e else { continue };
+            // A panicking task_class was reported by the runner's enumeration.
+            let checked = catch_unwind(AssertUnwindSafe(|| classes.check(domain, task)));
+            if let Ok(Err(opmodel::testkit::ContractBreak::TaskClass {
+                method,
+                class,
+                refines,
+                not,
+            })) = checked
+            {
+                self.report.problems.push(Problem::TaskClass {
+                    root: i,
+                    task: format!("{task:?}"),
+                    class,
+                    method,
+                    refines,
+                    not,
+                });
+            }
+        }
+    }
+
     fn finish(&mut self, i: usize, outcome: Outcome, now: Seconds) {
         let stack = &mut self.stacks[i];
         stack.state = StackState::Finished;
         let mut earned = opmodel::Earned::default();
         for c in stack.record.commands() {
-            self.utility.book(&mut earned, c.cost, c.reward, c.time_after);
+            self.utility.book(&mut earned, c.cost, c.reward, c.ended());
         }
         let root = &mut self.report.roots[i];
         root.utility = self.utility.value(&earned, outcome.is_ok());

@@ -194,6 +194,23 @@ pub enum Problem {
         /// Who or why.
         why: String,
     },
+    /// The domain's `task_class` puts tasks that different methods refine
+    /// in one class (checked in debug builds): planner and actor may
+    /// enumerate the wrong methods for them.
+    TaskClass {
+        /// The root task that met `task`.
+        root: usize,
+        /// The task whose class broke.
+        task: String,
+        /// The class.
+        class: u16,
+        /// A method that refines one of the two tasks and not the other.
+        method: String,
+        /// The task it refines.
+        refines: String,
+        /// The task of the same class it does not refine.
+        not: String,
+    },
     /// The link to the robot was lost; every root task still open failed.
     Disconnected {
         /// The platform's message.

@@ -145,6 +145,12 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
             }
             Problem::Stalled { command, .. } => one(Field::ProblemCommand, command)?,
             Problem::Cancelled { why, .. } => one(Field::ProblemWhy, why)?,
+            Problem::TaskClass { task, method, refines, not, .. } => {
+                one(Field::Label, task)?;
+                one(Field::Method, method)?;
+                one(Field::Label, refines)?;
+                one(Field::Label, not)?;
+            }
             Problem::StepBudget { .. } | Problem::UnknownStatus { .. } => {}
         },
         _ => {}

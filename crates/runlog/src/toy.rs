@@ -64,6 +64,7 @@ fn after(command: ToyCommand, time_after: f64, held: u32) -> Entry<Toy> {
         cost: Seconds(1.0),
         reward: f64::from(held) / 2.0,
         time_after: Seconds(time_after),
+        ended_at: None,
         state_after: Arc::new(ToyState { held }),
     })
 }

@@ -31,8 +31,8 @@ use crate::{Decision, PlanError, Settings};
 use opmodel::fxhash::FxBuild;
 use opmodel::outcomes::{self, Branch, OutcomesError};
 use opmodel::{
-    AbortKind, Divergence, Domain, Ended, Executed, Instance, Live, Runner, Sampled, Seconds,
-    Utility,
+    AbortKind, Cost, CostRule, Divergence, Domain, Ended, Executed, Instance, Live, Runner,
+    Sampled, Seconds, Utility,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -73,6 +73,8 @@ pub struct ExactSettings {
     /// whose body does that and reads the difference should turn this off.
     /// Depth-cut values are shared only at equal depth.
     pub memo: bool,
+    /// How a command's cost is booked, as [`Settings::cost`].
+    pub cost: CostRule,
 }
 
 impl Default for ExactSettings {
@@ -84,6 +86,7 @@ impl Default for ExactSettings {
             simulate_retries: planner.simulate_retries,
             step_budget: planner.step_budget,
             memo: true,
+            cost: planner.cost,
         }
     }
 }
@@ -96,6 +99,7 @@ impl ExactSettings {
             depth: planner.depth,
             simulate_retries: planner.simulate_retries,
             step_budget: planner.step_budget,
+            cost: planner.cost,
             ..ExactSettings::default()
         }
     }
@@ -116,6 +120,9 @@ impl ExactSettings {
         }
         if self.step_budget == 0 {
             return Some("`step_budget` must be at least 1".into());
+        }
+        if let Some(problem) = self.cost.problem() {
+            return Some(format!("`cost`: {problem}"));
         }
         None
     }
@@ -318,6 +325,7 @@ struct Driver<D: Domain> {
     left: Option<Vec<u8>>,
     /// Whether the state at the pending step differs from `left`.
     wrote: bool,
+    cost: CostRule,
 }
 
 impl<D: Domain> Driver<D> {
@@ -335,6 +343,7 @@ impl<D: Domain> Driver<D> {
             watch: settings.memo,
             left: None,
             wrote: false,
+            cost: settings.cost,
         }
     }
 
@@ -393,6 +402,10 @@ impl<D: Domain> Live<D> for Driver<D> {
 
     fn time_limit(&self) -> Option<Seconds> {
         self.limit
+    }
+
+    fn booked_cost(&self, domain: &D, command: &D::Command, ok: bool, took: Cost) -> Cost {
+        self.cost.book(domain, command, ok, took)
     }
 
     fn choose(

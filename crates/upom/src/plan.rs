@@ -258,7 +258,8 @@ fn work<D: Domain>(
         settings.expansion,
     )
     .with_outcome_keys(settings.outcome_keys)
-    .with_ucb(settings.ucb);
+    .with_ucb(settings.ucb)
+    .with_cost_rule(settings.cost);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
             .step_budget(settings.step_budget);

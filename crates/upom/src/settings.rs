@@ -54,6 +54,10 @@ pub struct Settings {
     /// How Q enters UCB1 at a task node: as it is, or scaled by the utility
     /// range seen.
     pub ucb: Ucb,
+    /// How a rollout books a command's cost ("measured": the model's sampled
+    /// time). The actor sets its own rule here in every call, so that the
+    /// rollouts book what the actor reports.
+    pub cost: opmodel::CostRule,
 }
 
 /// The exploration constant [`Ucb::Normalised`] is meant to be used with:
@@ -135,6 +139,7 @@ impl Default for Settings {
             expansion: Expansion::All,
             outcome_keys: OutcomeKeys::Label,
             ucb: Ucb::Raw,
+            cost: opmodel::CostRule::default(),
         }
     }
 }
@@ -193,6 +198,9 @@ impl Settings {
         }
         if self.max_tree_nodes == 0 {
             return Some("`max_tree_nodes` must be at least 1".into());
+        }
+        if let Some(problem) = self.cost.problem() {
+            return Some(format!("`cost`: {problem}"));
         }
         None
     }

@@ -3,7 +3,10 @@
 
 use crate::settings::{Expansion, OutcomeKeys, Ucb};
 use crate::tree::{Tree, NONE};
-use opmodel::{AbortKind, Domain, Executed, Instance, Label, Live, MethodInstance, Rng, Seconds};
+use opmodel::{
+    AbortKind, Cost, CostRule, Domain, Executed, Instance, Label, Live, MethodInstance, Rng,
+    Seconds,
+};
 use std::hash::Hasher;
 
 /// What the first event past the record was.
@@ -34,6 +37,7 @@ pub(crate) struct Sim<P> {
     expansion: Expansion,
     outcome_keys: OutcomeKeys,
     ucb: Ucb,
+    cost: CostRule,
     /// Lowest and highest rollout utility so far (`+inf`, `-inf` before
     /// the first): the range [`Ucb::Normalised`] maps Q by.
     lo: f64,
@@ -93,6 +97,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             expansion,
             outcome_keys: OutcomeKeys::Label,
             ucb: Ucb::Raw,
+            cost: CostRule::default(),
             lo: f64::INFINITY,
             hi: f64::NEG_INFINITY,
             expanded: false,
@@ -149,6 +154,12 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     /// The same search, with UCB rule `ucb`.
     pub fn with_ucb(mut self, ucb: Ucb) -> Self {
         self.ucb = ucb;
+        self
+    }
+
+    /// The same search, booking command costs by `rule`.
+    pub fn with_cost_rule(mut self, rule: CostRule) -> Self {
+        self.cost = rule;
         self
     }
 
@@ -278,6 +289,10 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
 
     fn time_limit(&self) -> Option<Seconds> {
         self.limit
+    }
+
+    fn booked_cost(&self, domain: &D, command: &D::Command, ok: bool, took: Cost) -> Cost {
+        self.cost.book(domain, command, ok, took)
     }
 
     fn choose(

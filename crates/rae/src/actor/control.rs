@@ -75,22 +75,34 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
         let planned = std::thread::scope(|s| {
             let planner = s.spawn(|| upom::plan(domain, &utility, decision, settings));
             while !planner.is_finished() {
+                // An operator's cancel or pause is served now, as a status.
+                self.serve_queue();
                 let now = self.platform.now();
                 match self.platform.wait(now) {
-                    Ok(None) => std::thread::sleep(Duration::from_millis(1)),
+                    Ok(None) => {
+                        // Commands past their deadline time out now, not
+                        // when the planner returns.
+                        self.time_out();
+                        std::thread::sleep(Duration::from_millis(1));
+                    }
                     Err(e @ PlatformError::Disconnected(_)) => {
                         lost = Some(e);
                         break;
                     }
-                    status => self.take(status, now),
+                    status => {
+                        self.take(status, now);
+                        self.end_waits();
+                    }
                 }
             }
             planner.join()
         });
-        if let Some(e) = lost {
-            // The loop's next wait meets the lost link again and ends the run.
-            self.report.problems.push(Problem::Disconnected { message: e.to_string() });
-        }
+        // What the operator sent as the planner returned is served before
+        // the decision is acted on.
+        self.serve_queue();
+        // The run ends once the decision is booked; `abandon` reports the
+        // lost link (once).
+        self.lost = lost;
         match planned {
             Ok(answer) => answer,
             Err(p) => {

@@ -39,10 +39,13 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     }
 
     /// Stack `i`'s command failed without running, for `why`: book it as a
-    /// failed command (cost zero), so that Retry goes on.
+    /// failed command, so that Retry goes on. It costs zero even when a
+    /// `failure_cost` is set: that cost stands for the time a failed run of
+    /// a command wastes (what the planner's model books for a failure), and
+    /// a command that never ran wasted none.
     pub(super) fn fail_at_once(&mut self, i: usize, why: String) {
         let StackState::Waiting { log, .. } = self.stacks[i].state else { return };
-        self.resume(i, false, false);
+        self.resume(i, false, false, false);
         self.report.commands[log].refused = Some(why);
     }
 
@@ -79,8 +82,11 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     /// queued or due to arrive later) ends failed, keeping what it did, and
     /// the report says why.
     pub(super) fn abandon(&mut self, error: &PlatformError) {
-        while let Ok((task, _)) = self.tasks.try_recv() {
-            self.start_root(task, false);
+        while let Ok(m) = self.tasks.try_recv() {
+            // Cancels and pauses mean nothing to a run that ends.
+            if let super::Inbox::Submit(task, _) = m {
+                self.start_root(task, false);
+            }
         }
         for (_, task) in std::mem::take(&mut self.arrivals) {
             self.start_root(task, false);
