@@ -65,3 +65,50 @@ impl CostRule {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Method, Rng, Sampled, Seconds};
+
+    /// Command 1 has a cost table entry of 7 s; a panicking one for 9.
+    struct Table;
+    impl Domain for Table {
+        type State = ();
+        type Task = ();
+        type Command = u8;
+        type Params = ();
+        type Observation = ();
+        fn methods(&self) -> &[Method<Table>] {
+            &[]
+        }
+        fn model(&self, _: &u8, _: &mut (), _: &mut Rng) -> Sampled {
+            Sampled::success(1.0)
+        }
+        fn observe(&self, _: &mut (), _: &()) {}
+        fn cost(&self, c: &u8, _ok: bool) -> Option<Cost> {
+            match c {
+                1 => Some(Seconds(7.0)),
+                9 => panic!("no figure for 9"),
+                _ => None,
+            }
+        }
+    }
+
+    #[test]
+    fn the_rule_books_measured_or_table_costs_and_a_failure_cost_for_failures() {
+        let took = Seconds(3.0);
+        let measured = CostRule::default();
+        assert_eq!(measured.book(&Table, &1, true, took), took);
+        let model = CostRule { acting: ActingCost::Model, failure: None };
+        assert_eq!(model.book(&Table, &1, true, took), Seconds(7.0));
+        assert_eq!(model.book(&Table, &2, true, took), took, "no figure: measured");
+        assert_eq!(model.book(&Table, &9, false, took), took, "a panic: no figure");
+        let failing = CostRule { failure: Some(Seconds(20.0)), ..model };
+        assert_eq!(failing.book(&Table, &1, false, took), Seconds(20.0));
+        assert_eq!(failing.book(&Table, &1, true, took), Seconds(7.0));
+        assert_eq!(failing.problem(), None);
+        let bad = CostRule { failure: Some(Seconds(f64::NAN)), ..measured };
+        assert!(bad.problem().is_some_and(|p| p.contains("finite")));
+    }
+}

@@ -73,8 +73,9 @@ pub trait Domain: Send + Sync + Sized + 'static {
     }
 
     /// The cost the domain books for `command` when it ends (`ok` or not),
-    /// if it has a fixed one (the reference's cost table): the actor books
-    /// it instead of the measured time under `ActingCost::Model`.
+    /// if it has a fixed one (the reference's cost table): the actor, and
+    /// the planner's rollouts with it, book it instead of the measured (or
+    /// sampled) time under [`crate::ActingCost::Model`].
     fn cost(&self, _command: &Self::Command, _ok: bool) -> Option<Cost> {
         None
     }
@@ -82,11 +83,11 @@ pub trait Domain: Send + Sync + Sized + 'static {
     /// Whether `command` is a wait on the belief rather than a robot
     /// routine: `Some(holds)` says whether its condition holds in `state`.
     /// The actor never sends such a command to the robot: it ends it,
-    /// succeeded, in the first round its condition holds (another root task
-    /// or a robot report changed the belief), or failed at its timeout
-    /// ([`Domain::timeout`]). In rollouts, where no other root task runs, it
-    /// is sampled from [`Domain::model`] like any command: the model says
-    /// when it ends and how.
+    /// succeeded, as soon as its condition holds (when another root task's
+    /// body writes it, or a robot report changes the belief), or failed at
+    /// its timeout ([`Domain::timeout`]). In rollouts, where no other root
+    /// task runs, it is sampled from [`Domain::model`] like any command: the
+    /// model says when it ends and how.
     fn wait_condition(&self, _command: &Self::Command, _state: &Self::State) -> Option<bool> {
         None
     }
