@@ -129,6 +129,7 @@
 //! ```
 
 mod actor;
+mod check_world;
 mod platform;
 mod report;
 mod sim;
@@ -136,6 +137,7 @@ mod sim;
 pub use actor::{
     ActingCost, Actor, ActorError, ActorSettings, Mode, RolloutSink, SubmitError, TaskQueue,
 };
+pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};
