@@ -259,7 +259,8 @@ fn work<D: Domain>(
     )
     .with_outcome_keys(settings.outcome_keys)
     .with_depth_cut(settings.depth_cut)
-    .with_ucb(settings.ucb);
+    .with_ucb(settings.ucb)
+    .with_cost_rule(settings.cost);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
             .step_budget(settings.step_budget);
