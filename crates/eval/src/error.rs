@@ -49,13 +49,19 @@ pub enum EvalError {
     /// The shares given do not make one evaluation.
     #[error("merge: {0}")]
     Merge(String),
+    /// A document has no place for the generated tables (its markers).
+    #[error("document: {0}")]
+    Document(String),
 }
 
 impl EvalError {
     /// Whether the input was at fault (a flag, a file), not the run.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            EvalError::Plan(_) | EvalError::Parse { .. } | EvalError::Merge(_) => true,
+            EvalError::Plan(_)
+            | EvalError::Parse { .. }
+            | EvalError::Merge(_)
+            | EvalError::Document(_) => true,
             EvalError::Io { source, .. } => source.kind() == std::io::ErrorKind::NotFound,
             EvalError::Generate { .. } | EvalError::Run { .. } => false,
         }

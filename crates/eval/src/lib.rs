@@ -4,23 +4,26 @@
 //! budgets, times generated object-collection scenarios, times seeds, all
 //! drawn from one master seed), running one deterministic share of it
 //! ([`Shard`], in parallel over threads, results in plan order), the
-//! [`Row`] of every run (CSV and JSON lines), and the [`Summary`]: mean
-//! utility with 95 % intervals, collection, success and retry ratios, and
-//! paired differences against RAE alone. Shares written by separate
-//! processes (a batch cluster's array tasks) [`merge`] into the summary of
-//! one unsharded run: rows are sorted before anything is summed, and
+//! [`Row`] of every run (CSV and JSON lines), and the [`Summary`]: paired
+//! differences against RAE alone, mean utility, collection, success and
+//! retry ratios, every interval over the scenarios ([`cluster`]), and its
+//! [`markdown`] tables. Shares written by separate processes (a batch
+//! cluster's array tasks) [`merge`] into the summary of one unsharded run: rows are sorted before anything is summed, and
 //! wall-clock figures stand apart in [`Timing`].
 //!
 //! It must not know about terminals, command lines, exit codes or batch
 //! schedulers: the `rae` binary turns flags into a plan, draws progress
 //! and prints; Slurm (or anything else) only starts the shares.
 
+pub mod cluster;
 mod error;
+pub mod markdown;
 mod merge;
 mod plan;
 mod row;
 mod run;
 pub mod stats;
+mod summarise;
 mod summary;
 
 pub use error::EvalError;
@@ -31,7 +34,8 @@ pub use plan::{
 };
 pub use row::{read_csv, read_jsonl, write_csv, write_jsonl, Row, CSV_HEADER};
 pub use run::run_share;
+pub use summarise::summarise;
 pub use summary::{
-    summarise, ModeSummary, ModeTiming, Paired, PlanInfo, ShardTiming, Summary, Timing,
+    IntervalOver, ModeSummary, ModeTiming, Paired, PlanInfo, ShardTiming, Summary, Timing,
 };
 pub use upom::Ucb;

@@ -9,7 +9,8 @@
 use crate::error::EvalError;
 use crate::plan::{Plan, Shard};
 use crate::row::{read_jsonl, write_atomically, write_csv, write_jsonl, Row};
-use crate::summary::{summarise, ShardTiming, Summary};
+use crate::summarise::summarise;
+use crate::summary::{ShardTiming, Summary};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -213,7 +214,7 @@ pub fn merge(paths: &[PathBuf]) -> Result<Summary, EvalError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::summary::tests::{plan, rows};
+    use crate::summarise::tests::{plan, rows};
 
     fn temp(name: &str) -> PathBuf {
         let dir =

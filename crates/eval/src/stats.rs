@@ -1,9 +1,10 @@
-//! Means and their 95 % intervals.
+//! Means and their 95 % intervals (of whatever values are given: the
+//! summary gives the scenarios' means, see [`crate::cluster`]).
 //!
 //! The interval reported as `ci95` is Student's t: mean ± t(0.975, n-1) ·
 //! s/√n. It needs no seed and is symmetric, so one half-width describes it;
-//! over the hundreds of runs of an evaluation the mean is close to normal
-//! even though single utilities are skewed. Beside it a seeded percentile
+//! over the scenarios of an evaluation the mean is close to normal even
+//! though single utilities are skewed. Beside it a seeded percentile
 //! bootstrap (2,000 resamples) is given as a check that does not lean on
 //! normality; it is deterministic for its seed.
 
@@ -192,75 +193,9 @@ pub fn estimate(xs: &[f64], seed: u64) -> Estimate {
     }
 }
 
-/// The normal distribution's two-sided 95 % critical value.
-const Z95: f64 = 1.959_963_984_540_054;
-
-/// The 95 % Wilson score interval of a proportion, `successes` of `n`
-/// (none for no trials). Unlike mean ± z·se it stays inside [0, 1] and
-/// is not empty at 0 or n successes.
-pub fn wilson(successes: usize, n: usize) -> Option<[f64; 2]> {
-    if n == 0 {
-        return None;
-    }
-    let (k, n) = (successes.min(n) as f64, n as f64);
-    let p = k / n;
-    let z2 = Z95 * Z95;
-    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
-    let half = Z95 / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    Some([(centre - half).max(0.0), (centre + half).min(1.0)])
-}
-
-/// The 95 % t interval of the ratio of sums `Σy / Σx` over `(y, x)` pairs
-/// (retries over root tasks, run by run), by the delta method: the
-/// residuals `y - R x` give the variance of `R` (none below two pairs or
-/// for `Σx = 0`). The lower end is clamped at 0: the ratios here count.
-pub fn ratio_interval(pairs: &[(f64, f64)]) -> Option<[f64; 2]> {
-    let n = pairs.len();
-    let sx: f64 = pairs.iter().map(|p| p.1).sum();
-    if n < 2 || sx <= 0.0 {
-        return None;
-    }
-    let r = pairs.iter().map(|p| p.0).sum::<f64>() / sx;
-    let nf = n as f64;
-    let var = pairs.iter().map(|(y, x)| (y - r * x).powi(2)).sum::<f64>() / (nf - 1.0);
-    let se = (var / nf).sqrt() / (sx / nf);
-    let h = t_critical(nf - 1.0, LEVEL) * se;
-    Some([(r - h).max(0.0), r + h])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wilson_intervals_match_the_formula() {
-        // 8 of 10: Wilson gives [0.4902, 0.9433].
-        let [lo, hi] = wilson(8, 10).expect("ten trials");
-        assert!((lo - 0.490_16).abs() < 1e-4 && (hi - 0.943_32).abs() < 1e-4, "{lo} {hi}");
-        // All or none: one end at the bound, the other n / (n + z²) from it.
-        let z2 = Z95 * Z95;
-        let [lo, hi] = wilson(30, 30).expect("thirty");
-        assert!((hi - 1.0).abs() < 1e-12 && (lo - 30.0 / (30.0 + z2)).abs() < 1e-12, "{lo} {hi}");
-        let [lo, hi] = wilson(0, 30).expect("thirty");
-        assert!(lo.abs() < 1e-12 && (hi - z2 / (30.0 + z2)).abs() < 1e-12, "{lo} {hi}");
-        assert_eq!(wilson(0, 0), None);
-    }
-
-    #[test]
-    fn ratio_intervals_are_the_t_interval_for_one_root_a_run() {
-        let ys = [0.0, 1.0, 3.0, 0.0, 2.0, 1.0];
-        let pairs: Vec<(f64, f64)> = ys.iter().map(|&y| (y, 1.0)).collect();
-        let [lo, hi] = ratio_interval(&pairs).expect("six runs");
-        let h = t_half_width(&ys).expect("six");
-        let m = mean(&ys);
-        assert!((lo - (m - h).max(0.0)).abs() < 1e-12 && (hi - (m + h)).abs() < 1e-12);
-        // Twice the roots and twice the retries: the same ratio, the same interval.
-        let doubled: Vec<(f64, f64)> = ys.iter().map(|&y| (2.0 * y, 2.0)).collect();
-        let [lo2, hi2] = ratio_interval(&doubled).expect("six runs");
-        assert!((lo2 - lo).abs() < 1e-12 && (hi2 - hi).abs() < 1e-12);
-        assert_eq!(ratio_interval(&[(1.0, 1.0)]), None);
-        assert_eq!(ratio_interval(&[(0.0, 0.0), (0.0, 0.0)]), None);
-    }
 
     #[test]
     fn critical_values_match_the_tables() {
