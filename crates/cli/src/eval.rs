@@ -36,6 +36,15 @@ enum EvalCmd {
         #[arg(long)]
         json: bool,
     },
+    /// Print the Markdown tables of a summary.json (what EVALUATION.md
+    /// holds between its `rae eval report` markers).
+    Report {
+        /// The summary.json of `rae eval` or `rae eval merge`.
+        summary: PathBuf,
+        /// Rewrite the tables between the markers of these documents in place.
+        #[arg(long, value_name = "FILE")]
+        write: Vec<PathBuf>,
+    },
 }
 
 /// The quick preset's sizes: at least 30 scenarios x 2 seeds, at most
@@ -118,8 +127,32 @@ pub fn run(args: EvalArgs) -> Result<()> {
             let summary = rae_eval::merge(&dirs).map_err(classify)?;
             print(&summary, json)
         }
+        Some(EvalCmd::Report { summary, write }) => report(&summary, &write),
         None => evaluate(&args.run),
     }
+}
+
+/// `rae eval report`: the tables of a summary, printed or written into
+/// documents between their markers.
+fn report(summary: &Path, write: &[PathBuf]) -> Result<()> {
+    let text = read_input(summary)?;
+    let s: Summary = serde_json::from_str(&text).map_err(|e| {
+        BadInput(format!("{}: not the summary.json of `rae eval`: {e}", summary.display()))
+    })?;
+    let tables = rae_eval::markdown::tables(&s);
+    if write.is_empty() {
+        outln!("{}", tables.trim_end())?;
+        return Ok(());
+    }
+    for doc in write {
+        let old = read_input(doc)?;
+        let new = rae_eval::markdown::rewrite(&old, &tables)
+            .map_err(|e| BadInput(format!("{}: {e}", doc.display())))?;
+        if new != old {
+            std::fs::write(doc, new).with_context(|| format!("writing {}", doc.display()))?;
+        }
+    }
+    Ok(())
 }
 
 /// The plan the flags ask for, checked.
@@ -265,11 +298,39 @@ fn print(s: &Summary, json: bool) -> Result<()> {
     let budget = |a: Arm| Arm { ucb: None, exploration: None, ..a }.to_string();
     let rule = |a: Arm| a.rule().map_or("-".into(), |r| r.to_string());
     outln!(
-        "{} generated scenarios x {} seeds, master seed {}; ±: 95 % t interval",
+        "{} generated scenarios x {} seeds, master seed {}; ±: 95 % t interval over the {} \
+         scenarios' seed means",
         s.plan.scenarios,
         s.plan.seeds,
-        s.plan.seed
+        s.plan.seed,
+        s.plan.n_scenarios
     )?;
+    let pairs = |title: &str, list: &[rae_eval::Paired]| -> Result<()> {
+        if list.is_empty() {
+            return Ok(());
+        }
+        outln!("\n{title} (same scenario and seed): mean difference ± 95 %")?;
+        for p in list {
+            let versus = match p.versus {
+                Mode::Upom => format!(" (vs {})", rule(p.versus_arm())),
+                _ => String::new(),
+            };
+            outln!(
+                "{:<12} {:<17} {:>+9.2} ± {:<7} better {}, worse {}, same {}{versus}",
+                budget(p.arm()),
+                rule(p.arm()),
+                p.mean_difference,
+                opt(p.ci95, &|h| format!("{h:.2}")),
+                p.better,
+                p.worse,
+                p.same
+            )?;
+        }
+        Ok(())
+    };
+    pairs("paired with first", &s.paired)?;
+    pairs("normalised UCB paired with raw UCB at the same budget", &s.paired_ucb)?;
+    outln!()?;
     outln!(
         "{:<12} {:<17} {:>5} {:>9} {:>8} {:>10} {:>8} {:>9} {:>8} {:>12}",
         "mode",
@@ -298,31 +359,6 @@ fn print(s: &Summary, json: bool) -> Result<()> {
             opt(t.planning_s_per_decision, &|p| format!("{:.3}", 1000.0 * p))
         )?;
     }
-    let pairs = |title: &str, list: &[rae_eval::Paired]| -> Result<()> {
-        if list.is_empty() {
-            return Ok(());
-        }
-        outln!("\n{title} (same scenario and seed): mean difference ± 95 %")?;
-        for p in list {
-            let versus = match p.versus {
-                Mode::Upom => format!(" (vs {})", rule(p.versus_arm())),
-                _ => String::new(),
-            };
-            outln!(
-                "{:<12} {:<17} {:>+9.2} ± {:<7} better {}, worse {}, same {}{versus}",
-                budget(p.arm()),
-                rule(p.arm()),
-                p.mean_difference,
-                opt(p.ci95, &|h| format!("{h:.2}")),
-                p.better,
-                p.worse,
-                p.same
-            )?;
-        }
-        Ok(())
-    };
-    pairs("paired with first", &s.paired)?;
-    pairs("normalised UCB paired with raw UCB at the same budget", &s.paired_ucb)?;
     Ok(())
 }
 

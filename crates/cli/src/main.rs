@@ -713,5 +713,14 @@ fn print_table(results: &[TrialResult]) -> Result<()> {
             pa
         )?;
     }
+    // The utility above is the world's; say where the actor's record differs.
+    for r in results.iter().filter(|r| (r.utility - r.actor_utility).abs() > 1e-9) {
+        outln!(
+            "{} seed {}: the actor's own record books {:.2} (the world holds less or more)",
+            r.trial,
+            r.seed,
+            r.actor_utility
+        )?;
+    }
     Ok(())
 }

@@ -41,14 +41,15 @@ pub fn table_markdown(results: &[TrialResult]) -> String {
 
 /// Table II as CSV, ours beside the paper's.
 pub fn table_csv(results: &[TrialResult]) -> String {
-    let mut s = String::from("trial,utility,collected,total,planning_s,acting_s,box_used,first_table,paper_utility,paper_collected,paper_planning_s,paper_acting_s\n");
+    let mut s = String::from("trial,utility,actor_utility,collected,total,planning_s,acting_s,box_used,first_table,paper_utility,paper_collected,paper_planning_s,paper_acting_s\n");
     for r in results {
         let p = paper::row(&r.trial);
         let _ = writeln!(
             s,
-            "{},{:.4},{},{},{:.4},{:.2},{},{},{},{},{},{}",
+            "{},{:.4},{:.4},{},{},{:.4},{:.2},{},{},{},{},{},{}",
             r.trial,
             r.utility,
+            r.actor_utility,
             r.collected,
             r.total,
             r.planning_s,

@@ -239,7 +239,9 @@ fn summarise(
         .filter(|c| c.command.uses_arm() && c.ok == Some(false))
         .filter(|c| estops.iter().any(|&(a, b)| c.dispatched.0 >= a && c.dispatched.0 <= b))
         .count();
-    simrobot::row(sc, seed, report, Seen { collected, first_table, estop_failures }, acting_s)
+    // No simulated world on a robot: its row reports the actor's record.
+    let seen = Seen { collected, first_table, estop_failures, utility: None };
+    simrobot::row(sc, seed, report, seen, acting_s)
 }
 
 /// A scenario file for a ROS command.

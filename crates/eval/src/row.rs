@@ -29,8 +29,12 @@ pub struct Row {
     pub ucb: Option<upom::Ucb>,
     /// UPOM's exploration constant, on the rule's scale.
     pub exploration: Option<f64>,
-    /// Utility over the root tasks.
+    /// The run's utility: the world's (Eq. 1 over the tools on the target
+    /// table at the end, at the time each last arrived there).
     pub utility: f64,
+    /// The actor's own view: Eq. 1 over what its record booked.
+    #[serde(default)]
+    pub actor_utility: f64,
     /// Tools on the target table at the end.
     pub collected: usize,
     /// Tools there were to collect.
@@ -67,6 +71,7 @@ impl Row {
             ucb: spec.arm.ucb,
             exploration: spec.arm.exploration,
             utility: r.utility,
+            actor_utility: r.actor_utility,
             collected: r.collected,
             total: r.total,
             success: !roots.is_empty() && roots.iter().all(|r| matches!(r.outcome, Some(Ok(())))),
@@ -98,10 +103,11 @@ impl Row {
 
 /// The CSV columns, in order.
 pub const CSV_HEADER: &str = "scenario,scenario_seed,seed_index,seed,mode,rollouts,deadline_s,\
-ucb,exploration,utility,collected,total,success,roots,retries,decisions,acting_s,planning_s,wall_s";
+ucb,exploration,utility,collected,total,success,roots,retries,decisions,acting_s,planning_s,wall_s,\
+actor_utility";
 
 /// Columns of [`CSV_HEADER`].
-const FIELDS: usize = 19;
+const FIELDS: usize = 20;
 
 /// Write rows as JSON lines.
 pub fn write_jsonl(path: &Path, rows: &[Row]) -> Result<(), EvalError> {
@@ -165,6 +171,7 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), EvalError> {
             r.acting_s.to_string(),
             r.planning_s.to_string(),
             r.wall_s.to_string(),
+            r.actor_utility.to_string(),
         ];
         text.push_str(&fields.join(","));
         text.push('\n');
@@ -223,6 +230,7 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, EvalError> {
                 acting_s: num(f[16], "acting_s")?,
                 planning_s: num(f[17], "planning_s")?,
                 wall_s: num(f[18], "wall_s")?,
+                actor_utility: num(f[19], "actor_utility")?,
             })
         };
         rows.push(parse().map_err(|m| bad(n, m))?);
@@ -265,6 +273,7 @@ pub(crate) mod tests {
             ucb: arm.ucb,
             exploration: arm.exploration,
             utility,
+            actor_utility: utility + 0.5,
             collected: 2,
             total: 3,
             success: seed_index.is_multiple_of(2),

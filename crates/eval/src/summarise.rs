@@ -60,6 +60,7 @@ pub fn summarise(
             ci95_low: e.low,
             ci95_high: e.high,
             bootstrap95: e.bootstrap95,
+            mean_actor_utility: ratio(sum(|r| r.actor_utility), n),
             collected_share: ratio(collected, total),
             collected_interval95: share(1, |r| r.collected as f64, |r| r.total as f64),
             success_ratio: ratio(sum(|r| f64::from(u8::from(r.success))), n),

@@ -86,6 +86,10 @@ pub struct ModeSummary {
     /// The seeded cluster bootstrap interval (scenarios resampled) of the
     /// mean utility.
     pub bootstrap95: Option<[f64; 2]>,
+    /// The mean of the actor's own view of the utility (what its record
+    /// booked; `mean_utility` is the world's).
+    #[serde(default)]
+    pub mean_actor_utility: f64,
     /// Tools collected over tools there were to collect, all runs pooled.
     pub collected_share: f64,
     /// The cluster bootstrap interval of `collected_share`.

@@ -699,8 +699,10 @@ impl Draw for UtilityFigure {
         let planned = self.planned();
         let rules = rules_of(&planned);
         let deadline = self.summary.arms.iter().filter(|a| a.deadline_s.is_some()).count();
-        let mut sub =
-            format!("{}; shaded and whiskers: 95 % t intervals", self.summary.size_note());
+        let mut sub = format!(
+            "{}; shaded and whiskers: 95 % t intervals over scenarios",
+            self.summary.size_note()
+        );
         if deadline > 0 {
             sub.push_str(&format!("; {deadline} arm(s) by deadline not shown"));
         }
@@ -853,8 +855,8 @@ outputs!(UtilityFigure);
 type ValueAndInterval = (f64, Option<[f64; 2]>);
 
 /// Success ratio and retries per root task per arm, as horizontal bars
-/// with their 95 % intervals (Wilson for the success ratio, t for the
-/// retries) where the summary gives them.
+/// with their 95 % intervals (cluster bootstrap over the scenarios) where
+/// the summary gives them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RatiosFigure {
     summary: EvalSummary,
@@ -998,7 +1000,7 @@ impl Draw for RatiosFigure {
             "{}; {}",
             self.summary.size_note(),
             if any_ci {
-                "whiskers: 95 % intervals (success: Wilson score; retries: t, delta method)"
+                "whiskers: 95 % intervals over scenarios (cluster bootstrap)"
             } else {
                 "the summary gives no intervals"
             }

@@ -63,8 +63,14 @@ pub struct TrialResult {
     pub name: String,
     /// Seed used.
     pub seed: u64,
-    /// Utility collected (Eq. 1 over the actor's record).
+    /// THE utility: Eq. 1 over the tools truly on the target table at the
+    /// end, each at the time it last arrived there (in simulation; on a
+    /// robot the simulator cannot see into, the actor's record).
     pub utility: f64,
+    /// The actor's own view: Eq. 1 over what its record booked (a tool it
+    /// delivered that a person then took away still counts here).
+    #[serde(default)]
+    pub actor_utility: f64,
     /// Tools truly on the target table at the end.
     pub collected: usize,
     /// Tools to collect (those not on the target table at the start).
@@ -202,7 +208,12 @@ fn summarise(
     let estop_failures =
         world.log.iter().filter(|h| h.what.ends_with("stopped by the e-stop")).count();
     let first_table = world.grasps.first().map(|&(_, tb)| sc.layout.table(tb).name.clone());
-    let seen = Seen { collected: world.collected(), first_table, estop_failures };
+    let seen = Seen {
+        collected: world.collected(),
+        first_table,
+        estop_failures,
+        utility: Some(world.utility(&sc.utility())),
+    };
     row(sc, seed, report, seen, acting_s)
 }
 
@@ -215,6 +226,9 @@ pub struct Seen {
     pub first_table: Option<String>,
     /// Arm commands that failed while the e-stop was engaged.
     pub estop_failures: usize,
+    /// The world's utility ([`SimWorld::utility`]), where a world is known;
+    /// none on a robot, whose row then reports the actor's record.
+    pub utility: Option<f64>,
 }
 
 /// A run's row of Table II from the actor's report and what the robot saw.
@@ -264,7 +278,8 @@ pub fn row(
         trial: sc.trial.clone(),
         name: sc.name.clone(),
         seed,
-        utility: root_utility,
+        utility: seen.utility.unwrap_or(root_utility),
+        actor_utility: root_utility,
         collected: seen.collected.len(),
         total,
         planning_s: report.planning_s(),

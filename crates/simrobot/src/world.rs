@@ -61,7 +61,9 @@ pub struct SimWorld {
     placed_slots: u32,
     /// What happened, in order.
     pub log: Vec<Happening>,
-    /// (time, object) of every object that reached the target table.
+    /// (time, object) of every object that reached the target table: placed
+    /// there, stored in a box standing there, inside a box placed there, or
+    /// moved there by a person.
     pub deliveries: Vec<(Seconds, ObjId)>,
     /// Tools grasped from a table, in order (object, table).
     pub grasps: Vec<(ObjId, TableId)>,
@@ -166,6 +168,29 @@ impl SimWorld {
                     && self.was_handled(o)
             })
             .collect()
+    }
+
+    /// The world's utility: Eq. 1 of `utility` over the tools the robot
+    /// delivered ([`SimWorld::collected`]), each at the time it last arrived
+    /// on the target table. It is what the lab holds at the end, whatever the
+    /// actor booked: a tool a person took back out of the box earns nothing.
+    pub fn utility(&self, utility: &opmodel::Utility) -> f64 {
+        // (arrival, tool), in arrival order: a collected tool is on the
+        // target table, so it arrived there.
+        let mut arrivals: Vec<(Seconds, ObjId)> = self
+            .collected()
+            .into_iter()
+            .filter_map(|o| self.deliveries.iter().rev().find(|d| d.1 == o).map(|d| (d.0, o)))
+            .collect();
+        arrivals.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.1.cmp(&b.1)));
+        let mut earned = opmodel::Earned::default();
+        // Tools that arrived together (a box's load) are booked as one
+        // reward, as the actor books a placed box: the sums agree to the bit.
+        for group in arrivals.chunk_by(|a, b| a.0 == b.0) {
+            let reward = group.iter().map(|&(_, o)| self.sc.layout.objects[o.0 as usize].reward);
+            utility.book(&mut earned, opmodel::Cost::default(), reward.sum(), group[0].0);
+        }
+        utility.value(&earned, true)
     }
 
     /// Whether the robot held `o`, or the box `o` stands in.
@@ -529,6 +554,9 @@ impl SimWorld {
                 }
                 self.objects[o.0 as usize] = Whereabouts::Inside(b);
                 self.holding = None;
+                if tb == self.sc.layout.target {
+                    self.deliveries.push((now, o));
+                }
                 self.note(
                     now,
                     format!("stored {} in the box", self.sc.layout.objects[o.0 as usize].name),

@@ -59,6 +59,15 @@ impl SimWorld {
                 self.take_away(object);
                 let pose = self.sc.layout.table(table).local(x, y, 0.0);
                 self.objects[object.0 as usize] = Whereabouts::On(table, pose);
+                if table == self.sc.layout.target {
+                    // A box brings what it holds.
+                    for i in 0..self.objects.len() {
+                        if i == object.0 as usize || self.objects[i] == Whereabouts::Inside(object)
+                        {
+                            self.deliveries.push((now, ObjId(i as u8)));
+                        }
+                    }
+                }
                 let what = format!(
                     "a person moved {} to {}",
                     name(self, object),
