@@ -3,7 +3,7 @@
 
 use crate::cluster::{self, Cluster};
 use crate::error::EvalError;
-use crate::plan::{Arm, Mode, Plan};
+use crate::plan::{Arm, Plan};
 use crate::row::Row;
 use crate::stats::{self, Estimate};
 use crate::summary::{
@@ -204,6 +204,7 @@ fn check_coverage(plan: &Plan, rows: &[&Row]) -> Result<(), EvalError> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::plan::Mode;
     use crate::row::tests::row;
     use mobipick::generate::GeneratorSettings;
 
