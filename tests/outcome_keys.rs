@@ -137,10 +137,10 @@ fn a_continuous_value_grows_the_tree_only_under_state_keys() {
 }
 
 #[test]
-fn the_setting_reads_from_files_and_defaults_to_the_references_state_keys() {
-    assert_eq!(Settings::default().outcome_keys, OutcomeKeys::State);
-    let s: Settings = serde_json::from_str(r#"{"outcome_keys": "label"}"#).expect("parses");
-    assert_eq!(s.outcome_keys, OutcomeKeys::Label);
+fn the_setting_reads_from_files_and_defaults_to_label_keys() {
+    assert_eq!(Settings::default().outcome_keys, OutcomeKeys::Label);
+    let s: Settings = serde_json::from_str(r#"{"outcome_keys": "state"}"#).expect("parses");
+    assert_eq!(s.outcome_keys, OutcomeKeys::State);
     let bad = serde_json::from_str::<Settings>(r#"{"outcome_keys": "hash"}"#);
     assert!(bad.expect_err("refused").to_string().contains("hash"));
 }

@@ -21,7 +21,8 @@ pub enum RowError {
 /// The row of the log `lines`, labelled by its header (`fallback` if it
 /// has none); `check` sees every line (with its number) before it counts.
 /// A log cut short (a run killed midway: no trailer, perhaps half a last
-/// line) gives the row of what is there.
+/// line) gives the row of what is there; cut before its first rollout,
+/// the cut is the error (it names the line).
 pub fn row_from_lines<R: BufRead>(
     lines: runlog::LineReader<R>,
     fallback: String,
@@ -30,9 +31,13 @@ pub fn row_from_lines<R: BufRead>(
     let mut label = fallback;
     let mut calls: Vec<CallSummary> = Vec::new();
     let mut current: Option<ClusterBuilder> = None;
+    let mut cut = None;
     for item in lines {
         let (k, line) = match item {
-            Err(LogError::Truncated { .. }) => break,
+            Err(e @ LogError::Truncated { .. }) => {
+                cut = Some(e);
+                break;
+            }
             item => item?,
         };
         check(k, &line)?;
@@ -54,7 +59,8 @@ pub fn row_from_lines<R: BufRead>(
     }
     calls.extend(current.map(|b| CallSummary::new(b.finish())));
     if calls.is_empty() {
-        return Err(RowError::NoRollouts);
+        // Cut before its first rollout: say where it was cut.
+        return Err(cut.map_or(RowError::NoRollouts, RowError::Log));
     }
     Ok(RowSummary::new(label, calls))
 }

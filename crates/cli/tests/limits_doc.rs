@@ -2,24 +2,12 @@
 //! built here from the constant the code checks against, so that changing
 //! a limit without its document (or the document alone) fails.
 
+use rae_eval::markdown::thousands;
 use std::path::Path;
 
 fn reliability() -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../RELIABILITY.md");
     std::fs::read_to_string(path).expect("RELIABILITY.md at the repository's root")
-}
-
-/// `n` with a comma every three digits, as the documents write numbers.
-fn thousands(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
 }
 
 #[test]
@@ -51,12 +39,4 @@ fn reliability_md_states_the_limits_the_code_checks() {
     ];
     let missing: Vec<&String> = expected.iter().filter(|e| !doc.contains(e.as_str())).collect();
     assert!(missing.is_empty(), "RELIABILITY.md does not say: {missing:#?}");
-}
-
-#[test]
-fn thousands_are_written_as_the_documents_do() {
-    assert_eq!(thousands(7), "7");
-    assert_eq!(thousands(4_096), "4,096");
-    assert_eq!(thousands(100_000), "100,000");
-    assert_eq!(thousands(1_000_000), "1,000,000");
 }

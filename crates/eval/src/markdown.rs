@@ -13,8 +13,8 @@ pub const BEGIN: &str =
 /// The comment that closes them.
 pub const END: &str = "<!-- rae eval report: end -->";
 
-/// A count with thousands separators (10,000).
-fn thousands(n: u64) -> String {
+/// A count with thousands separators (10,000), as the documents write counts.
+pub fn thousands(n: u64) -> String {
     let s = n.to_string();
     let mut out = String::new();
     for (i, c) in s.chars().enumerate() {

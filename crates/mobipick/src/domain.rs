@@ -535,19 +535,6 @@ impl Mobipick {
     }
 }
 
-/// A perception's outcome labelled by what it found, so that the planner's
-/// tree (under label keys) keeps a look that found a tool apart from one
-/// that did not: [`Label::OK`] or [`Label::FAILED`] when it found nothing
-/// (beyond, for a read, its own object: that is its success), else one
-/// label per set of objects found, `2 * set + failed` (at least 2, and
-/// under the 31 bits a tree key holds).
-fn found_label(sampled: Sampled, found: ObjSet) -> Sampled {
-    if found.is_empty() {
-        return sampled;
-    }
-    sampled.labelled(Label(u32::from(found.0) << 1 | u32::from(!sampled.ok)))
-}
-
 impl Domain for Mobipick {
     type State = State;
     type Task = Task;
@@ -611,8 +598,8 @@ impl Domain for Mobipick {
                 Sampled::success(e.arm_time)
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
-                let found = self.sample_look(s, tb, (pan, lift), None, rng);
-                found_label(Sampled::success(e.perceive_time), found)
+                self.sample_look(s, tb, (pan, lift), None, rng);
+                Sampled::success(e.perceive_time)
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
             Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
@@ -628,13 +615,14 @@ impl Domain for Mobipick {
                 }
                 // The view also shows the others on the table in front, as
                 // the robot's `ReadEnded` report does.
-                let seen = match s.at.and_then(Place::beside) {
-                    Some(tb) => self.sample_look(s, tb, (pan, lift), Some(o), rng),
-                    None => ObjSet::default(),
-                };
-                let read =
-                    if ok { Sampled::success(e.read_time) } else { Sampled::failure(e.read_time) };
-                found_label(read, seen)
+                if let Some(tb) = s.at.and_then(Place::beside) {
+                    self.sample_look(s, tb, (pan, lift), Some(o), rng);
+                }
+                if ok {
+                    Sampled::success(e.read_time)
+                } else {
+                    Sampled::failure(e.read_time)
+                }
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
                 if self.within_reach(s, o) && self.sees(s, o, pan, lift) {

@@ -184,10 +184,30 @@ fn tables_left_are_offered_again_only_for_a_likely_tool_or_new_evidence() {
     // the robot left, unless a tool there is more likely there than not
     // and was not looked for in vain (a sighting since makes it so). On
     // 1.1, and on 1.2 where the robot leaves tools in doubt behind.
-    let runs =
-        [go(&with("1.1-box-used.toml", ""), 1), go(&with("1.2-box-unavailable.toml", ""), 54)];
+    // The rule is checked on every run; a run where a left table is
+    // offered again is looked for over 1.2's seeds (seed 54 was one under
+    // label keys; which seeds call the robot back moves with the planner).
     let mut back = 0;
-    for d in runs.iter().flat_map(|r| &r.report.decisions) {
+    let mut runs = vec![go(&with("1.1-box-used.toml", ""), 1)];
+    let one_two = with("1.2-box-unavailable.toml", "");
+    for seed in 1..=60 {
+        if back > 0 {
+            break;
+        }
+        runs.push(go(&one_two, seed));
+        back += offered_again(runs.last().expect("just pushed"));
+    }
+    for r in &runs[..1] {
+        back += offered_again(r);
+    }
+    assert!(back > 0, "some left table was offered again for a likely tool");
+}
+
+/// How often `run` offered a table the robot had left (asserting that each
+/// such table then held a likely tool not looked for in vain).
+fn offered_again(run: &TrialRun) -> usize {
+    let mut back = 0;
+    for d in &run.report.decisions {
         let (Task::CollectObjsFromTable(_), Some(input)) = (&d.task, &d.input) else { continue };
         for c in &d.candidates {
             let Some(tb) =
@@ -204,7 +224,7 @@ fn tables_left_are_offered_again_only_for_a_likely_tool_or_new_evidence() {
             back += usize::from(left);
         }
     }
-    assert!(back > 0, "some left table was offered again for a likely tool");
+    back
 }
 
 #[test]

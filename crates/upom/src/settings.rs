@@ -104,7 +104,14 @@ impl Ucb {
 pub enum OutcomeKeys {
     /// The model's outcome label alone: every outcome sampled under one
     /// label shares a node and its statistics, whatever state it left; two
-    /// outcomes of different value under one label are merged.
+    /// outcomes of different value under one label are merged. The
+    /// default: keying Mobipick's perceptions apart (by state, or by labels
+    /// naming what was found) planned as well on the six trials and the
+    /// generated scenarios, but lost on a changing lab (the far table on
+    /// trial 3.2 mirrored: 19.7 against 35.6 over 10 seeds,
+    /// `crates/simrobot/tests/far_table.rs`), so the default stays until
+    /// that is understood (EVALUATION.md, "Outcome keys and depth").
+    #[default]
     Label,
     /// The label and the resulting state (a hash of its serialised form),
     /// as the reference keys them (its UPOM finds a command's child by the
@@ -112,10 +119,7 @@ pub enum OutcomeKeys {
     /// that leave different states get nodes of their own. For models that
     /// sample continuous values, whose states rarely repeat, the tree then
     /// grows by a node per such outcome; hashing each sampled state costs
-    /// time. The default: on Mobipick it planned as well as labels (within
-    /// the intervals, EVALUATION.md "Outcome keys and depth"), and it is
-    /// the reference's.
-    #[default]
+    /// time.
     State,
 }
 
@@ -164,7 +168,7 @@ impl Default for Settings {
             record_rollouts: false,
             max_tree_nodes: 4_000_000,
             expansion: Expansion::All,
-            outcome_keys: OutcomeKeys::State,
+            outcome_keys: OutcomeKeys::Label,
             ucb: Ucb::Raw,
             cost: opmodel::CostRule::default(),
         }
