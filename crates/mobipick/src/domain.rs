@@ -431,7 +431,7 @@ impl Mobipick {
     /// The learning model of a look at `tb` from (pan, lift), by
     /// perceive_table or by the view of a `read` of another object: each
     /// object is found with the belief's chance that it stands there times
-    /// the detection estimate. Returns the objects it found.
+    /// the detection estimate.
     fn sample_look(
         &self,
         s: &mut State,
@@ -439,8 +439,7 @@ impl Mobipick {
         (pan, lift): (i16, i16),
         read: Option<ObjId>,
         rng: &mut Rng,
-    ) -> ObjSet {
-        let mut found = ObjSet::default();
+    ) {
         let look = self.look(s, tb, pan, lift);
         for o in Self::loose(s).filter(|&o| Some(o) != read).collect::<ObjSet>().iter() {
             // Nothing to find or learn where the belief puts no chance.
@@ -454,7 +453,6 @@ impl Mobipick {
                 continue;
             }
             if rng.chance(f64::from(p)) {
-                found.insert(o);
                 let b = s.obj(o);
                 // Found where it was not believed: the model knows no pose
                 // but a cell's, drawn by how likely it is there.
@@ -477,7 +475,6 @@ impl Mobipick {
             }
         }
         belief::add_look(s, tb, look.cover, look.side);
-        found
     }
 
     /// `o` seen in passing at `pose` by a read of another object.
