@@ -83,10 +83,12 @@ class Procs:
         self.procs = []  # (name, Popen, out path, err path)
 
     def start(self, name, args):
+        return self.start_argv(name, [self.rae] + args)
+
+    def start_argv(self, name, argv):
         n = sum(1 for p in self.procs if p[0].split("#")[0] == name)
         name = f"{name}#{n + 1}" if n else name
         out, err = (os.path.join(self.logdir, f"{name}.{x}") for x in ("out", "err"))
-        argv = [self.rae] + args
         log(f"start {name}: {' '.join(argv)}")
         with open(out, "wb") as o, open(err, "wb") as e:
             p = subprocess.Popen(argv, stdout=o, stderr=e, stdin=subprocess.DEVNULL, cwd=self.repo)
@@ -393,6 +395,21 @@ def stderr_lines(ctx, p, *words):
     return [l for l in ctx.procs.text(p, "err").splitlines() if all(w in l for w in words)]
 
 
+def stall_robot(ctx, accept_delay=0.0, run=1000.0, clock_rate=0.0, clock_for=1e9):
+    """The rclpy robot of ros2/tests/stall_robot.py: slow to accept, slow to run."""
+    script = os.path.join(ctx.args.repo, "ros2", "tests", "stall_robot.py")
+    p = ctx.procs.start_argv("stall-robot", [sys.executable, script, "--accept-delay", str(accept_delay),
+                                             "--run", str(run), "--clock-rate", str(clock_rate),
+                                             "--clock-for", str(clock_for)])
+    ctx.procs.wait_line(p, "stall-robot: serving", 30)
+    return p
+
+
+def robot_lines(ctx, robot, word):
+    """The stall robot's `word` lines, split: [[word, server, goal hex, ...], ...]."""
+    return [l.split() for l in ctx.procs.text(robot).splitlines() if l.startswith(word + " ")]
+
+
 def subscribed(pub, what):
     wait_until(lambda: pub.get_subscription_count() > 0, 10, f"nobody subscribes {what}")
     time.sleep(0.5)  # the count is ours; give the other side's match a moment too
@@ -671,6 +688,56 @@ def case_pause(ctx):
     check(after, "the robot's status topics showed no goals at all after resuming")
 
 
+def case_term_robot_gone(ctx):
+    """Two goals running on an rclpy robot, the robot killed, SIGTERM at once: serve exits within
+    10 s, on the wall clock and on the robot's /clock."""
+    for sim_time in (False, True):
+        robot = stall_robot(ctx, clock_rate=1.0 if sim_time else 0.0)
+        serve = ctx.serve(ctx.config(use_sim_time=sim_time, discovery_timeout_s=2), sim_time)
+        client = ctx.ros.run_task_client()
+        goals = [Goal(client, *COLLECT).accepted(), Goal(client, *DRIVE_TABLE1).accepted()]
+        wait_until(lambda: len(robot_lines(ctx, robot, "accepted")) >= 2, 30, "the robot did not get two goals")
+        check(not any(g.done() for g in goals), "a goal ended before the robot was killed")
+        robot.kill()
+        robot.wait(5)
+        serve.send_signal(signal.SIGTERM)
+        t = time.monotonic()
+        clock = "/clock" if sim_time else "the wall clock"
+        log(f"on {clock}: robot killed with {len(robot_lines(ctx, robot, 'accepted'))} goals running; "
+            f"serve sent SIGTERM")
+        try:
+            serve.wait(10)
+        except subprocess.TimeoutExpired:
+            raise Failed(f"on {clock}: serve still runs 10 s after SIGTERM (the robot gone, 2 goals open)")
+        log(f"on {clock}: serve exited {serve.returncode} {time.monotonic() - t:.1f} s after SIGTERM")
+        t = time.monotonic()
+        client.destroy()
+        check(time.monotonic() - t < 10, f"the driver's own client took {time.monotonic() - t:.1f} s to close")
+
+
+def case_late_accept(ctx):
+    """A robot that accepts goals after discovery_timeout_s: each goal accepted late is cancelled."""
+    robot = stall_robot(ctx, accept_delay=3.0, run=30.0)
+    serve = ctx.serve(ctx.config(use_sim_time=False, discovery_timeout_s=1), False)
+    client = ctx.ros.run_task_client()
+    g = Goal(client, *DRIVE_TABLE1).accepted()
+    _, report = expect(g, 60, GoalStatus.STATUS_ABORTED, "failed")
+    moves = commands(report, "Move")
+    check(moves and all("answered within" in (m.get("refused") or "") for m in moves),
+          f"{g}: the Moves were not refused for a late answer: {moves}")
+    # Each goal the robot accepted (late) must get a cancel request soon after.
+    accepted = wait_until(lambda: robot_lines(ctx, robot, "accepted"), 10, "the robot accepted no goal")
+    time.sleep(4.0)  # the last goal's late acceptance, and its cancel
+    accepted = {w[2] for w in robot_lines(ctx, robot, "accepted")}
+    cancelled = {w[2] for w in robot_lines(ctx, robot, "cancel")}
+    log(f"{g}: {len(moves)} Moves refused; the robot accepted {len(accepted)} goals late, "
+        f"got {len(cancelled & accepted)} cancel requests for them")
+    check(accepted <= cancelled, f"{len(accepted - cancelled)} of {len(accepted)} goals accepted late "
+          f"run untracked, never cancelled")
+    warned = stderr_lines(ctx, serve, "accepted the goal of command")
+    check(warned, "serve said nothing on stderr of a goal accepted late")
+
+
 CASES = {
     "run-task": case_run_task,
     "cancel": case_cancel,
@@ -683,6 +750,8 @@ CASES = {
     "malformed": case_malformed,
     "robot-killed": case_robot_killed,
     "pause": case_pause,
+    "term-robot-gone": case_term_robot_gone,
+    "late-accept": case_late_accept,
 }
 
 

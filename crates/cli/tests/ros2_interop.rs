@@ -171,3 +171,13 @@ fn robot_killed() {
 fn pause() {
     case("pause", 200);
 }
+
+#[test]
+fn term_robot_gone() {
+    case("term-robot-gone", 150);
+}
+
+#[test]
+fn late_accept() {
+    case("late-accept", 150);
+}

@@ -142,6 +142,9 @@ pub struct RobotConfig {
     pub discovery_timeout_s: f64,
     /// Follow the robot's `/clock` instead of the wall clock.
     pub use_sim_time: bool,
+    /// With `use_sim_time`: a `/clock` still for this many wall seconds has
+    /// stopped (the commands in flight fail), s.
+    pub clock_watchdog_s: f64,
     /// The frame of every pose sent and read.
     pub frame: String,
     /// Per-command server settings, by command name (only those written).
@@ -188,6 +191,7 @@ impl RobotConfig {
             wait_robot_s: 10.0,
             discovery_timeout_s: 5.0,
             use_sim_time: false,
+            clock_watchdog_s: 10.0,
             frame: "map".into(),
             servers: BTreeMap::new(),
             places: Vec::new(),
@@ -339,6 +343,7 @@ impl ResolvedConfig {
             discovery_timeout_s: self.config.discovery_timeout_s,
             use_sim_time: self.config.use_sim_time,
             events_namespace: self.config.actor_namespace.clone(),
+            clock_watchdog_s: self.config.clock_watchdog_s,
         }
     }
 }

@@ -27,6 +27,8 @@ pub(crate) enum Report {
     Ended { id: CommandId, ended: Ended },
     /// The goal never ran (no server answered, or it was rejected).
     Refused { id: CommandId, why: String },
+    /// Something the operator should know that changes no command's fate.
+    Warning(String),
 }
 
 struct Sending {
@@ -35,6 +37,19 @@ struct Sending {
     since: Instant,
     stopped: bool,
 }
+
+/// A goal given up on before its server answered: if the server accepts
+/// it after all, it would run untracked (and Retry may have sent another),
+/// so it is cancelled then.
+struct TimedOut {
+    id: CommandId,
+    goal: GoalId,
+    since: Instant,
+}
+
+/// How long a timed-out goal's late answer is waited for (then forgotten:
+/// a server this late has lost the request).
+const LATE_ANSWER: Duration = Duration::from_secs(600);
 
 struct Running<F> {
     id: CommandId,
@@ -67,6 +82,7 @@ pub(crate) fn drive<G, R, F>(
 {
     let mut sending: Vec<(RmwRequestId, Sending)> = Vec::new();
     let mut running: Vec<Running<F>> = Vec::new();
+    let mut timed_out: Vec<(RmwRequestId, TimedOut)> = Vec::new();
     loop {
         match rx.recv_timeout(Duration::from_millis(1)) {
             Ok(Drive::Start { id, goal }) => match client.send_goal(goal) {
@@ -91,6 +107,19 @@ pub(crate) fn drive<G, R, F>(
             Err(RecvTimeoutError::Disconnected) => break,
         }
         while let Ok(Some((req, resp))) = client.goal_client().receive_response() {
+            if let Some(k) = timed_out.iter().position(|(r, _)| *r == req) {
+                let (_, t) = timed_out.remove(k);
+                if resp.accepted {
+                    let _ = client.cancel_goal(t.goal);
+                    report(Report::Warning(format!(
+                        "action server {server} accepted the goal of command #{} {:.1} s after \
+                         the actor had given up on it: cancelled it",
+                        t.id.0,
+                        t.since.elapsed().as_secs_f64()
+                    )));
+                }
+                continue;
+            }
             let Some(k) = sending.iter().position(|(r, _)| *r == req) else { continue };
             let (_, s) = sending.remove(k);
             if !resp.accepted {
@@ -130,10 +159,12 @@ pub(crate) fn drive<G, R, F>(
         // Cancel answers carry nothing the actor needs.
         while let Ok(Some(_)) = client.cancel_client().receive_response() {}
         let now = Instant::now();
-        sending.retain(|(_, s)| {
+        timed_out.retain(|(_, t)| now.duration_since(t.since) < LATE_ANSWER);
+        sending.retain(|(req, s)| {
             if now.duration_since(s.since) < discovery {
                 return true;
             }
+            timed_out.push((*req, TimedOut { id: s.id, goal: s.goal, since: s.since }));
             if !s.stopped {
                 report(Report::Refused {
                     id: s.id,

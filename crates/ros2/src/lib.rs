@@ -18,6 +18,7 @@
 //! in the `mobipick-ros2` crate.
 
 pub mod bindings;
+pub mod clock;
 mod driver;
 pub mod error;
 pub mod idl;
@@ -32,7 +33,8 @@ mod serve;
 pub use bindings::{
     BindError, Bindings, EndStatus, Ended, EventOf, Goal, JsonBindings, Server, ServerKind,
 };
+pub use clock::Clock;
 pub use error::Ros2Error;
 pub use node::{domain_id, Logger, RosNode};
-pub use platform::{Clock, PlatformSettings, Ros2Platform, Waker};
+pub use platform::{PlatformSettings, Ros2Platform, Waker};
 pub use serve::{serve, ServeOptions, Served};

@@ -4,6 +4,7 @@
 //! the actor's loop only ever reads one channel.
 
 use crate::bindings::{Bindings, EndStatus, Ended, Goal, Server, ServerKind};
+use crate::clock::{Clock, SimTime, Tick};
 use crate::driver::{drive, Drive, Report};
 use crate::error::Ros2Error;
 use crate::msgs::*;
@@ -14,7 +15,7 @@ use rae::{CommandId, Platform, PlatformError, Status};
 use ros2_client::action::ActionClient;
 use ros2_client::{ActionTypeName, Message, MessageTypeName, ServiceMapping};
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -31,6 +32,10 @@ pub struct PlatformSettings {
     pub use_sim_time: bool,
     /// Namespace of the actor's event topics (`estop`, `object_sighting`, `event`).
     pub events_namespace: String,
+    /// With `use_sim_time`: a `/clock` that has not moved for this many
+    /// wall seconds has stopped (every timeout on it would be frozen), so
+    /// the commands in flight fail and new ones are refused until it moves.
+    pub clock_watchdog_s: f64,
 }
 
 impl Default for PlatformSettings {
@@ -39,26 +44,7 @@ impl Default for PlatformSettings {
             discovery_timeout_s: 5.0,
             use_sim_time: false,
             events_namespace: "/rae".into(),
-        }
-    }
-}
-
-/// The actor's clock: the wall clock from the platform's start, or the
-/// robot's `/clock` (seconds, as published).
-#[derive(Clone)]
-pub enum Clock {
-    /// Wall seconds since this instant.
-    Wall(Instant),
-    /// The last `/clock` value, as f64 bits (0 before the first).
-    Sim(Arc<AtomicU64>),
-}
-
-impl Clock {
-    /// Now, in the actor's seconds.
-    pub fn now(&self) -> Seconds {
-        match self {
-            Clock::Wall(t) => Seconds(t.elapsed().as_secs_f64()),
-            Clock::Sim(bits) => Seconds(f64::from_bits(bits.load(Ordering::Acquire))),
+            clock_watchdog_s: 10.0,
         }
     }
 }
@@ -66,6 +52,8 @@ impl Clock {
 enum Inbound<D: Domain> {
     Ended { id: CommandId, ended: Ended },
     Refused { id: CommandId, why: String },
+    Warning(String),
+    ClockJumped { from: f64, to: f64 },
     Status(Status<D>),
     Wake,
 }
@@ -99,6 +87,9 @@ pub struct Ros2Platform<D: Domain, B: Bindings<D>> {
     rx: Receiver<Inbound<D>>,
     inflight: HashMap<CommandId, InFlight<D>>,
     clock: Clock,
+    /// Why `/clock` counts as stopped (the watchdog fired and it has not
+    /// moved since).
+    clock_stopped: Option<String>,
     settings: PlatformSettings,
     stop_topics: Arc<AtomicBool>,
     logger: Logger,
@@ -148,7 +139,7 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
         }
         let (tx, rx) = mpsc::channel();
         let clock = if settings.use_sim_time {
-            Clock::Sim(Arc::new(AtomicU64::new(0f64.to_bits())))
+            Clock::Sim(Arc::new(SimTime::default()))
         } else {
             Clock::Wall(Instant::now())
         };
@@ -178,6 +169,7 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             rx,
             inflight: HashMap::new(),
             clock,
+            clock_stopped: None,
             settings,
             stop_topics,
             logger,
@@ -224,11 +216,11 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 missing.push(name.clone());
             }
         }
-        if let Clock::Sim(bits) = &self.clock {
-            while bits.load(Ordering::Acquire) == 0f64.to_bits() && Instant::now() < until {
+        if let Clock::Sim(sim) = &self.clock {
+            while !sim.started() && Instant::now() < until {
                 std::thread::sleep(Duration::from_millis(5));
             }
-            if bits.load(Ordering::Acquire) == 0f64.to_bits() {
+            if !sim.started() {
                 missing.push("/clock (use_sim_time is set)".into());
             }
         }
@@ -266,7 +258,7 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 }
             }))
         });
-        if let Clock::Sim(bits) = self.clock.clone() {
+        if let Clock::Sim(sim) = self.clock.clone() {
             let topic = self
                 .ros
                 .node
@@ -282,8 +274,13 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 .create_subscription::<Time>(&topic, None)
                 .map_err(|e| Ros2Error::Ros(format!("subscribe /clock: {e:?}")))?;
             let stop = self.stop_topics.clone();
+            let tx = self.tx.clone();
             std::thread::spawn(move || {
-                poll_topic(&sub, &stop, |t: Time| bits.store(t.secs().to_bits(), Ordering::Release))
+                poll_topic(&sub, &stop, |t: Time| {
+                    if let Tick::JumpedBack(from, to) = sim.tick(t.secs()) {
+                        let _ = tx.send(Inbound::ClockJumped { from, to });
+                    }
+                })
             });
         }
         Ok(())
@@ -370,8 +367,22 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
         match inbound {
             Inbound::Status(s) => Ok(Some(s)),
             Inbound::Wake => Ok(None),
+            Inbound::Warning(w) => {
+                self.logger.warn(&w);
+                Ok(None)
+            }
+            Inbound::ClockJumped { from, to } => {
+                self.logger.warn(&format!(
+                    "the robot's /clock jumped back from {from:.3} s to {to:.3} s: \
+                     the robot was restarted, or two robots publish /clock"
+                ));
+                Ok(None)
+            }
             Inbound::Refused { id, why } => {
-                self.inflight.remove(&id);
+                // A goal already ended or given up on: told once is enough.
+                if self.inflight.remove(&id).is_none() {
+                    return Ok(None);
+                }
                 self.logger.warn(&format!("command #{} refused: {why}", id.0));
                 Err(PlatformError::Refused { id: id.0, why })
             }
@@ -387,6 +398,42 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                     }
                 }
             }
+        }
+    }
+}
+
+/// The longest wall time one finite [`Platform::wait`] keeps control.
+const WAIT_SLICE: Duration = Duration::from_millis(250);
+
+impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
+    /// The `/clock` watchdog: a clock still for longer than the setting
+    /// fails every command in flight (once) and refuses new ones until it
+    /// moves again.
+    fn watch_clock(&mut self) {
+        let Clock::Sim(sim) = &self.clock else { return };
+        let still = sim.still_for(Instant::now());
+        let limit = self.settings.clock_watchdog_s;
+        match &self.clock_stopped {
+            Some(_) if still < limit => {
+                self.clock_stopped = None;
+                self.logger.warn("the robot's /clock moves again: commands are sent again");
+            }
+            None if limit > 0.0 && still >= limit => {
+                let why = format!(
+                    "the robot's /clock has not moved for {still:.1} s (wall; clock_watchdog_s \
+                     is {limit}): every timeout on it is frozen"
+                );
+                // Failed through the inbound channel, so that each ends once.
+                let open: Vec<(CommandId, Server)> =
+                    self.inflight.iter().map(|(id, f)| (*id, f.server.clone())).collect();
+                self.logger.error(&format!("{why}; failing the {} commands in flight", open.len()));
+                for (id, server) in open {
+                    self.stop(id, &server);
+                    let _ = self.tx.send(Inbound::Refused { id, why: why.clone() });
+                }
+                self.clock_stopped = Some(why);
+            }
+            _ => {}
         }
     }
 }
@@ -414,6 +461,7 @@ where
                 let _ = tx.send(match r {
                     Report::Ended { id, ended } => Inbound::Ended { id, ended },
                     Report::Refused { id, why } => Inbound::Refused { id, why },
+                    Report::Warning(w) => Inbound::Warning(w),
                 });
             };
             drive(client, drx, report, name, discovery, end)
@@ -448,6 +496,9 @@ impl<D: Domain, B: Bindings<D>> Platform<D> for Ros2Platform<D, B> {
 
     fn dispatch(&mut self, id: CommandId, command: &D::Command) -> Result<(), PlatformError> {
         let refuse = |why: String| PlatformError::Refused { id: id.0, why };
+        if let Some(why) = &self.clock_stopped {
+            return Err(refuse(why.clone()));
+        }
         let goal = self.bindings.goal(command).map_err(|e| refuse(e.to_string()))?;
         let server = goal.server();
         self.start_goal(id, goal).map_err(refuse)?;
@@ -466,8 +517,18 @@ impl<D: Domain, B: Bindings<D>> Platform<D> for Ros2Platform<D, B> {
     }
 
     fn wait(&mut self, until: Seconds) -> Result<Option<Status<D>>, PlatformError> {
+        // A finite wait hands control back at least this often (wall), so
+        // that a caller sees a stop request even on a `/clock` that stopped.
+        let give_back = Instant::now() + WAIT_SLICE;
         loop {
+            self.watch_clock();
             let left = (until - self.now()).0;
+            if until != Seconds::NEVER && left > 0.0 && Instant::now() >= give_back {
+                return match self.rx.try_recv() {
+                    Ok(m) => self.convert(m),
+                    Err(_) => Ok(None),
+                };
+            }
             let inbound = if left <= 0.0 {
                 match self.rx.try_recv() {
                     Ok(m) => m,

@@ -14,14 +14,15 @@ use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_server_qos, Logger};
 use crate::platform::{Ros2Platform, Waker};
-use crate::reply::{ActionGates, ReplyGate};
+use crate::reply::{ActionGates, Asker, ReplyGate};
 use futures::channel::mpsc as amp;
+use futures::future::LocalBoxFuture;
 use futures::stream::FuturesUnordered;
 use futures::{select, FutureExt, StreamExt};
 use futures_timer::Delay;
 use opmodel::{Domain, Seconds, Utility};
 use rae::{Actor, ActorSettings, Platform, RunReport};
-use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus};
+use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus, NewGoalHandle};
 use ros2_client::action_msgs::GoalId;
 use ros2_client::{ActionTypeName, MessageTypeName, ServiceMapping, ServiceTypeName};
 use std::collections::{BTreeMap, HashMap};
@@ -183,79 +184,119 @@ impl<D: Domain> RosSide<'_, D> {
     }
 
     async fn run(self, mut outbox: amp::UnboundedReceiver<ToRos>, done: &AtomicBool) {
+        let me = &self;
         let mut handles: BTreeMap<GoalId, ExecutingGoalHandle<RunTaskGoal>> = BTreeMap::new();
-        let mut ending = FuturesUnordered::new();
+        // Replies waiting at their gates, each beside the others and beside
+        // new goals, cancels and pauses (see `crate::reply`).
+        let mut replies: FuturesUnordered<LocalBoxFuture<'_, Replied<D>>> = FuturesUnordered::new();
         while !done.load(Ordering::Acquire) {
             select! {
-                g = self.server.receive_new_goal().fuse() => {
+                g = me.server.receive_new_goal().fuse() => {
                     let Ok(h) = g else { continue };
-                    let Some(goal) = self.server.get_new_goal(h.clone()) else { continue };
+                    let Some(goal) = me.server.get_new_goal(h.clone()) else { continue };
                     let task = names::join::<D::Task>("task", &goal.task, &goal.args_json)
                         .map_err(|e| e.to_string())
-                        .and_then(|t| self.valid(t));
-                    self.gates.goal.wait().await;
-                    match task {
-                        Err(e) => {
-                            self.logger.error(&format!("RunTask goal rejected: {e}"));
-                            let _ = self.server.reject_goal(h).await;
-                        }
-                        Ok(task) => {
-                            let id = h.goal_id();
-                            let Ok(acc) = self.server.accept_goal(h).await else { continue };
-                            let Ok(exec) = self.server.start_executing_goal(acc).await else { continue };
-                            handles.insert(id, exec);
-                            self.logger.info(&format!("RunTask goal {} accepted: {task:?}", hex(&id)));
-                            let _ = self.to_actor.send(ToActor::Goal { id, task });
-                            self.waker.wake();
-                        }
-                    }
+                        .and_then(|t| me.valid(t));
+                    replies.push(me.answer_goal(h, task).boxed_local());
                 }
-                c = self.server.receive_cancel_request().fuse() => {
+                c = me.server.receive_cancel_request().fuse() => {
                     let Ok(c) = c else { continue };
                     let ours: Vec<GoalId> = c.goals().filter(|g| handles.contains_key(g)).collect();
-                    self.gates.cancel.wait().await;
-                    let _ = self.server.respond_to_cancel_requests(&c, ours.iter().copied()).await;
-                    for id in ours {
-                        self.logger.info(&format!("RunTask goal {} cancelled", hex(&id)));
-                        let _ = self.to_actor.send(ToActor::Cancel { id });
+                    for &id in &ours {
+                        me.logger.info(&format!("RunTask goal {} cancelled", hex(&id)));
+                        let _ = me.to_actor.send(ToActor::Cancel { id });
                     }
-                    self.waker.wake();
+                    me.waker.wake();
+                    replies.push(async move {
+                        me.gates.cancel.wait().await;
+                        let _ = me.server.respond_to_cancel_requests(&c, ours.into_iter()).await;
+                        Replied::Nothing
+                    }.boxed_local());
                 }
-                r = self.paused.async_receive_request().fuse() => {
+                r = me.paused.async_receive_request().fuse() => {
                     let Ok((req_id, req)) = r else { continue };
                     let what = if req.paused { "paused" } else { "resumed" };
-                    self.logger.info(&format!("the actor is {what}"));
-                    let _ = self.to_actor.send(ToActor::Pause(req.paused));
-                    self.waker.wake();
+                    me.logger.info(&format!("the actor is {what}"));
+                    let _ = me.to_actor.send(ToActor::Pause(req.paused));
+                    me.waker.wake();
                     let resp = SetPausedResponse { ok: true, message: format!("the actor is {what}") };
-                    self.paused_gate.wait().await;
-                    let _ = self.paused.async_send_response(req_id, resp).await;
+                    replies.push(async move {
+                        me.paused_gate.wait_for(Asker::of(&req_id)).await;
+                        let _ = me.paused.async_send_response(req_id, resp).await;
+                        Replied::Nothing
+                    }.boxed_local());
                 }
                 m = outbox.next() => match m {
                     Some(ToRos::Feedback { id, feedback }) => {
                         if let Some(h) = handles.get(&id).cloned() {
-                            let _ = self.server.publish_feedback(h, feedback).await;
+                            let _ = me.server.publish_feedback(h, feedback).await;
                         }
                     }
                     Some(ToRos::Result { id, status, result }) => {
                         if let Some(h) = handles.remove(&id) {
-                            self.gates.result.wait().await;
-                            // Resolves when the client asks for the result.
-                            ending.push(self.server.send_result_response(h, status, result));
+                            replies.push(async move {
+                                me.gates.result.wait().await;
+                                // Resolves when the client asks for the result.
+                                let _ = me.server.send_result_response(h, status, result).await;
+                                Replied::Nothing
+                            }.boxed_local());
                         }
                     }
                     None => break,
                 },
-                _ = ending.select_next_some() => {}
-                _ = Delay::new(Duration::from_millis(50)).fuse() => {}
+                r = replies.select_next_some() => {
+                    if let Replied::Accepted { id, exec, task } = r {
+                        handles.insert(id, exec);
+                        me.logger.info(&format!("RunTask goal {} accepted: {task:?}", hex(&id)));
+                        let _ = me.to_actor.send(ToActor::Goal { id, task });
+                        me.waker.wake();
+                    }
+                }
+                _ = Delay::new(Duration::from_millis(50)).fuse() => {
+                    // Who lacks a reply reader since when (see `crate::reply`).
+                    me.gates.look();
+                    me.paused_gate.look();
+                }
             }
         }
         // Let clients that are asking fetch results already sent (bounded).
-        let drain = async { while ending.next().await.is_some() {} }.fuse();
+        let drain = async { while replies.next().await.is_some() {} }.fuse();
         let timer = Delay::new(Duration::from_secs(2)).fuse();
         futures::pin_mut!(drain, timer);
         select! { _ = drain => {}, _ = timer => {} }
     }
+
+    /// Accept or reject a new goal once its asker can read the answer.
+    async fn answer_goal(
+        &self,
+        h: NewGoalHandle<RunTaskGoal>,
+        task: Result<D::Task, String>,
+    ) -> Replied<D> {
+        self.gates.goal.wait().await;
+        match task {
+            Err(e) => {
+                self.logger.error(&format!("RunTask goal rejected: {e}"));
+                let _ = self.server.reject_goal(h).await;
+                Replied::Nothing
+            }
+            Ok(task) => {
+                let id = h.goal_id();
+                let Ok(acc) = self.server.accept_goal(h).await else { return Replied::Nothing };
+                let Ok(exec) = self.server.start_executing_goal(acc).await else {
+                    return Replied::Nothing;
+                };
+                Replied::Accepted { id, exec, task }
+            }
+        }
+    }
+}
+
+/// What a reply that waited at its gate leaves to do.
+enum Replied<D: Domain> {
+    /// A goal accepted and executing: the actor gets its task.
+    Accepted { id: GoalId, exec: ExecutingGoalHandle<RunTaskGoal>, task: D::Task },
+    /// Nothing more.
+    Nothing,
 }
 
 struct ActorLoop {

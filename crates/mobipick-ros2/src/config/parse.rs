@@ -15,13 +15,14 @@ const NEVER: &str = "(or \"never\")";
 
 type Entry<'a, 'i> = (&'a Spanned<toml::de::DeString<'i>>, &'a Spanned<DeValue<'i>>);
 
-const TOP: [&str; 9] = [
+const TOP: [&str; 10] = [
     "domain_id",
     "namespace",
     "actor_namespace",
     "wait_robot_s",
     "discovery_timeout_s",
     "use_sim_time",
+    "clock_watchdog_s",
     "frame",
     "servers",
     "places",
@@ -220,6 +221,7 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RobotConfig, ConfigError
             "discovery_timeout_s" => {
                 cfg.discovery_timeout_s = doc.ranged(key, v, (0.01, 3600.0), "s")?
             }
+            "clock_watchdog_s" => cfg.clock_watchdog_s = doc.ranged(key, v, (0.1, 3600.0), "s")?,
             "use_sim_time" => {
                 cfg.use_sim_time = v.get_ref().as_bool().ok_or_else(|| {
                     doc.err(
