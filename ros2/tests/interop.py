@@ -738,6 +738,29 @@ def case_late_accept(ctx):
     check(warned, "serve said nothing on stderr of a goal accepted late")
 
 
+def case_clock_stops(ctx):
+    """use_sim_time and a /clock that stops mid-command: the watchdog (10 s by default) fails the
+    command in flight, names it on stderr, and the goal ends; the robot is asked to cancel."""
+    robot = stall_robot(ctx, clock_rate=1.0, clock_for=4.0)
+    serve = ctx.serve(ctx.config(use_sim_time=True), True)
+    client = ctx.ros.run_task_client()
+    g = Goal(client, *DRIVE_TABLE1).accepted()
+    wait_until(lambda: robot_lines(ctx, robot, "accepted"), 10, "the robot got no goal")
+    wait_until(lambda: "clock stopped" in ctx.procs.text(robot), 10, "the robot's /clock did not stop")
+    t = time.monotonic()
+    log("the robot's /clock stopped")
+    _, report = expect(g, 25, GoalStatus.STATUS_ABORTED, "failed")
+    log(f"{g}: ended {time.monotonic() - t:.1f} s after the /clock stopped")
+    moves = commands(report, "Move")
+    check(moves and "/clock" in (moves[0].get("refused") or ""), f"{g}: the Move does not name the /clock: {moves}")
+    said = stderr_lines(ctx, serve, "/clock has not moved")
+    check(said, "serve said nothing on stderr of the stopped /clock")
+    log(f"serve: {said[0]}")
+    goal = robot_lines(ctx, robot, "accepted")[0][2]
+    wait_until(lambda: any(w[2] == goal for w in robot_lines(ctx, robot, "cancel")), 5,
+               "the robot was not asked to cancel the goal of the failed command")
+
+
 CASES = {
     "run-task": case_run_task,
     "cancel": case_cancel,
@@ -752,6 +775,7 @@ CASES = {
     "pause": case_pause,
     "term-robot-gone": case_term_robot_gone,
     "late-accept": case_late_accept,
+    "clock-stops": case_clock_stops,
 }
 
 

@@ -181,3 +181,8 @@ fn term_robot_gone() {
 fn late_accept() {
     case("late-accept", 150);
 }
+
+#[test]
+fn clock_stops() {
+    case("clock-stops", 150);
+}

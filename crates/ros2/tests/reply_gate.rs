@@ -13,6 +13,10 @@ use ros2_client::dds::rustdds::{
     no_key, CDRDeserializerAdapter, CDRSerializerAdapter, DomainParticipant, QosPolicies, TopicKind,
 };
 use ros2_client::{ServiceMapping, ServiceTypeName};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const SERVICE: &str = "/gate_test/set_paused";
@@ -25,29 +29,30 @@ struct LateClient {
     dp: DomainParticipant,
     qos: QosPolicies,
     writer: Writer,
+    service: String,
 }
 
 impl LateClient {
     fn new() -> LateClient {
+        LateClient::on(SERVICE, "rae_interfaces::srv::dds_::SetPaused_Request_")
+    }
+
+    /// A request writer on `service` (its DDS request type `ty`).
+    fn on(service: &str, ty: &str) -> LateClient {
         let dp = DomainParticipant::new(0).expect("client participant");
         let qos = QosPolicies::from(reliable(10));
         let topic = dp
-            .create_topic(
-                format!("rq{SERVICE}Request"),
-                "rae_interfaces::srv::dds_::SetPaused_Request_".into(),
-                &qos,
-                TopicKind::NoKey,
-            )
+            .create_topic(format!("rq{service}Request"), ty.into(), &qos, TopicKind::NoKey)
             .expect("request topic");
         let publisher = dp.create_publisher(&qos).expect("publisher");
         let writer = publisher.create_datawriter_no_key_cdr(&topic, None).expect("request writer");
-        LateClient { dp, qos, writer }
+        LateClient { dp, qos, writer, service: service.into() }
     }
 
     fn ask(&self, paused: bool) {
         // Volatile: a request written before our writer matched the server's
         // reader would be lost too (discovered, then a moment for the match).
-        let topic = format!("rq{SERVICE}Request");
+        let topic = format!("rq{}Request", self.service);
         let found = || {
             self.dp
                 .discovered_readers()
@@ -63,7 +68,7 @@ impl LateClient {
         let topic = self
             .dp
             .create_topic(
-                format!("rr{SERVICE}Reply"),
+                format!("rr{}Reply", self.service),
                 "rae_interfaces::srv::dds_::SetPaused_Response_".into(),
                 &self.qos,
                 TopicKind::NoKey,
@@ -181,4 +186,86 @@ fn replies_wait_for_the_askers_reader() {
         waited >= REPLY_WAIT && waited < REPLY_WAIT + Duration::from_secs(2),
         "the wait is bounded by REPLY_WAIT: {waited:?}"
     );
+}
+
+fn repo() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    root.canonicalize().unwrap_or(root)
+}
+
+/// Runs `ros2/tests/asker.py TASK ARGS` (rclpy) in the ROS 2 Python
+/// environment `ros2/env.sh` builds; its JSON line.
+fn ask_with_rclpy(task: &str, args: &str) -> serde_json::Value {
+    let root = repo();
+    let env = Command::new(root.join("ros2/env.sh"))
+        .current_dir(&root)
+        .stderr(Stdio::inherit())
+        .output()
+        .expect("ros2/env.sh runs");
+    let printed = String::from_utf8_lossy(&env.stdout).into_owned();
+    assert!(env.status.success(), "ros2/env.sh failed: {printed}");
+    let activate = printed.lines().last().unwrap_or_default().trim().to_string();
+    assert!(Path::new(&activate).is_file(), "ros2/env.sh printed no activate.sh: {printed}");
+    let script =
+        format!(". '{activate}' && exec timeout 60 python3 ros2/tests/asker.py {task} '{args}'");
+    let out = Command::new("sh")
+        .args(["-c", &script])
+        .current_dir(&root)
+        .stderr(Stdio::inherit())
+        .output()
+        .expect("sh runs");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "asker.py failed ({}): {text}", out.status);
+    let line = text.lines().rev().find(|l| l.starts_with('{')).unwrap_or_default();
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("asker.py printed no JSON ({e}): {text}"))
+}
+
+#[test]
+fn a_participant_that_never_reads_replies_delays_no_one() {
+    if !support::in_netns("a_participant_that_never_reads_replies_delays_no_one") {
+        return;
+    }
+    let stop_robot = Arc::new(AtomicBool::new(false));
+    let robot = support::echo_robot(0, Duration::from_millis(10), stop_robot.clone());
+    let domain = support::Echo::new();
+    let ros = RosNode::new("/rae", "rae_actor", 0).expect("actor node");
+    let p = rae_ros2::Ros2Platform::new(
+        ros,
+        rae_ros2::JsonBindings::new("/echo/command"),
+        rae_ros2::PlatformSettings::default(),
+    )
+    .expect("platform");
+    p.wait_for_robot(10.0).expect("the echo server appears");
+    let stop = AtomicBool::new(false);
+    // Request writers that never get a reply reader, on the actor's
+    // SetPaused and send_goal services, known well before anyone asks.
+    let _mute_paused =
+        LateClient::on("/rae/set_paused", "rae_interfaces::srv::dds_::SetPaused_Request_");
+    let _mute_goal = LateClient::on(
+        "/rae/run_task/_action/send_goal",
+        "rae_interfaces::action::dds_::RunTask_SendGoal_Request_",
+    );
+    let asked = std::thread::scope(|s| {
+        let served = s.spawn(|| support::serve_echo(&domain, p, &stop));
+        std::thread::sleep(REPLY_WAIT + Duration::from_secs(1));
+        let asked = std::panic::catch_unwind(|| ask_with_rclpy("say", "1"));
+        stop.store(true, Ordering::Release);
+        served.join().expect("serve ends").expect("serve ran");
+        asked
+    });
+    stop_robot.store(true, Ordering::Release);
+    robot.join().expect("the robot thread ends");
+    let asked = asked.unwrap_or_else(|p| std::panic::resume_unwind(p));
+    eprintln!("replies with two mute participants about: {asked}");
+    assert_eq!(asked["accepted"], true, "the goal was accepted: {asked}");
+    // A reply that waited for the mute ones would take REPLY_WAIT (3 s).
+    let limit = 1.5;
+    for (what, s) in [
+        ("SetPaused(true)", &asked["set_paused_s"][0]),
+        ("SetPaused(false)", &asked["set_paused_s"][1]),
+        ("the RunTask goal", &asked["goal_s"]),
+    ] {
+        let s = s.as_f64().unwrap_or(f64::INFINITY);
+        assert!(s < limit, "{what} was answered after {s:.2} s: it waited for participants that never read replies");
+    }
 }
