@@ -31,6 +31,7 @@ from rae_interfaces.action import RunTask
 from rae_interfaces.msg import EStop, Event, Progress
 from rae_interfaces.srv import SetPaused
 from rcl_interfaces.msg import Log
+from rosgraph_msgs.msg import Clock
 from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
@@ -410,6 +411,20 @@ def robot_lines(ctx, robot, word):
     return [l.split() for l in ctx.procs.text(robot).splitlines() if l.startswith(word + " ")]
 
 
+def pauser(ctx):
+    """A function that calls /rae/set_paused and returns when it was answered."""
+    srv = ctx.ros.node.create_client(SetPaused, "/rae/set_paused", callback_group=ctx.ros.group)
+    check(srv.wait_for_service(timeout_sec=10), "no /rae/set_paused service")
+
+    def set_paused(p):
+        fut = srv.call_async(SetPaused.Request(paused=p))
+        wait_until(fut.done, 10, f"no answer to SetPaused({p})")
+        check(fut.result().ok, f"SetPaused({p}) answered {fut.result()}")
+        return time.monotonic()
+
+    return set_paused
+
+
 def subscribed(pub, what):
     wait_until(lambda: pub.get_subscription_count() > 0, 10, f"nobody subscribes {what}")
     time.sleep(0.5)  # the count is ours; give the other side's match a moment too
@@ -650,15 +665,7 @@ def case_pause(ctx):
     """SetPaused: progress says "paused", no command starts for 1 s; resumed, the goal completes."""
     ctx.ros.follow_robot_goals(["navigate_to_pose"] + COMMAND_SERVERS)
     client, _, _ = sim_case(ctx)
-    srv = ctx.ros.node.create_client(SetPaused, "/rae/set_paused", callback_group=ctx.ros.group)
-    check(srv.wait_for_service(timeout_sec=10), "no /rae/set_paused service")
-
-    def set_paused(p):
-        fut = srv.call_async(SetPaused.Request(paused=p))
-        wait_until(fut.done, 10, f"no answer to SetPaused({p})")
-        check(fut.result().ok, f"SetPaused({p}) answered {fut.result()}")
-        return time.monotonic()
-
+    set_paused = pauser(ctx)
     g = Goal(client, *COLLECT).accepted()
     g.first_feedback(30, lambda f: f.last_command, "a feedback naming a command")
     check(not g.done(), f"{g} ended before the pause")
@@ -761,6 +768,34 @@ def case_clock_stops(ctx):
                "the robot was not asked to cancel the goal of the failed command")
 
 
+def case_pause_clock(ctx):
+    """With --use-sim-time a paused actor pauses robot-sim's /clock (its pause_clock service) and
+    resuming runs it again; the goal then completes."""
+    clock = []
+    qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+    ctx.ros.node.create_subscription(Clock, "/clock", lambda m: clock.append(m.clock.sec + m.clock.nanosec * 1e-9),
+                                     qos, callback_group=ctx.ros.group)
+    client, _, serve = sim_case(ctx)
+    set_paused = pauser(ctx)
+    g = Goal(client, *COLLECT).accepted()
+    g.first_feedback(30, lambda f: f.last_command, "a feedback naming a command")
+    wait_until(lambda: clock, 5, "no /clock message")
+    set_paused(True)
+    time.sleep(0.5)
+    a = clock[-1]
+    time.sleep(2.0)
+    b = clock[-1]
+    log(f"the robot's clock read {a:.1f} s and {b:.1f} s 2 s apart while the actor was paused (at {SPEEDUP}x)")
+    check(b - a < 1.0, f"the robot's clock ran {b - a:.1f} s while the actor was paused for 2 s")
+    set_paused(False)
+    time.sleep(0.5)
+    c = clock[-1]
+    time.sleep(0.5)
+    d = clock[-1]
+    check(d - c > 5.0, f"the robot's clock ran only {d - c:.1f} s in 0.5 s after resuming")
+    expect(g, 120, GoalStatus.STATUS_SUCCEEDED, "succeeded")
+
+
 CASES = {
     "run-task": case_run_task,
     "cancel": case_cancel,
@@ -776,6 +811,7 @@ CASES = {
     "term-robot-gone": case_term_robot_gone,
     "late-accept": case_late_accept,
     "clock-stops": case_clock_stops,
+    "pause-clock": case_pause_clock,
 }
 
 

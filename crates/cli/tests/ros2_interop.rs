@@ -186,3 +186,8 @@ fn late_accept() {
 fn clock_stops() {
     case("clock-stops", 150);
 }
+
+#[test]
+fn pause_clock() {
+    case("pause-clock", 200);
+}

@@ -145,6 +145,10 @@ pub struct RobotConfig {
     /// With `use_sim_time`: a `/clock` still for this many wall seconds has
     /// stopped (the commands in flight fail), s.
     pub clock_watchdog_s: f64,
+    /// With `use_sim_time`: the robot's `rae_interfaces/srv/SetPaused`
+    /// service that pauses its `/clock` (relative: under `namespace`),
+    /// called when the actor is paused and resumed.
+    pub clock_pause_service: String,
     /// The frame of every pose sent and read.
     pub frame: String,
     /// Per-command server settings, by command name (only those written).
@@ -192,6 +196,7 @@ impl RobotConfig {
             discovery_timeout_s: 5.0,
             use_sim_time: false,
             clock_watchdog_s: 10.0,
+            clock_pause_service: "pause_clock".into(),
             frame: "map".into(),
             servers: BTreeMap::new(),
             places: Vec::new(),
@@ -223,6 +228,20 @@ impl RobotConfig {
         ConfigError::Invalid { file: self.origin.clone(), line, field, message }
     }
 
+    /// A ROS name as written: absolute as is, relative under `namespace`.
+    pub fn under_namespace(&self, name: &str) -> String {
+        if name.starts_with('/') {
+            name.to_string()
+        } else {
+            format!("{}/{name}", self.namespace.trim_end_matches('/'))
+        }
+    }
+
+    /// The full name of the robot's clock pause service.
+    pub fn clock_pause_name(&self) -> String {
+        self.under_namespace(&self.clock_pause_service)
+    }
+
     /// Every server and place pose for `domain`'s layout: places not
     /// written are the domain's own; a place naming an unknown table, or a
     /// server name used for two kinds of action, is an error.
@@ -238,7 +257,7 @@ impl RobotConfig {
             let full = if action.starts_with('/') {
                 action.to_string()
             } else {
-                format!("{}/{action}", self.namespace.trim_end_matches('/'))
+                self.under_namespace(action)
             };
             if let Some(&(other_kind, other)) = kinds.get(&full) {
                 if other_kind != kind {
@@ -344,6 +363,7 @@ impl ResolvedConfig {
             use_sim_time: self.config.use_sim_time,
             events_namespace: self.config.actor_namespace.clone(),
             clock_watchdog_s: self.config.clock_watchdog_s,
+            clock_pause_service: Some(self.config.clock_pause_name()),
         }
     }
 }

@@ -8,18 +8,22 @@ use crate::decode::GoalDecoder;
 use mobipick::{Command, ObjId, Place, Scenario, Task};
 use opmodel::Seconds;
 use rae::{CommandId, Report, World};
-use rae_ros2::msgs::{EStop, Time};
+use rae_ros2::msgs::{EStop, SetPausedRequest, SetPausedResponse, Time};
 use rae_ros2::node::{self, action_server_qos};
+use rae_ros2::reply::{Asker, ReplyGate};
 use rae_ros2::{Logger, Ros2Error, RosNode, ServerKind};
 use ros2_client::action::AsyncActionServer;
-use ros2_client::{ActionTypeName, Message, MessageTypeName, ServiceMapping};
+use ros2_client::{ActionTypeName, Message, MessageTypeName, ServiceMapping, ServiceTypeName};
 use simrobot::{Happening, SimWorld};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use thiserror::Error;
 
+mod clock;
 mod serve;
+
+use clock::SimClock;
 
 /// How the simulated robot runs.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,20 +91,30 @@ pub enum Error {
     Options(String),
 }
 
-/// The simulated clock: wall seconds since the start, times the speedup.
-pub(crate) struct SimClock {
-    start: Instant,
-    speedup: f64,
-}
-
-impl SimClock {
-    pub(crate) fn now(&self) -> f64 {
-        self.start.elapsed().as_secs_f64() * self.speedup
-    }
-
-    /// The wall instant the clock reads `sim_s`.
-    pub(crate) fn at(&self, sim_s: f64) -> Instant {
-        self.start + Duration::from_secs_f64((sim_s / self.speedup).clamp(0.0, 1e9))
+/// Serve the clock pause service until stopped.
+fn serve_pause(
+    sim: &Sim<'_>,
+    srv: &ros2_client::Server<SetPausedRequest, SetPausedResponse>,
+    gate: &ReplyGate,
+    name: &str,
+) {
+    while !sim.stop.load(Ordering::Acquire) {
+        let Ok(Some((id, req))) = srv.receive_request() else {
+            std::thread::sleep(Duration::from_millis(5));
+            continue;
+        };
+        let changed = sim.clock.set_paused(req.paused);
+        let what = if req.paused { "paused" } else { "running" };
+        let message = format!(
+            "robot-sim: the clock is {what} at {:.1} s{}",
+            sim.clock.now(),
+            if changed { "" } else { " (it was already)" }
+        );
+        sim.logger.info(&message);
+        futures::executor::block_on(gate.wait_for(Asker::of(&id)));
+        if let Err(e) = srv.send_response(id, SetPausedResponse { ok: true, message }) {
+            sim.logger.warn(&format!("{name}: the answer was not sent: {e:?}"));
+        }
     }
 }
 
@@ -290,11 +304,23 @@ pub fn serve_robot(
         &format!("publisher {estop_name}"),
         ros.node.create_publisher::<EStop>(&estop_topic, None),
     )?;
+    let pause_name = cfg.clock_pause_name();
+    let pause_srv = dds(
+        &format!("service {pause_name}"),
+        ros.node.create_server::<SetPausedRequest, SetPausedResponse>(
+            ServiceMapping::Enhanced,
+            &node::name(&pause_name)?,
+            &ServiceTypeName::new("rae_interfaces", "SetPaused"),
+            node::reliable(10),
+            node::reliable(10),
+        ),
+    )?;
+    let pause_gate = ros.service_gate(&pause_name);
     let logger = ros.logger();
     let sim = Sim {
         decoder: GoalDecoder { domain: &domain, config: &config },
         robot: Mutex::new(Robot { world: SimWorld::new(sc, opts.seed), at: Some(Place::Start) }),
-        clock: SimClock { start: Instant::now(), speedup: opts.speedup },
+        clock: SimClock::new(opts.speedup),
         stop,
         logger: logger.clone(),
         accepted: AtomicUsize::new(0),
@@ -321,6 +347,7 @@ pub fn serve_robot(
                 futures::executor::block_on(serve::serve(sim, &server, &at, serve::DriveGoals))
             });
         }
+        s.spawn(move || serve_pause(sim, &pause_srv, &pause_gate, &pause_name));
         // This thread keeps the clock and the world's own events.
         while !stop.load(Ordering::Acquire) {
             let now = sim.clock.now();

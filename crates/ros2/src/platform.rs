@@ -36,6 +36,10 @@ pub struct PlatformSettings {
     /// wall seconds has stopped (every timeout on it would be frozen), so
     /// the commands in flight fail and new ones are refused until it moves.
     pub clock_watchdog_s: f64,
+    /// With `use_sim_time`: the robot's `rae_interfaces/srv/SetPaused`
+    /// service that pauses its `/clock`, called by
+    /// [`Ros2Platform::pause_robot_clock`] (`None`: the robot has none).
+    pub clock_pause_service: Option<String>,
 }
 
 impl Default for PlatformSettings {
@@ -45,6 +49,7 @@ impl Default for PlatformSettings {
             use_sim_time: false,
             events_namespace: "/rae".into(),
             clock_watchdog_s: 10.0,
+            clock_pause_service: None,
         }
     }
 }
@@ -90,6 +95,10 @@ pub struct Ros2Platform<D: Domain, B: Bindings<D>> {
     /// Why `/clock` counts as stopped (the watchdog fired and it has not
     /// moved since).
     clock_stopped: Option<String>,
+    /// Asks the robot to pause or run its clock (see `pause_clock`).
+    clock_pauser: Option<(Sender<bool>, std::thread::JoinHandle<()>)>,
+    /// Whether the robot's clock was last asked to pause.
+    robot_paused: bool,
     settings: PlatformSettings,
     stop_topics: Arc<AtomicBool>,
     logger: Logger,
@@ -159,6 +168,10 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 |status, result, last_feedback| Ended::Navigate { status, result, last_feedback };
             nav_drivers.insert(name.clone(), start_driver(c.clone(), &tx, name, discovery, end)?);
         }
+        let clock_pauser = match (&settings.clock_pause_service, settings.use_sim_time) {
+            (Some(service), true) => Some(start_clock_pauser(&mut ros, service, logger.clone())?),
+            _ => None,
+        };
         let mut p = Ros2Platform {
             bindings,
             commands,
@@ -170,6 +183,8 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             inflight: HashMap::new(),
             clock,
             clock_stopped: None,
+            clock_pauser,
+            robot_paused: false,
             settings,
             stop_topics,
             logger,
@@ -177,6 +192,26 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
         };
         p.subscribe_events()?;
         Ok(p)
+    }
+
+    /// Tell the robot to pause or run its `/clock` (the actor was paused or
+    /// resumed), if it follows `/clock` and names a pause service; a robot
+    /// without one is said (once) to keep its clock running.
+    pub fn pause_robot_clock(&mut self, paused: bool) {
+        if !self.settings.use_sim_time || self.robot_paused == paused {
+            return;
+        }
+        self.robot_paused = paused;
+        match &self.clock_pauser {
+            Some((tx, _)) => {
+                let _ = tx.send(paused);
+            }
+            None if paused => self.logger.warn(
+                "no clock pause service is configured: the robot's /clock runs on while the \
+                 actor is paused, and every paused second counts as robot time",
+            ),
+            None => {}
+        }
     }
 
     /// The node (to add endpoints of one's own to it).
@@ -438,6 +473,65 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
     }
 }
 
+/// How long a clock pause request waits for its answer.
+const PAUSE_ANSWER: Duration = Duration::from_secs(2);
+
+/// A thread that calls the robot's clock pause service `service` with each
+/// value sent to it, and says on stderr when the robot does not answer.
+fn start_clock_pauser(
+    ros: &mut RosNode,
+    service: &str,
+    logger: Logger,
+) -> Result<(Sender<bool>, std::thread::JoinHandle<()>), Ros2Error> {
+    let client = ros
+        .node
+        .create_client::<SetPausedRequest, SetPausedResponse>(
+            ServiceMapping::Enhanced,
+            &node::name(service)?,
+            &ros2_client::ServiceTypeName::new("rae_interfaces", "SetPaused"),
+            node::reliable(10),
+            node::reliable(10),
+        )
+        .map_err(|e| Ros2Error::Ros(format!("service client {service}: {e:?}")))?;
+    let (tx, rx) = mpsc::channel::<bool>();
+    let service = service.to_string();
+    let handle = std::thread::Builder::new()
+        .name("clock pauser".into())
+        .spawn(move || {
+            let mut warned = false;
+            for paused in rx {
+                let what = if paused { "pause" } else { "run" };
+                if let Err(e) = client.send_request(SetPausedRequest { paused }) {
+                    logger.warn(&format!("asking {service} to {what} the robot's clock: {e:?}"));
+                    continue;
+                }
+                let until = Instant::now() + PAUSE_ANSWER;
+                let mut answer = None;
+                while answer.is_none() && Instant::now() < until {
+                    match client.receive_response() {
+                        Ok(Some((_, r))) => answer = Some(r),
+                        _ => std::thread::sleep(Duration::from_millis(5)),
+                    }
+                }
+                match answer {
+                    Some(r) if r.ok => logger.info(&format!("{service}: {}", r.message)),
+                    Some(r) => logger.warn(&format!("{service} refused to {what}: {}", r.message)),
+                    None if !warned => {
+                        warned = true;
+                        logger.warn(&format!(
+                            "{service} did not answer within {} s: the robot's /clock runs on \
+                             while the actor is paused",
+                            PAUSE_ANSWER.as_secs_f64()
+                        ));
+                    }
+                    None => {}
+                }
+            }
+        })
+        .map_err(|e| Ros2Error::Ros(format!("cannot start the clock pauser: {e}")))?;
+    Ok((tx, handle))
+}
+
 /// A driver thread for one client, reporting on `tx`.
 fn start_driver<D: Domain, G, R, F>(
     client: Arc<ActionClient<G, R, F>>,
@@ -571,6 +665,14 @@ impl<D: Domain, B: Bindings<D>> Drop for Ros2Platform<D, B> {
             self.inflight.drain().map(|(id, f)| (id, f.server)).collect();
         for (id, server) in open {
             self.stop(id, &server);
+        }
+        // A robot left paused would stand still for the next actor.
+        if self.robot_paused {
+            self.pause_robot_clock(false);
+        }
+        if let Some((tx, handle)) = self.clock_pauser.take() {
+            drop(tx);
+            let _ = handle.join();
         }
     }
 }

@@ -149,7 +149,8 @@ pub fn serve<D: Domain, B: Bindings<D>>(
             ended: 0,
             last: HashMap::new(),
         };
-        let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop);
+        let pause = |p: &mut Ros2Platform<D, B>, paused| p.pause_robot_clock(paused);
+        let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop, pause);
         ros_done.store(true, Ordering::Release);
         let _ = ros.join();
         out.map(|()| lp.accepted)
@@ -321,6 +322,7 @@ impl ActorLoop {
         logger: &Logger,
         opts: &ServeOptions,
         stop: &AtomicBool,
+        mut on_pause: impl FnMut(&mut P, bool),
     ) -> Result<(), Ros2Error> {
         let mut cancelled: Vec<usize> = Vec::new();
         while !stop.load(Ordering::Acquire) && opts.max_goals.is_none_or(|m| self.ended < m) {
@@ -338,7 +340,11 @@ impl ActorLoop {
                             }
                         }
                     }
-                    ToActor::Pause(p) => actor.set_paused(p),
+                    ToActor::Pause(p) => {
+                        actor.set_paused(p);
+                        // The robot's clock stands still while the actor does.
+                        on_pause(actor.platform_mut(), p);
+                    }
                 }
             }
             let now = actor.platform().now();

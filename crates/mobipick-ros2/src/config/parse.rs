@@ -15,7 +15,7 @@ const NEVER: &str = "(or \"never\")";
 
 type Entry<'a, 'i> = (&'a Spanned<toml::de::DeString<'i>>, &'a Spanned<DeValue<'i>>);
 
-const TOP: [&str; 10] = [
+const TOP: [&str; 11] = [
     "domain_id",
     "namespace",
     "actor_namespace",
@@ -23,6 +23,7 @@ const TOP: [&str; 10] = [
     "discovery_timeout_s",
     "use_sim_time",
     "clock_watchdog_s",
+    "clock_pause_service",
     "frame",
     "servers",
     "places",

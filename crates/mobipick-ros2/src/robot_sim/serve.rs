@@ -268,23 +268,23 @@ pub(crate) async fn serve<K: Goals>(
     }
 }
 
-/// Wait until the command is due (sim `until`; `None`: never), cancelled or stopped.
-async fn wait_end(sim: &Sim<'_>, until: Option<Instant>, cancel: oneshot::Receiver<()>) -> End {
+/// Wait until the command is due (robot seconds `until`; `None`: never; a
+/// paused clock postpones it), cancelled or stopped.
+async fn wait_end(sim: &Sim<'_>, until: Option<f64>, cancel: oneshot::Receiver<()>) -> End {
     let cancel = cancel.fuse();
     pin_mut!(cancel);
     loop {
         if sim.stop.load(Ordering::Acquire) {
             return End::Stopped;
         }
-        let slice = match until {
-            Some(u) => {
-                let left = u.saturating_duration_since(Instant::now());
+        let slice = match until.map(|u| sim.clock.wall_until(u)) {
+            Some(Some(left)) => {
                 if left.is_zero() {
                     return End::Done;
                 }
                 left.min(TICK)
             }
-            None => TICK,
+            Some(None) | None => TICK,
         };
         let timer = Delay::new(slice).fuse();
         pin_mut!(timer);
@@ -326,7 +326,7 @@ async fn run_goal<K: Goals>(
     let cmd_id = sim.next_id();
     let (started, took) = sim.start(cmd_id, &command);
     sim.logger.info(&format!("{name}: {command:?} at {started:.1} s, takes {took:?} s"));
-    let until = took.map(|d| sim.clock.at(started + d));
+    let until = took.map(|d| started + d);
     let end = wait_end(sim, until, cancel).await;
     lock(cancels).remove(&id);
     let (status, result, feedback) = match end {
