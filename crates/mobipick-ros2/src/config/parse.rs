@@ -222,6 +222,7 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RobotConfig, ConfigError
             "discovery_timeout_s" => {
                 cfg.discovery_timeout_s = doc.ranged(key, v, (0.01, 3600.0), "s")?
             }
+            "clock_pause_service" => cfg.clock_pause_service = doc.ros_name(key, v, false)?,
             "clock_watchdog_s" => cfg.clock_watchdog_s = doc.ranged(key, v, (0.1, 3600.0), "s")?,
             "use_sim_time" => {
                 cfg.use_sim_time = v.get_ref().as_bool().ok_or_else(|| {
