@@ -796,6 +796,32 @@ def case_pause_clock(ctx):
     expect(g, 120, GoalStatus.STATUS_SUCCEEDED, "succeeded")
 
 
+def case_robot_restarted(ctx):
+    """robot-sim killed and started again mid-goal (a fresh world, its /clock back near 0): serve
+    says on stderr that the robot was restarted, and the domain's re-perceiving event root runs."""
+    robot = ctx.robot()
+    serve = ctx.serve(ctx.config(use_sim_time=True), True)
+    client = ctx.ros.run_task_client()
+    g = Goal(client, *COLLECT).accepted()
+    g.first_feedback(30, lambda f: f.last_command, "a feedback naming a command")
+    time.sleep(1.0)
+    check(not g.done(), f"{g} ended before the robot was restarted")
+    robot.kill()
+    robot.wait(5)
+    t = time.monotonic()
+    ctx.robot()
+    log("robot-sim killed and started again")
+    said = wait_until(lambda: stderr_lines(ctx, serve, "the robot was restarted"), 20,
+                      "serve said nothing of the restarted robot")
+    log(f"serve: {said[0]}")
+    check(any("/clock jumped back" in l or "identity changed" in l for l in said),
+          f"the warning names neither the clock nor the identity: {said}")
+    m = wait_until(lambda: next((m for m in ctx.ros.progress_of(since=t)
+                                 if m.goal_id == "" and "Explore" in m.task), None),
+                   20, "no Explore event root on /rae/progress after the restart")
+    log(f"event root {m.root} {m.task!r} {m.state}")
+
+
 CASES = {
     "run-task": case_run_task,
     "cancel": case_cancel,
@@ -812,6 +838,7 @@ CASES = {
     "late-accept": case_late_accept,
     "clock-stops": case_clock_stops,
     "pause-clock": case_pause_clock,
+    "robot-restarted": case_robot_restarted,
 }
 
 

@@ -191,3 +191,8 @@ fn clock_stops() {
 fn pause_clock() {
     case("pause-clock", 200);
 }
+
+#[test]
+fn robot_restarted() {
+    case("robot-restarted", 200);
+}

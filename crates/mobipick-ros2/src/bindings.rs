@@ -5,7 +5,7 @@
 //! simulator (`simrobot::SimWorld`) reports for the same outcome.
 
 use crate::config::{ConfigError, ResolvedConfig, RobotConfig};
-use mobipick::{Command, Mobipick, ObjId, Observation, Place, Pose, Robot, Task};
+use mobipick::{ArmPose, Command, Mobipick, ObjId, Observation, Place, Pose, Robot, Task};
 use opmodel::Seconds;
 use rae_ros2::bindings::command_ended;
 use rae_ros2::msgs::{NavigateToPoseGoal, NavigateToPoseResult, ObjectSighting, PoseStamped};
@@ -145,6 +145,22 @@ impl Bindings<Mobipick> for MobipickBindings {
         } else {
             (Task::EStopReleased(r), vec![Observation::EStop(false)])
         }))
+    }
+
+    fn restarted(&self) -> Option<EventOf<Mobipick>> {
+        // A restarted robot is a fresh world: its base at the start, its
+        // hands empty, its arm folded; the tables are looked at again.
+        let r = self.robot;
+        let start =
+            self.config().places.iter().find(|(p, _)| *p == Place::Start).map(|(_, p)| *p)?;
+        Some((
+            Task::Explore(r),
+            vec![
+                Observation::Base(start, Some(Place::Start)),
+                Observation::Holding(None),
+                Observation::Arm(0, 0, ArmPose::Transport),
+            ],
+        ))
     }
 
     fn sighting(&self, s: &ObjectSighting) -> Result<Vec<Observation>, BindError> {

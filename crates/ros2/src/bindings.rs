@@ -136,6 +136,13 @@ pub trait Bindings<D: Domain>: Send + Sync + 'static {
     fn sighting(&self, _sighting: &ObjectSighting) -> Result<Vec<D::Observation>, BindError> {
         Err(BindError("this domain has no object sightings".into()))
     }
+    /// The event for a robot found restarted mid-run (its `/clock` jumped
+    /// back, or its servers are answered by a new participant): its world
+    /// may be a fresh one, so a domain marks what it believes stale and
+    /// looks again. `None`: the restart is only warned of.
+    fn restarted(&self) -> Option<EventOf<D>> {
+        None
+    }
 }
 
 /// Every command as a generic `Command` goal (name and JSON arguments from

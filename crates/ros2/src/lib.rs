@@ -21,6 +21,7 @@ pub mod bindings;
 pub mod clock;
 mod driver;
 pub mod error;
+mod graph;
 pub mod idl;
 pub mod layout;
 pub mod msgs;

@@ -108,6 +108,11 @@ impl RosNode {
         Ok(RosNode { node, participant: context.domain_participant(), spinner: Some(handle) })
     }
 
+    /// The DDS participant under the node.
+    pub(crate) fn participant(&self) -> &DomainParticipant {
+        &self.participant
+    }
+
     /// The gates of the action server `full` (see [`crate::reply`]).
     pub fn action_gates(&self, full: &str) -> ActionGates {
         ActionGates::new(&self.participant, full)

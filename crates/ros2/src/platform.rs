@@ -7,6 +7,7 @@ use crate::bindings::{Bindings, EndStatus, Ended, Goal, Server, ServerKind};
 use crate::clock::{Clock, SimTime, Tick};
 use crate::driver::{drive, Drive, Report};
 use crate::error::Ros2Error;
+use crate::graph::{Finding, GraphWatch};
 use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_client_qos, Logger, RosNode};
@@ -99,6 +100,9 @@ pub struct Ros2Platform<D: Domain, B: Bindings<D>> {
     clock_pauser: Option<(Sender<bool>, std::thread::JoinHandle<()>)>,
     /// Whether the robot's clock was last asked to pause.
     robot_paused: bool,
+    /// Who else is on the domain (restarted robots, doubled servers and actors).
+    graph: GraphWatch,
+    graph_looked: Instant,
     settings: PlatformSettings,
     stop_topics: Arc<AtomicBool>,
     logger: Logger,
@@ -172,6 +176,8 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             (Some(service), true) => Some(start_clock_pauser(&mut ros, service, logger.clone())?),
             _ => None,
         };
+        let names: Vec<String> = bindings.servers().into_iter().map(|s| s.name).collect();
+        let graph = GraphWatch::new(ros.participant().clone(), &names);
         let mut p = Ros2Platform {
             bindings,
             commands,
@@ -185,6 +191,8 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             clock_stopped: None,
             clock_pauser,
             robot_paused: false,
+            graph,
+            graph_looked: Instant::now(),
             settings,
             stop_topics,
             logger,
@@ -406,13 +414,10 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 self.logger.warn(&w);
                 Ok(None)
             }
-            Inbound::ClockJumped { from, to } => {
-                self.logger.warn(&format!(
-                    "the robot's /clock jumped back from {from:.3} s to {to:.3} s: \
-                     the robot was restarted, or two robots publish /clock"
-                ));
-                Ok(None)
-            }
+            Inbound::ClockJumped { from, to } => Ok(self.restarted(&format!(
+                "the robot's /clock jumped back from {from:.3} s to {to:.3} s (or two robots \
+                 publish /clock)"
+            ))),
             Inbound::Refused { id, why } => {
                 // A goal already ended or given up on: told once is enough.
                 if self.inflight.remove(&id).is_none() {
@@ -434,6 +439,39 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 }
             }
         }
+    }
+}
+
+/// How often the discovery tables are read for a changed robot (wall).
+const GRAPH_LOOK: Duration = Duration::from_secs(1);
+
+impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
+    /// A robot found restarted: said on stderr, and the domain's event for
+    /// it (see [`Bindings::restarted`]), if it has one.
+    fn restarted(&mut self, why: &str) -> Option<Status<D>> {
+        let event = self.bindings.restarted();
+        let then = match &event {
+            Some((task, _)) => format!("its belief is stale: the actor starts {task:?}"),
+            None => "the actor's belief may be stale (the domain has no event for it)".into(),
+        };
+        self.logger.warn(&format!("the robot was restarted: {why}; {then}"));
+        event.map(|(event, observations)| Status::Event { event, observations })
+    }
+
+    /// Read the discovery tables (at most every [`GRAPH_LOOK`]).
+    fn look_at_graph(&mut self) -> Option<Status<D>> {
+        if self.graph_looked.elapsed() < GRAPH_LOOK {
+            return None;
+        }
+        self.graph_looked = Instant::now();
+        let mut event = None;
+        for f in self.graph.look() {
+            match f {
+                Finding::Warning(w) => self.logger.warn(&w),
+                Finding::Restarted(why) => event = event.or(self.restarted(&why)),
+            }
+        }
+        event
     }
 }
 
@@ -616,6 +654,9 @@ impl<D: Domain, B: Bindings<D>> Platform<D> for Ros2Platform<D, B> {
         let give_back = Instant::now() + WAIT_SLICE;
         loop {
             self.watch_clock();
+            if let Some(status) = self.look_at_graph() {
+                return Ok(Some(status));
+            }
             let left = (until - self.now()).0;
             if until != Seconds::NEVER && left > 0.0 && Instant::now() >= give_back {
                 return match self.rx.try_recv() {

@@ -40,9 +40,10 @@ const LOOK: Duration = Duration::from_millis(10);
 const MATCH_GRACE: Duration = Duration::from_millis(50);
 
 /// A participant, as its GUID prefix (RustDDS's type, unnamed in its API).
-type Prefix = [u8; 12];
+pub type Prefix = [u8; 12];
 
-fn prefix_of(guid: GUID) -> Prefix {
+/// The participant of an endpoint.
+pub(crate) fn prefix_of(guid: GUID) -> Prefix {
     let bytes = guid.to_bytes();
     std::array::from_fn(|i| bytes[i])
 }
