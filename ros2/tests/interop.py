@@ -822,6 +822,28 @@ def case_robot_restarted(ctx):
     log(f"event root {m.root} {m.task!r} {m.state}")
 
 
+def case_doubled(ctx):
+    """On the wall clock: a second rclpy robot serving the same actions, then a second actor on the
+    same domain id: serve warns of each on stderr (and of the robot's changed identity)."""
+    stall_robot(ctx)
+    serve = ctx.serve(ctx.config(use_sim_time=False), False)
+    client = ctx.ros.run_task_client()
+    g = Goal(client, *DRIVE_TABLE1).accepted()
+    g.first_feedback(10)
+    stall_robot(ctx)
+    two = wait_until(lambda: stderr_lines(ctx, serve, "answer the actions"), 25,
+                     "serve said nothing of two participants answering the robot's actions")
+    log(f"serve: {two[0][:200]}")
+    new = wait_until(lambda: stderr_lines(ctx, serve, "identity changed"), 5,
+                     "serve said nothing of the robot's changed identity")
+    log(f"serve: {new[0][:200]}")
+    other = ctx.config(use_sim_time=False, actor_namespace="/rae2")
+    ctx.procs.wait_line(ctx.procs.start("serve", ctx.serve_args(other, False)), "serve: ready", 50)
+    actors = wait_until(lambda: stderr_lines(ctx, serve, "is an action client of"), 25,
+                        "serve said nothing of a second actor on its domain id")
+    log(f"serve: {actors[0][:200]}")
+
+
 CASES = {
     "run-task": case_run_task,
     "cancel": case_cancel,
@@ -839,6 +861,7 @@ CASES = {
     "clock-stops": case_clock_stops,
     "pause-clock": case_pause_clock,
     "robot-restarted": case_robot_restarted,
+    "doubled": case_doubled,
 }
 
 

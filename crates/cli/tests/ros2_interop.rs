@@ -196,3 +196,8 @@ fn pause_clock() {
 fn robot_restarted() {
     case("robot-restarted", 200);
 }
+
+#[test]
+fn doubled() {
+    case("doubled", 200);
+}

@@ -56,27 +56,18 @@ impl GraphWatch {
     pub(crate) fn look(&mut self) -> Vec<Finding> {
         let mut found = Vec::new();
         let mut renewed = Vec::new();
+        // The servers by the participants seen answering or asking them.
+        let mut doubled: BTreeMap<Vec<Prefix>, Vec<String>> = BTreeMap::new();
+        let mut asked: BTreeMap<Vec<Prefix>, Vec<String>> = BTreeMap::new();
         let names: Vec<String> = self.servers.keys().cloned().collect();
         for name in names {
             let answering = self.writers_on(&format!("rr{name}/_action/send_goalReply"));
             if answering.len() > 1 {
-                let who: Vec<String> = answering.iter().map(shown).collect();
-                found.push(Finding::Warning(format!(
-                    "{} participants answer the action {name} (participants {}): two robots or \
-                     one started twice on this domain id (goals go to either), or a restarted \
-                     robot whose old participant is not gone yet",
-                    answering.len(),
-                    who.join(", ")
-                )));
+                doubled.entry(answering.iter().copied().collect()).or_default().push(name.clone());
             }
             let asking = self.writers_on(&format!("rq{name}/_action/send_goalRequest"));
             if !asking.is_empty() {
-                let who: Vec<String> = asking.iter().map(shown).collect();
-                found.push(Finding::Warning(format!(
-                    "another participant is an action client of {name} (participants {}): two actors on \
-                     one domain id command the same robot",
-                    who.join(", ")
-                )));
+                asked.entry(asking.into_iter().collect()).or_default().push(name.clone());
             }
             let before = &self.servers[&name];
             if !answering.is_empty() {
@@ -88,6 +79,25 @@ impl GraphWatch {
                 }
                 self.servers.insert(name, answering);
             }
+        }
+        let who = |ps: &[Prefix]| ps.iter().map(shown).collect::<Vec<_>>().join(", ");
+        for (ps, names) in doubled {
+            found.push(Finding::Warning(format!(
+                "{} participants ({}) answer the actions {}: two robots or one started twice on \
+                 this domain id (goals go to either), or a restarted robot whose old participant \
+                 is not gone yet",
+                ps.len(),
+                who(&ps),
+                names.join(", ")
+            )));
+        }
+        for (ps, names) in asked {
+            found.push(Finding::Warning(format!(
+                "another participant ({}) is an action client of {}: two actors on one domain \
+                 id command the same robot",
+                who(&ps),
+                names.join(", ")
+            )));
         }
         if !renewed.is_empty() {
             found.push(Finding::Restarted(format!(
