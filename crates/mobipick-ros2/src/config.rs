@@ -373,6 +373,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_clock_settings_are_read_and_checked() {
+        let text =
+            "namespace = \"/lab\"\nclock_watchdog_s = 2.5\nclock_pause_service = \"sim/pause\"\n";
+        let cfg = RobotConfig::parse(text, "robot.toml").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(cfg.clock_watchdog_s, 2.5);
+        assert_eq!(cfg.clock_pause_name(), "/lab/sim/pause", "relative: under the namespace");
+        let absolute = RobotConfig::parse("clock_pause_service = \"/clock_ctl/pause\"\n", "r.toml");
+        assert_eq!(
+            absolute.map(|c| c.clock_pause_name()).ok().as_deref(),
+            Some("/clock_ctl/pause")
+        );
+        let err =
+            RobotConfig::parse("\nclock_watchdog_s = 0\n", "r.toml").err().map(|e| e.to_string());
+        assert!(
+            err.as_deref()
+                .is_some_and(|e| e.contains(":2: clock_watchdog_s") && e.contains("out of range")),
+            "{err:?}"
+        );
+    }
+
+    #[test]
     fn command_names_are_the_variants_snake_names() {
         use mobipick::{ArmPose, ObjId, Robot, Surface};
         let r = Robot(1);
