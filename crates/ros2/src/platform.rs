@@ -7,7 +7,7 @@ use crate::bindings::{Bindings, EndStatus, Ended, Goal, Server, ServerKind};
 use crate::clock::{Clock, SimTime, Tick};
 use crate::driver::{drive, Drive, Report};
 use crate::error::Ros2Error;
-use crate::graph::{Finding, GraphWatch};
+use crate::graph::GraphWatch;
 use crate::msgs::*;
 use crate::names;
 use crate::node::{self, action_client_qos, Logger, RosNode};
@@ -20,6 +20,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+mod pauser;
+mod watch;
+
+use pauser::start_clock_pauser;
+use watch::WAIT_SLICE;
 
 type CommandClient = ActionClient<CommandGoal, CommandResult, CommandFeedback>;
 type NavClient = ActionClient<NavigateToPoseGoal, NavigateToPoseResult, NavigateToPoseFeedback>;
@@ -440,134 +446,6 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             }
         }
     }
-}
-
-/// How often the discovery tables are read for a changed robot (wall).
-const GRAPH_LOOK: Duration = Duration::from_secs(1);
-
-impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
-    /// A robot found restarted: said on stderr, and the domain's event for
-    /// it (see [`Bindings::restarted`]), if it has one.
-    fn restarted(&mut self, why: &str) -> Option<Status<D>> {
-        let event = self.bindings.restarted();
-        let then = match &event {
-            Some((task, _)) => format!("its belief is stale: the actor starts {task:?}"),
-            None => "the actor's belief may be stale (the domain has no event for it)".into(),
-        };
-        self.logger.warn(&format!("the robot was restarted: {why}; {then}"));
-        event.map(|(event, observations)| Status::Event { event, observations })
-    }
-
-    /// Read the discovery tables (at most every [`GRAPH_LOOK`]).
-    fn look_at_graph(&mut self) -> Option<Status<D>> {
-        if self.graph_looked.elapsed() < GRAPH_LOOK {
-            return None;
-        }
-        self.graph_looked = Instant::now();
-        let mut event = None;
-        for f in self.graph.look() {
-            match f {
-                Finding::Warning(w) => self.logger.warn(&w),
-                Finding::Restarted(why) => event = event.or(self.restarted(&why)),
-            }
-        }
-        event
-    }
-}
-
-/// The longest wall time one finite [`Platform::wait`] keeps control.
-const WAIT_SLICE: Duration = Duration::from_millis(250);
-
-impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
-    /// The `/clock` watchdog: a clock still for longer than the setting
-    /// fails every command in flight (once) and refuses new ones until it
-    /// moves again.
-    fn watch_clock(&mut self) {
-        let Clock::Sim(sim) = &self.clock else { return };
-        let still = sim.still_for(Instant::now());
-        let limit = self.settings.clock_watchdog_s;
-        match &self.clock_stopped {
-            Some(_) if still < limit => {
-                self.clock_stopped = None;
-                self.logger.warn("the robot's /clock moves again: commands are sent again");
-            }
-            None if limit > 0.0 && still >= limit => {
-                let why = format!(
-                    "the robot's /clock has not moved for {still:.1} s (wall; clock_watchdog_s \
-                     is {limit}): every timeout on it is frozen"
-                );
-                // Failed through the inbound channel, so that each ends once.
-                let open: Vec<(CommandId, Server)> =
-                    self.inflight.iter().map(|(id, f)| (*id, f.server.clone())).collect();
-                self.logger.error(&format!("{why}; failing the {} commands in flight", open.len()));
-                for (id, server) in open {
-                    self.stop(id, &server);
-                    let _ = self.tx.send(Inbound::Refused { id, why: why.clone() });
-                }
-                self.clock_stopped = Some(why);
-            }
-            _ => {}
-        }
-    }
-}
-
-/// How long a clock pause request waits for its answer.
-const PAUSE_ANSWER: Duration = Duration::from_secs(2);
-
-/// A thread that calls the robot's clock pause service `service` with each
-/// value sent to it, and says on stderr when the robot does not answer.
-fn start_clock_pauser(
-    ros: &mut RosNode,
-    service: &str,
-    logger: Logger,
-) -> Result<(Sender<bool>, std::thread::JoinHandle<()>), Ros2Error> {
-    let client = ros
-        .node
-        .create_client::<SetPausedRequest, SetPausedResponse>(
-            ServiceMapping::Enhanced,
-            &node::name(service)?,
-            &ros2_client::ServiceTypeName::new("rae_interfaces", "SetPaused"),
-            node::reliable(10),
-            node::reliable(10),
-        )
-        .map_err(|e| Ros2Error::Ros(format!("service client {service}: {e:?}")))?;
-    let (tx, rx) = mpsc::channel::<bool>();
-    let service = service.to_string();
-    let handle = std::thread::Builder::new()
-        .name("clock pauser".into())
-        .spawn(move || {
-            let mut warned = false;
-            for paused in rx {
-                let what = if paused { "pause" } else { "run" };
-                if let Err(e) = client.send_request(SetPausedRequest { paused }) {
-                    logger.warn(&format!("asking {service} to {what} the robot's clock: {e:?}"));
-                    continue;
-                }
-                let until = Instant::now() + PAUSE_ANSWER;
-                let mut answer = None;
-                while answer.is_none() && Instant::now() < until {
-                    match client.receive_response() {
-                        Ok(Some((_, r))) => answer = Some(r),
-                        _ => std::thread::sleep(Duration::from_millis(5)),
-                    }
-                }
-                match answer {
-                    Some(r) if r.ok => logger.info(&format!("{service}: {}", r.message)),
-                    Some(r) => logger.warn(&format!("{service} refused to {what}: {}", r.message)),
-                    None if !warned => {
-                        warned = true;
-                        logger.warn(&format!(
-                            "{service} did not answer within {} s: the robot's /clock runs on \
-                             while the actor is paused",
-                            PAUSE_ANSWER.as_secs_f64()
-                        ));
-                    }
-                    None => {}
-                }
-            }
-        })
-        .map_err(|e| Ros2Error::Ros(format!("cannot start the clock pauser: {e}")))?;
-    Ok((tx, handle))
 }
 
 /// A driver thread for one client, reporting on `tx`.
