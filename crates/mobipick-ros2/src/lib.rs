@@ -8,11 +8,15 @@
 //! simulator reports), and the simulated Mobipick as a ROS 2 node
 //! ([`serve_robot`]) for trials without hardware.
 //!
+//! [`contract`] generates the JSON forms on the robot contract page
+//! (`docs/robot-contract.md`) from the types.
+//!
 //! The `mobipick` crate itself knows nothing of ROS: what its commands are
 //! on a robot lives here.
 
 pub mod bindings;
 pub mod config;
+pub mod contract;
 pub mod decode;
 pub mod robot_sim;
 
