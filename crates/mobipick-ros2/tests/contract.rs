@@ -36,3 +36,62 @@ fn the_pages_generated_blocks_match_the_types() {
     }
     assert!(page.contains(REGENERATE), "the page names the command that regenerates it");
 }
+
+/// Identifiers (dotted chains) right after each `prefix` in `text`.
+fn after<'a>(text: &'a str, prefix: &str) -> Vec<&'a str> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find(prefix) {
+        let tail = &rest[i + prefix.len()..];
+        let end = tail
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+            .unwrap_or(tail.len());
+        out.push(&tail[..end]);
+        rest = &tail[end..];
+    }
+    out
+}
+
+/// The keyword arguments of each call `call(` in `text`.
+fn kwargs<'a>(text: &'a str, call: &str) -> Vec<&'a str> {
+    let mut out = Vec::new();
+    for part in text.split(call).skip(1) {
+        let args = &part[..part.find(')').unwrap_or(part.len())];
+        out.extend(args.split(',').filter_map(|a| a.split_once('=')).map(|(k, _)| k.trim()));
+    }
+    out
+}
+
+#[test]
+fn every_field_the_skeleton_robot_uses_is_on_the_page() {
+    let robot =
+        std::fs::read_to_string(repo().join("ros2/skeleton/robot.py")).expect("the skeleton robot");
+    let page = page();
+    let words: std::collections::BTreeSet<&str> =
+        page.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).collect();
+    for line in robot.lines().filter(|l| l.starts_with("import ") || l.starts_with("from ")) {
+        assert!(
+            !line.contains("tests") && !line.contains("interop"),
+            "the skeleton imports {line}"
+        );
+    }
+    assert!(!robot.contains("sys.path"), "the skeleton changes its import path");
+    let mut used: Vec<(&str, &str)> = Vec::new();
+    for prefix in ["goal.", "fb.", "Result.", "request."] {
+        for chain in after(&robot, prefix) {
+            used.extend(chain.split('.').filter(|s| !s.is_empty()).map(|s| (prefix, s)));
+        }
+    }
+    for call in ["Command.Result(", "Command.Feedback(", "NavigateToPose.Result("] {
+        used.extend(kwargs(&robot, call).into_iter().map(|k| (call, k)));
+    }
+    for variant in after(&robot, "obs(\"") {
+        used.push(("observation", variant));
+    }
+    assert!(used.len() > 15, "the scan found too little: {used:?}");
+    let missing: Vec<_> = used.iter().filter(|(_, f)| !words.contains(f)).collect();
+    assert!(
+        missing.is_empty(),
+        "the skeleton uses fields docs/robot-contract.md does not name: {missing:?}"
+    );
+}
