@@ -45,7 +45,8 @@ COMMAND_SERVERS = ["read_current_pose", "grasp", "perceive_table", "move_arm_to_
 STATUS = {GoalStatus.STATUS_SUCCEEDED: "SUCCEEDED", GoalStatus.STATUS_ABORTED: "ABORTED",
           GoalStatus.STATUS_CANCELED: "CANCELED"}
 EXPECTED_STATUS = {"succeeded": GoalStatus.STATUS_SUCCEEDED, "failed": GoalStatus.STATUS_ABORTED,
-                   "cancelled": GoalStatus.STATUS_CANCELED}
+                   "cancelled": GoalStatus.STATUS_CANCELED, "aborted": GoalStatus.STATUS_ABORTED,
+                   "rejected": GoalStatus.STATUS_ABORTED}
 
 
 class Failed(Exception):
@@ -261,7 +262,7 @@ def expect(goal, timeout, status, outcome):
     st, out, util, report = goal.result(timeout)
     check(st == status and out == outcome,
           f"{goal}: expected {STATUS[status]}/{outcome!r}, got {STATUS.get(st, st)}/{out!r}; "
-          f"failure: {report.get('failure')}; problems: {json.dumps(report.get('problems'))[:800]}")
+          f"reason: {report.get('reason')}; problems: {json.dumps(report.get('problems'))[:800]}")
     return util, report
 
 
@@ -406,6 +407,12 @@ def case_run_task(ctx):
     g = Goal(client, *COLLECT).accepted()
     util, report = expect(g, 100, GoalStatus.STATUS_SUCCEEDED, "succeeded")
     check(util > 0, f"{g}: utility {util} (nothing delivered?)")
+    keys = documented_result_keys(ctx)
+    check(sorted(report) == sorted(keys), f"{g}: report_json keys {sorted(report)}, documented {keys}")
+    check(report["total"] == 4 and 1 <= report["collected"] == len(report["collected_names"]) <= 4,
+          f"{g}: collected {report['collected']} {report['collected_names']} of {report['total']}")
+    check(report["utility"] == util and report["reason"] is None, f"{g}: utility or reason: {report}")
+    log(f"{g}: collected {report['collected']} of {report['total']}: {report['collected_names']}")
     cs = commands(report)
     check(cs, f"{g}: the report lists no commands")
     check(all(c.get("root") == report.get("root") and c.get("ok") is not None for c in cs),
@@ -587,11 +594,15 @@ def case_malformed(ctx):
     """Malformed goals are rejected, a malformed event is logged and ignored; the actor goes on."""
     pub = ctx.ros.node.create_publisher(Event, "/rae/event", 10)
     client, _, serve = sim_case(ctx)
-    for task, args in (("fly", "1"), ("drive", "[1,")):
-        g = Goal(client, task, args)
-        check(not g.response(15), f"{g} was accepted")
+    for task, args, why in (("fly", "1", "unknown name"), ("drive", "[1,", "not JSON"),
+                            ("drive", '[1, {"Base": 9}]', "Base")):
+        # The reason reaches the client: the goal ends at once, its result says why.
+        g = Goal(client, task, args).accepted()
+        _, report = expect(g, 15, GoalStatus.STATUS_ABORTED, "rejected")
+        check(why in (report.get("reason") or ""), f"{g}: reason {report.get('reason')!r} lacks {why!r}")
+        check(not commands(report), f"{g}: a rejected goal dispatched commands")
         wait_until(lambda: stderr_lines(ctx, serve, "rejected", task), 5, f"serve logged no rejection of {g}")
-        log(f"{g} rejected: {stderr_lines(ctx, serve, 'rejected', task)[-1]}")
+        log(f"{g} rejected: {report['reason']}")
     subscribed(pub, "/rae/event")
     t = time.monotonic()
     pub.publish(Event(task="bogus", args_json="1", observations_json="[]"))
@@ -671,7 +682,30 @@ def case_pause(ctx):
     check(after, "the robot's status topics showed no goals at all after resuming")
 
 
+def documented_result_keys(ctx):
+    """The report_json keys docs/robot-contract.md lists, in order."""
+    with open(os.path.join(ctx.args.repo, "docs", "robot-contract.md")) as f:
+        page = f.read()
+    block = page.split("<!-- generated:result -->")[1].split("<!-- end:result -->")[0]
+    keys = [line.split("`")[1] for line in block.splitlines() if line.startswith("| `")]
+    check(len(keys) > 5, f"the page's result block lists {keys}")
+    return keys
+
+
+def case_shutdown(ctx):
+    """serve stopped (SIGTERM) while a goal runs: the goal ends ABORTED, outcome "aborted", saying why."""
+    client, _, serve = sim_case(ctx)
+    g = Goal(client, *COLLECT).accepted()
+    g.first_feedback(30, lambda f: f.last_command, "a feedback naming a command")
+    check(not g.done(), f"{g} ended before the shutdown")
+    ctx.procs.stop(serve)
+    _, report = expect(g, 15, GoalStatus.STATUS_ABORTED, "aborted")
+    check("shutting down" in (report.get("reason") or ""), f"{g}: reason {report.get('reason')!r}")
+    check(commands(report), f"{g}: the aborted goal's report lists no commands")
+
+
 CASES = {
+    "shutdown": case_shutdown,
     "run-task": case_run_task,
     "cancel": case_cancel,
     "queued": case_queued,

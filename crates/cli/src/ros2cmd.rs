@@ -4,7 +4,7 @@
 //! serving (`run --ros2`).
 
 use anyhow::{Context, Result};
-use mobipick::{Command, Mobipick, ObjectClass, Scenario, State, Task};
+use mobipick::{Command, Mobipick, Scenario, State, Task};
 use mobipick_ros2::{MobipickBindings, RobotConfig, RobotSimOptions};
 use rae::{Actor, ActorSettings, Mode, Platform, RunReport};
 use rae_cli::exit::BadInput;
@@ -146,7 +146,8 @@ pub fn serve(
     let serve_opts =
         ServeOptions { namespace: cfg.actor_namespace.clone(), max_goals, ready: Some(ready) };
     let state = domain.initial_state();
-    let served = rae_ros2::serve(
+    let summary = |s: &State| mobipick_ros2::summary::summary(&domain, s);
+    let served = rae_ros2::serve_with(
         &domain,
         sc.utility(),
         actor_settings(sc, opts),
@@ -154,6 +155,8 @@ pub fn serve(
         state,
         &serve_opts,
         &stop,
+        mobipick_ros2::summary::DOMAIN,
+        &summary,
     )?;
     eprintln!(
         "serve: stopped after {} goals, utility {:.3}",
@@ -223,14 +226,7 @@ fn summarise(
     state: &State,
     acting_s: f64,
 ) -> TrialResult {
-    let delivered = |o: mobipick::ObjId| {
-        let b = state.obj(o);
-        b.delivered || b.inside.is_some_and(|bx| state.obj(bx).delivered)
-    };
-    let collected = state
-        .object_ids()
-        .filter(|&o| state.obj(o).class == ObjectClass::Tool && delivered(o))
-        .collect();
+    let collected = mobipick_ros2::summary::delivered_tools(state);
     let first_table =
         report.commands.iter().filter(|c| c.ok == Some(true)).find_map(|c| match c.command {
             Command::Grasp(_, _, mobipick::Surface::Table(tb)) => {

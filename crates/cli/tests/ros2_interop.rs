@@ -171,3 +171,8 @@ fn robot_killed() {
 fn pause() {
     case("pause", 200);
 }
+
+#[test]
+fn shutdown() {
+    case("shutdown", 150);
+}

@@ -265,6 +265,15 @@ pub fn ids_block(domain: &Mobipick) -> String {
     out.trim_end().to_string()
 }
 
+/// The result block: the keys of a RunTask result's `report_json`.
+pub fn result_block() -> String {
+    let mut out = String::from("| Key | What it holds |\n|---|---|\n");
+    for (key, what) in rae_ros2::RESULT_KEYS.iter().chain(&crate::summary::SUMMARY_KEYS) {
+        let _ = writeln!(out, "| `{key}` | {what} |");
+    }
+    out.trim_end().to_string()
+}
+
 /// Every generated block of the page, by name, for `domain` with the
 /// configuration `config` (the shipped `ros2/robot.toml` on the page).
 pub fn blocks(
@@ -277,6 +286,7 @@ pub fn blocks(
         ("commands", commands_block(&bindings)?),
         ("observations", observations_block()?),
         ("forms", forms_block()?),
+        ("result", result_block()),
     ])
 }
 

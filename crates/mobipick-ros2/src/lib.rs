@@ -19,6 +19,7 @@ pub mod config;
 pub mod contract;
 pub mod decode;
 pub mod robot_sim;
+pub mod summary;
 
 pub use bindings::MobipickBindings;
 pub use config::{

@@ -246,12 +246,13 @@ impl<D: Domain> Default for RunReport<D> {
 impl<D: Domain> RunReport<D> {
     /// Total utility over all root tasks.
     pub fn utility(&self) -> f64 {
-        self.roots.iter().map(|r| r.utility).sum()
+        // fold from +0.0: f64's `Sum` starts at -0.0, printed "-0.000".
+        self.roots.iter().map(|r| r.utility).fold(0.0, |a, b| a + b)
     }
 
     /// Total planner wall time.
     pub fn planning_s(&self) -> f64 {
-        self.decisions.iter().map(|d| d.planning_s).sum()
+        self.decisions.iter().map(|d| d.planning_s).fold(0.0, |a, b| a + b)
     }
 
     /// When the last root task ended (acting time on the platform's clock).

@@ -35,4 +35,4 @@ pub use bindings::{
 pub use error::Ros2Error;
 pub use node::{domain_id, Logger, RosNode};
 pub use platform::{Clock, PlatformSettings, Ros2Platform, Waker};
-pub use serve::{serve, ServeOptions, Served};
+pub use serve::{serve, serve_with, ServeOptions, Served, Summary, RESULT_KEYS};

@@ -71,9 +71,58 @@ fn hex(id: &GoalId) -> String {
     id.uuid.simple().to_string()
 }
 
+/// What a domain adds to each RunTask result's `report_json`: keys of its
+/// own (what was collected, ...), from the belief when the root ended.
+pub type Summary<'a, D> =
+    dyn Fn(&<D as Domain>::State) -> serde_json::Map<String, serde_json::Value> + Sync + 'a;
+
+/// The keys of every RunTask result's `report_json` and what each holds,
+/// in the order written (a domain's [`Summary`] adds its own after them).
+pub const RESULT_KEYS: [(&str, &str); 11] = [
+    ("root", "the root task's index in the actor's run"),
+    ("task", "the root task (Rust debug form)"),
+    (
+        "outcome",
+        "`succeeded`, `failed`, `cancelled`, `aborted` (the actor shut down) or `rejected`",
+    ),
+    (
+        "reason",
+        "why it did not succeed (the failure, or why the goal was refused); `null` on success",
+    ),
+    ("started", "when it started, s on the actor's clock"),
+    ("ended", "when it ended, s on the actor's clock (`null`: it never ran)"),
+    ("utility", "its utility (the paper's Eq. 1 over what it did)"),
+    (
+        "commands",
+        "every command it dispatched: the command, when, whether ok, timed out or refused",
+    ),
+    ("decisions", "every choice between method instances: task, time, candidates, chosen, by whom"),
+    (
+        "problems",
+        "what went wrong without stopping the run (`kind` names it, `message` says why): this \
+         root's and those of no root",
+    ),
+    ("summary_of", "the domain whose keys follow (empty: none)"),
+];
+
 /// Serve until `stop` is set (or `max_goals` goals have ended).
 #[allow(clippy::too_many_arguments)]
 pub fn serve<D: Domain, B: Bindings<D>>(
+    domain: &D,
+    utility: Utility,
+    settings: ActorSettings,
+    platform: Ros2Platform<D, B>,
+    state: D::State,
+    opts: &ServeOptions,
+    stop: &AtomicBool,
+) -> Result<Served<D>, Ros2Error> {
+    let none = |_: &D::State| serde_json::Map::new();
+    serve_with(domain, utility, settings, platform, state, opts, stop, "", &none)
+}
+
+/// [`serve`], each result's report carrying the domain's `summary` (named `domain_name`).
+#[allow(clippy::too_many_arguments)]
+pub fn serve_with<D: Domain, B: Bindings<D>>(
     domain: &D,
     utility: Utility,
     settings: ActorSettings,
@@ -81,7 +130,10 @@ pub fn serve<D: Domain, B: Bindings<D>>(
     state: D::State,
     opts: &ServeOptions,
     stop: &AtomicBool,
+    domain_name: &str,
+    summary: &Summary<'_, D>,
 ) -> Result<Served<D>, Ros2Error> {
+    let summary = Summarised { name: domain_name, of: summary };
     let ns = opts.namespace.trim_end_matches('/').to_string();
     let logger = platform.logger();
     let waker = platform.waker();
@@ -148,7 +200,7 @@ pub fn serve<D: Domain, B: Bindings<D>>(
             ended: 0,
             last: HashMap::new(),
         };
-        let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop);
+        let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop, &summary);
         ros_done.store(true, Ordering::Release);
         let _ = ros.join();
         out.map(|()| lp.accepted)
@@ -197,7 +249,14 @@ impl<D: Domain> RosSide<'_, D> {
                     match task {
                         Err(e) => {
                             self.logger.error(&format!("RunTask goal rejected: {e}"));
-                            let _ = self.server.reject_goal(h).await;
+                            // A goal response has no room for a reason: the
+                            // goal is accepted and ends at once, its result
+                            // saying why (outcome "rejected").
+                            let Ok(acc) = self.server.accept_goal(h).await else { continue };
+                            let Ok(exec) = self.server.start_executing_goal(acc).await else { continue };
+                            self.gates.result.wait().await;
+                            let result = rejected(&e);
+                            ending.push(self.server.send_result_response(exec, GoalEndStatus::Aborted, result));
                         }
                         Ok(task) => {
                             let id = h.goal_id();
@@ -280,6 +339,7 @@ impl ActorLoop {
         logger: &Logger,
         opts: &ServeOptions,
         stop: &AtomicBool,
+        summary: &Summarised<'_, D>,
     ) -> Result<(), Ros2Error> {
         let mut cancelled: Vec<usize> = Vec::new();
         while !stop.load(Ordering::Acquire) && opts.max_goals.is_none_or(|m| self.ended < m) {
@@ -303,14 +363,15 @@ impl ActorLoop {
             let now = actor.platform().now();
             // Wake at least every half second (robot time) to look at new work.
             actor.step_until(Seconds(now.0 + 0.5))?;
-            self.report(actor, to_ros, progress, logger, &cancelled);
+            self.report(actor, to_ros, progress, logger, &cancelled, summary);
         }
-        // Stopped: goals still open end aborted, with what they did.
+        // Stopped: goals still open end aborted, with what they did (a
+        // root that ended meanwhile keeps its own outcome).
         for (&root, &id) in &self.goals {
             if !actor.root_ended(root) {
                 actor.cancel_root(root, "the actor is shutting down");
             }
-            let result = result_of(actor, root, "cancelled");
+            let result = result_of(actor, root, "aborted", summary);
             let _ =
                 to_ros.unbounded_send(ToRos::Result { id, status: GoalEndStatus::Aborted, result });
         }
@@ -327,6 +388,7 @@ impl ActorLoop {
         progress: &ros2_client::Publisher<Progress>,
         logger: &Logger,
         cancelled: &[usize],
+        summary: &Summarised<'_, D>,
     ) {
         let now = actor.platform().now().0;
         let roots = actor.report().roots.len();
@@ -393,7 +455,7 @@ impl ActorLoop {
                     "cancelled" => GoalEndStatus::Canceled,
                     _ => GoalEndStatus::Aborted,
                 };
-                let result = result_of(actor, root, state);
+                let result = result_of(actor, root, state, summary);
                 logger.info(&format!(
                     "root task {root} (goal {}) {state}, utility {:.3}",
                     hex(&id),
@@ -436,10 +498,44 @@ fn feedback_of<D: Domain, P: Platform<D>>(actor: &Actor<'_, D, P>, root: usize) 
     }
 }
 
+/// A domain's summary and its name.
+struct Summarised<'a, D: Domain> {
+    name: &'a str,
+    of: &'a Summary<'a, D>,
+}
+
+/// `v` with a negative zero made positive (a `-0.000` utility reads as a loss).
+fn unsigned_zero(v: f64) -> f64 {
+    if v == 0.0 {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// The result of a goal refused for `why` (it never ran).
+fn rejected(why: &str) -> RunTaskResult {
+    let mut json = serde_json::Map::new();
+    for (key, _) in RESULT_KEYS {
+        let v = match key {
+            "outcome" => "rejected".into(),
+            "reason" => why.into(),
+            "utility" => 0.0.into(),
+            "commands" | "decisions" | "problems" => serde_json::Value::Array(Vec::new()),
+            "summary_of" => "".into(),
+            _ => serde_json::Value::Null,
+        };
+        json.insert(key.to_string(), v);
+    }
+    let report_json = serde_json::Value::Object(json).to_string();
+    RunTaskResult { outcome: "rejected".into(), utility: 0.0, report_json }
+}
+
 fn result_of<D: Domain, P: Platform<D>>(
     actor: &Actor<'_, D, P>,
     root: usize,
     outcome: &str,
+    summary: &Summarised<'_, D>,
 ) -> RunTaskResult {
     let report = actor.report();
     let r = &report.roots[root];
@@ -453,17 +549,30 @@ fn result_of<D: Domain, P: Platform<D>>(
             "candidates": d.candidates, "chosen": d.chosen, "by": d.by, "rollouts": d.rollouts })
         })
         .collect();
-    let json = serde_json::json!({
-        "root": root,
-        "task": format!("{:?}", r.record.root),
-        "outcome": outcome,
-        "failure": r.outcome.as_ref().and_then(|o| o.as_ref().err()).map(|f| format!("{f}")),
-        "started": r.started.0,
-        "ended": r.ended.map(|t| t.0),
-        "utility": r.utility,
-        "commands": commands,
-        "decisions": decisions,
-        "problems": report.problems,
-    });
-    RunTaskResult { outcome: outcome.into(), utility: r.utility, report_json: json.to_string() }
+    // This root's problems and those of no root.
+    let problems: Vec<serde_json::Value> = report
+        .problems
+        .iter()
+        .filter_map(|p| serde_json::to_value(p).ok())
+        .filter(|p| p.get("root").is_none_or(|r| r.as_u64() == Some(root as u64)))
+        .collect();
+    let utility = unsigned_zero(r.utility);
+    let values = [
+        serde_json::json!(root),
+        format!("{:?}", r.record.root).into(),
+        outcome.into(),
+        r.outcome.as_ref().and_then(|o| o.as_ref().err()).map(|f| format!("{f}")).into(),
+        r.started.0.into(),
+        r.ended.map(|t| t.0).into(),
+        utility.into(),
+        serde_json::json!(commands),
+        decisions.into(),
+        problems.into(),
+        summary.name.into(),
+    ];
+    let mut json: serde_json::Map<String, serde_json::Value> =
+        RESULT_KEYS.iter().map(|(k, _)| k.to_string()).zip(values).collect();
+    json.extend((summary.of)(actor.state()));
+    let report_json = serde_json::Value::Object(json).to_string();
+    RunTaskResult { outcome: outcome.into(), utility, report_json }
 }
