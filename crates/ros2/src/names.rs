@@ -27,13 +27,21 @@ pub enum NameError {
     /// The domain has no such name, or the arguments do not fit it.
     #[error("{what} '{name}' with arguments {args}: {why}")]
     Unknown {
-        /// Task, command or observations.
+        /// Task or command.
         what: &'static str,
         /// The name.
         name: String,
         /// The arguments as given.
         args: String,
         /// What serde said (the known names, the field that does not fit).
+        why: String,
+    },
+    /// A result's or event's observations are not JSON or do not fit the domain.
+    #[error("observations_json {json} does not parse as the domain's observations: {why}")]
+    BadObservations {
+        /// The text as given (its first 200 characters).
+        json: String,
+        /// What serde said.
         why: String,
     },
 }
@@ -133,10 +141,8 @@ pub fn observations<O: DeserializeOwned>(json: &str) -> Result<Vec<O>, NameError
     if json.trim().is_empty() {
         return Ok(Vec::new());
     }
-    serde_json::from_str(json).map_err(|e| NameError::Unknown {
-        what: "observations",
-        name: String::new(),
-        args: json.chars().take(200).collect(),
+    serde_json::from_str(json).map_err(|e| NameError::BadObservations {
+        json: json.chars().take(200).collect(),
         why: e.to_string(),
     })
 }
@@ -176,6 +182,13 @@ mod tests {
         let e = join::<Task>("task", "go_to", "[1]").unwrap_err().to_string();
         assert!(e.contains("go_to"), "{e}");
         assert!(observations::<Task>("{").is_err());
+        // Observations are no name with arguments: the text names them as what they are.
+        let e = observations::<Task>(r#"[{"Fly": 1}]"#).unwrap_err().to_string();
+        assert!(
+            e.starts_with(r#"observations_json [{"Fly": 1}] "#) && !e.contains("arguments"),
+            "{e}"
+        );
+        assert!(e.contains("unknown variant `Fly`"), "{e}");
         assert_eq!(observations::<Task>("").unwrap(), vec![]);
     }
 }
