@@ -704,7 +704,27 @@ def case_shutdown(ctx):
     check(commands(report), f"{g}: the aborted goal's report lists no commands")
 
 
+def case_max_goals(ctx):
+    """serve --max-goals 1 with two goals sent: it stops once the first ended and says so."""
+    robot = ctx.robot()
+    cfg = ctx.config(use_sim_time=True)
+    serve = ctx.procs.start("serve", ctx.serve_args(cfg, True) + ["--max-goals", "1"])
+    ctx.procs.wait_line(serve, "serve: ready", 50)
+    client = ctx.ros.run_task_client()
+    first = Goal(client, *DRIVE_TABLE1).accepted()
+    second = Goal(client, *COLLECT).accepted()
+    expect(first, 40, GoalStatus.STATUS_SUCCEEDED, "succeeded")
+    expect(second, 20, GoalStatus.STATUS_ABORTED, "aborted")
+    wait_until(lambda: serve.poll() is not None, 15, "serve did not stop after its one goal")
+    line = stderr_lines(ctx, serve, "serve: stopped")
+    check(line and "1 goal ended" in line[-1] and "2 accepted" in line[-1],
+          f"serve's last words: {line} (expected 1 goal ended, 2 accepted)")
+    log(f"serve said: {line[-1]}")
+    check(robot.poll() is None, "robot-sim died")
+
+
 CASES = {
+    "max-goals": case_max_goals,
     "shutdown": case_shutdown,
     "run-task": case_run_task,
     "cancel": case_cancel,

@@ -158,8 +158,11 @@ pub fn serve(
         mobipick_ros2::summary::DOMAIN,
         &summary,
     )?;
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
     eprintln!(
-        "serve: stopped after {} goals, utility {:.3}",
+        "serve: stopped after {} goal{} ended ({} accepted), utility {:.3}",
+        served.ended,
+        plural(served.ended),
         served.goals,
         served.report.utility()
     );
@@ -226,7 +229,7 @@ fn summarise(
     state: &State,
     acting_s: f64,
 ) -> TrialResult {
-    let collected = mobipick_ros2::summary::delivered_tools(state);
+    let collected = state.delivered_tools().collect();
     let first_table =
         report.commands.iter().filter(|c| c.ok == Some(true)).find_map(|c| match c.command {
             Command::Grasp(_, _, mobipick::Surface::Table(tb)) => {

@@ -176,3 +176,8 @@ fn pause() {
 fn shutdown() {
     case("shutdown", 150);
 }
+
+#[test]
+fn max_goals() {
+    case("max-goals", 150);
+}

@@ -19,21 +19,9 @@ pub const SUMMARY_KEYS: [(&str, &str); 3] = [
     ("total", "how many tools the scenario has"),
 ];
 
-/// The tools (not the box) the belief has on the target table, alone or in a box there.
-pub fn delivered_tools(state: &State) -> Vec<ObjId> {
-    let delivered = |o: ObjId| {
-        let b = state.obj(o);
-        b.delivered || b.inside.is_some_and(|bx| state.obj(bx).delivered)
-    };
-    state
-        .object_ids()
-        .filter(|&o| state.obj(o).class == ObjectClass::Tool && delivered(o))
-        .collect()
-}
-
 /// The summary's keys for `state` in `domain`.
 pub fn summary(domain: &Mobipick, state: &State) -> Map<String, Value> {
-    let tools = delivered_tools(state);
+    let tools: Vec<ObjId> = state.delivered_tools().collect();
     let name = |o: &ObjId| domain.layout.objects[o.0 as usize].name.clone();
     let total = domain.layout.objects.iter().filter(|o| o.class == ObjectClass::Tool).count();
     let values: [Value; 3] =

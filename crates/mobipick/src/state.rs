@@ -195,6 +195,16 @@ impl State {
         (0..self.n_objects).map(ObjId)
     }
 
+    /// The tools (not the box) believed delivered: on the target table,
+    /// alone or in a box that is.
+    pub fn delivered_tools(&self) -> impl Iterator<Item = ObjId> + '_ {
+        self.object_ids().filter(|&o| {
+            let b = self.obj(o);
+            let boxed = b.inside.is_some_and(|bx| self.obj(bx).delivered);
+            b.class == ObjectClass::Tool && (b.delivered || boxed)
+        })
+    }
+
     /// All table ids.
     pub fn table_ids(&self) -> impl Iterator<Item = TableId> {
         (0..self.n_tables).map(TableId)

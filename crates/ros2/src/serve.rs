@@ -53,6 +53,9 @@ pub struct Served<D: Domain> {
     pub report: RunReport<D>,
     /// Goals accepted.
     pub goals: usize,
+    /// Goals that ended (succeeded, failed or cancelled) before the stop;
+    /// the others were open and ended aborted.
+    pub ended: usize,
 }
 
 enum ToActor<D: Domain> {
@@ -203,9 +206,9 @@ pub fn serve_with<D: Domain, B: Bindings<D>>(
         let out = lp.run(&mut actor, &inbox, &to_ros, &progress, &logger, opts, stop, &summary);
         ros_done.store(true, Ordering::Release);
         let _ = ros.join();
-        out.map(|()| lp.accepted)
+        out.map(|()| (lp.accepted, lp.ended))
     })
-    .map(|goals| Served { report: actor.into_report(), goals })
+    .map(|(goals, ended)| Served { report: actor.into_report(), goals, ended })
 }
 
 struct RosSide<'a, D: Domain> {
@@ -307,6 +310,16 @@ impl<D: Domain> RosSide<'_, D> {
                 },
                 _ = ending.select_next_some() => {}
                 _ = Delay::new(Duration::from_millis(50)).fuse() => {}
+            }
+        }
+        // Results the actor sent as it stopped (the goals still open,
+        // ended aborted) are handed over before the drain, not dropped.
+        while let Ok(Some(m)) = outbox.try_next() {
+            if let ToRos::Result { id, status, result } = m {
+                if let Some(h) = handles.remove(&id) {
+                    self.gates.result.wait().await;
+                    ending.push(self.server.send_result_response(h, status, result));
+                }
             }
         }
         // Let clients that are asking fetch results already sent (bounded).
