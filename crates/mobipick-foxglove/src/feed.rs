@@ -19,7 +19,7 @@ pub enum Topic {
     Frames,
     /// `foxglove.Log`: the actor's events and failures.
     Log,
-    /// JSON `{"utility", "delivered"}`: the utility so far, to plot.
+    /// JSON `{"utility", "delivered"}`: the utility so far and the tools delivered (the box not counted), to plot.
     Utility,
 }
 
@@ -180,11 +180,35 @@ impl Feed {
             return;
         }
         self.utility = Some(u);
-        let delivered = self
-            .belief
-            .as_ref()
-            .map_or(0, |s| s.object_ids().filter(|&o| s.obj(o).delivered).count());
+        let delivered = self.belief.as_ref().map_or(0, |s| s.delivered_tools().count());
         let data = json!({"utility": u, "delivered": delivered}).to_string().into_bytes();
         out.push(Message { topic: Topic::Utility, t, data });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mobipick::ObjId;
+
+    /// `/actor/utility` counts the tools delivered as the row does: the box
+    /// (object 4 of trial 1.1) is no tool, the tools in it are.
+    #[test]
+    fn delivered_counts_tools_not_the_box() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/1.1-box-used.toml");
+        let sc = Scenario::load(std::path::Path::new(path)).expect("trial 1.1");
+        let mut s = sc.domain().initial_state();
+        for o in [0, 4] {
+            s.obj_mut(ObjId(o)).delivered = true;
+        }
+        for o in [1, 2, 3] {
+            s.obj_mut(ObjId(o)).inside = Some(ObjId(4));
+        }
+        let (mut feed, mut out) = (Feed::new(&sc), Vec::new());
+        feed.state(1.0, s, None, &mut out);
+        feed.utility(1.0, 10.0, &mut out);
+        let m = out.iter().find(|m| m.topic == Topic::Utility).expect("a utility message");
+        let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+        assert_eq!(v["delivered"], 4, "{v}");
     }
 }

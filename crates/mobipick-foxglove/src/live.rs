@@ -31,11 +31,12 @@ impl Default for LiveSettings {
 }
 
 /// What the listener shares with the run: the latest scene (for late
-/// subscribers) and how many clients came.
+/// subscribers) and the clients that subscribed to something (a probe
+/// that only connects, or completes the handshake, is none).
 #[derive(Default)]
 struct Shared {
     scene: Mutex<Option<Vec<u8>>>,
-    clients: Mutex<usize>,
+    clients: Mutex<std::collections::BTreeSet<u32>>,
     arrived: Condvar,
     scene_channel: Mutex<Option<Arc<RawChannel>>>,
 }
@@ -49,6 +50,9 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 
 impl ServerListener for Listener {
     fn on_subscribe(&self, client: Client, channel: ChannelView) {
+        if lock(&self.0.clients).insert(client.id().into()) {
+            self.0.arrived.notify_all();
+        }
         if channel.topic() != Topic::Scene.name() {
             return;
         }
@@ -59,11 +63,6 @@ impl ServerListener for Listener {
         if let (Some(data), Some(ch), Some(sink)) = (scene.as_ref(), ch, client.sink_id()) {
             ch.log_to_sink(data, Some(sink));
         }
-    }
-
-    fn on_client_connect(&self) {
-        *lock(&self.0.clients) += 1;
-        self.0.arrived.notify_all();
     }
 }
 
@@ -128,12 +127,12 @@ impl LiveServer {
         self.handle.as_ref().map_or(0, |h| h.port())
     }
 
-    /// Wait until a client has connected, or `timeout` passed (`None`:
-    /// wait as long as it takes). Whether one came.
+    /// Wait until a client has subscribed to a channel, or `timeout`
+    /// passed (`None`: wait as long as it takes). Whether one came.
     pub fn wait_for_client(&self, timeout: Option<Duration>) -> bool {
         let deadline = timeout.map(|d| Instant::now() + d);
         let mut n = lock(&self.shared.clients);
-        while *n == 0 {
+        while n.is_empty() {
             match deadline {
                 None => n = self.shared.arrived.wait(n).unwrap_or_else(|e| e.into_inner()),
                 Some(d) => {
@@ -191,5 +190,44 @@ impl LiveServer {
             }
             h.stop().wait_blocking();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::{Read, Write};
+
+    /// Probes are no clients: a plain TCP connection, an HTTP request, and
+    /// a WebSocket handshake that never subscribes (as `curl` can do) leave
+    /// `--wait-client` waiting for a client that subscribes.
+    #[test]
+    fn probes_do_not_release_the_wait() {
+        let settings = LiveSettings { port: 0, ..LiveSettings::default() };
+        let server = LiveServer::start(&settings).expect("the live server starts on a free port");
+        let addr = ("127.0.0.1", server.port());
+        let connect = || std::net::TcpStream::connect(addr).expect("the port takes connections");
+        let bare = connect();
+        let ask = |text: &str| {
+            let mut c = connect();
+            c.write_all(text.as_bytes()).expect("the request is sent");
+            c.set_read_timeout(Some(Duration::from_secs(2))).expect("a read timeout");
+            let mut buf = [0u8; 512];
+            let n = c.read(&mut buf).unwrap_or(0);
+            (c, String::from_utf8_lossy(&buf[..n]).into_owned())
+        };
+        let (http, _) = ask("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUser-Agent: curl/8\r\n\r\n");
+        let (ws, answer) = ask(
+            "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n\
+             Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\
+             Sec-WebSocket-Protocol: foxglove.sdk.v1\r\n\r\n",
+        );
+        assert!(answer.starts_with("HTTP/1.1 101"), "the handshake was refused: {answer}");
+        assert!(
+            !server.wait_for_client(Some(Duration::from_millis(1500))),
+            "a probe released the wait (no client subscribed)"
+        );
+        drop((bare, http, ws));
+        server.stop();
     }
 }
