@@ -230,4 +230,37 @@ mod tests {
         drop((bare, http, ws));
         server.stop();
     }
+
+    /// The subprotocols the server takes are the ones the README names:
+    /// `foxglove.sdk.v1`, not the npm client's default `foxglove.websocket.v1`
+    /// (the SDK's list is fixed; when an SDK update takes it, this fails
+    /// and the README's advice changes).
+    #[test]
+    fn the_subprotocols_are_the_ones_the_readme_names() {
+        let server = LiveServer::start(&LiveSettings { port: 0, ..LiveSettings::default() })
+            .expect("the live server starts on a free port");
+        let handshake = |protocols: &str| {
+            let mut c = std::net::TcpStream::connect(("127.0.0.1", server.port())).expect("connect");
+            let req = format!(
+                "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n\
+                 Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\
+                 Sec-WebSocket-Protocol: {protocols}\r\n\r\n"
+            );
+            c.write_all(req.as_bytes()).expect("the request is sent");
+            c.set_read_timeout(Some(Duration::from_secs(2))).expect("a read timeout");
+            let mut buf = [0u8; 512];
+            let n = c.read(&mut buf).unwrap_or(0);
+            String::from_utf8_lossy(&buf[..n]).lines().next().unwrap_or_default().to_string()
+        };
+        assert!(handshake("foxglove.sdk.v1").starts_with("HTTP/1.1 101"));
+        assert!(handshake("foxglove.websocket.v1, foxglove.sdk.v1").starts_with("HTTP/1.1 101"));
+        let old = handshake("foxglove.websocket.v1");
+        assert!(old.starts_with("HTTP/1.1 400"), "foxglove.websocket.v1 alone: {old}");
+        server.stop();
+        let readme = include_str!("../../../README.md");
+        assert!(
+            readme.contains("`foxglove.sdk.v1`") && readme.contains("`foxglove.websocket.v1`"),
+            "the README names the subprotocol"
+        );
+    }
 }
