@@ -447,7 +447,7 @@ def case_cancel(ctx):
     check(resp.return_code == 0 and any(bytes(gi.goal_id.uuid).hex() == long.hex for gi in resp.goals_canceling),
           f"{long}: cancel response code {resp.return_code}, {len(resp.goals_canceling)} goals canceling")
     _, report = expect(long, 20, GoalStatus.STATUS_CANCELED, "cancelled")
-    check("cancel" in str(report.get("failure")), f"{long}: report failure {report.get('failure')!r}")
+    check("cancel" in str(report.get("reason")), f"{long}: report reason {report.get('reason')!r}")
     expect(short, 60, GoalStatus.STATUS_SUCCEEDED, "succeeded")
     wait_until(lambda: any(m.state == "cancelled" for m in ctx.ros.progress_of(long.hex)), 5,
                f"no /rae/progress message for goal {long.hex} in state 'cancelled'")

@@ -240,7 +240,8 @@ mod tests {
         let server = LiveServer::start(&LiveSettings { port: 0, ..LiveSettings::default() })
             .expect("the live server starts on a free port");
         let handshake = |protocols: &str| {
-            let mut c = std::net::TcpStream::connect(("127.0.0.1", server.port())).expect("connect");
+            let mut c =
+                std::net::TcpStream::connect(("127.0.0.1", server.port())).expect("connect");
             let req = format!(
                 "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n\
                  Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\

@@ -105,12 +105,21 @@ fn serve_takes_goals_and_rejects_bad_ones() {
         assert!(result.utility > 0.0, "utility {}", result.utility);
         let report: serde_json::Value = serde_json::from_str(&result.report_json).expect("JSON");
         assert_eq!(report["commands"].as_array().map(Vec::len), Some(2));
-        let (accepted, _) = client.run("fly", "1", within).expect("an answer for fly");
-        assert!(!accepted, "an unknown task name is rejected");
-        let (accepted, _) = client.run("say", "[1,", within).expect("an answer for bad JSON");
-        assert!(!accepted, "bad JSON is rejected");
-        let (accepted, _) = client.run("say", "1000", within).expect("an answer for say 1000");
-        assert!(!accepted, "a task the domain's checks refuse is rejected");
+        // A refused goal is accepted and ends at once, "rejected", saying why
+        // (a goal response has no room for a reason).
+        for (task, args, why) in
+            [("fly", "1", "unknown name"), ("say", "[1,", "not JSON"), ("say", "1000", "1000")]
+        {
+            let (accepted, result) = client.run(task, args, within).expect("an answer");
+            let report: serde_json::Value =
+                serde_json::from_str(&result.report_json).expect("JSON");
+            let reason = report["reason"].as_str().unwrap_or_default();
+            assert!(
+                accepted && result.outcome == "rejected" && reason.contains(why),
+                "{task} {args}: {} {reason:?}",
+                result.outcome
+            );
+        }
         let (accepted, result) = client.run("say", "1", within).expect("the actor still works");
         assert!(accepted && result.outcome == "succeeded");
         stop.store(true, Ordering::Release);
