@@ -314,7 +314,7 @@ impl<D: Domain> RosSide<'_, D> {
         }
         // Results the actor sent as it stopped (the goals still open,
         // ended aborted) are handed over before the drain, not dropped.
-        while let Ok(Some(m)) = outbox.try_next() {
+        while let Ok(m) = outbox.try_recv() {
             if let ToRos::Result { id, status, result } = m {
                 if let Some(h) = handles.remove(&id) {
                     self.gates.result.wait().await;
