@@ -201,3 +201,13 @@ fn robot_restarted() {
 fn doubled() {
     case("doubled", 200);
 }
+
+#[test]
+fn shutdown() {
+    case("shutdown", 150);
+}
+
+#[test]
+fn max_goals() {
+    case("max-goals", 150);
+}
