@@ -19,9 +19,12 @@ use thiserror::Error;
 mod control;
 mod faults;
 mod queue;
+mod retry;
 
 use queue::Inbox;
 pub use queue::{SubmitError, TaskQueue};
+use retry::{command_kind, Tries};
+pub use retry::{Budget, RetryPolicy};
 
 /// How the actor chooses between several applicable instances.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,6 +65,10 @@ pub struct ActorSettings {
     /// nothing even so (see [`CostRule`] and the actor's `fail_at_once`).
     #[serde(default)]
     pub failure_cost: Option<Seconds>,
+    /// How long a command that keeps failing is retried, and the pauses
+    /// between tries (see [`RetryPolicy`] for the defaults and why).
+    #[serde(default)]
+    pub retry: RetryPolicy,
 }
 
 impl ActorSettings {
@@ -75,6 +82,7 @@ impl ActorSettings {
             plan_beside: false,
             acting_cost: ActingCost::Measured,
             failure_cost: None,
+            retry: RetryPolicy::default(),
         }
     }
 
@@ -107,6 +115,11 @@ enum StackState {
         log: usize,
         on_belief: bool,
     },
+    /// Sitting out the pause before the next try of a command that keeps
+    /// failing (the command is the stack's `held` one).
+    Resting {
+        until: Seconds,
+    },
     Finished,
 }
 
@@ -114,6 +127,13 @@ struct Stack<D: Domain> {
     record: Record<D>,
     started: Seconds,
     state: StackState,
+    /// Failures so far, for the retry budget.
+    tries: Tries,
+    /// The command to send once the pause ends.
+    held: Option<D::Command>,
+    /// The belief's version when the body last stopped: a record that ends
+    /// in a decision is valid only on the belief it was made on.
+    seen: u64,
 }
 
 enum Request<D: Domain> {
@@ -197,6 +217,9 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     lost: Option<PlatformError>,
     /// The tasks met so far, by class (checked in debug builds).
     classes: opmodel::testkit::TaskClasses<D>,
+    /// The belief's version: counts every change from outside a body (an
+    /// observation adopted) and every stop of a body that may have written.
+    belief: u64,
 }
 
 impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
@@ -214,6 +237,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             }
         }
         if let Some(problem) = settings.cost_rule().problem() {
+            return Err(ActorError::Settings(problem));
+        }
+        if let Some(problem) = settings.retry.problem() {
             return Err(ActorError::Settings(problem));
         }
         let (queue, tasks) = mpsc::channel();
@@ -235,6 +261,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             paused: false,
             lost: None,
             classes: opmodel::testkit::TaskClasses::new(),
+            belief: 0,
         })
     }
 
@@ -333,6 +360,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         self.serve_queue();
         self.start_arrivals();
         self.end_waits();
+        self.end_rests()?;
         let finished = |stacks: &[Stack<D>]| {
             stacks.iter().filter(|s| matches!(s.state, StackState::Finished)).count()
         };
@@ -358,9 +386,18 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         let mut waiting = false;
         let mut deadline = Seconds::NEVER;
         for s in &self.stacks {
-            if let StackState::Waiting { deadline: d, .. } = s.state {
-                waiting = true;
-                deadline = deadline.min(d);
+            match s.state {
+                StackState::Waiting { deadline: d, .. } => {
+                    waiting = true;
+                    deadline = deadline.min(d);
+                }
+                // A pause between tries ends like a command's deadline
+                // (while the actor is paused, it does not end).
+                StackState::Resting { until } if !self.paused => {
+                    waiting = true;
+                    deadline = deadline.min(until);
+                }
+                _ => {}
             }
         }
         // An arrival to come is waited for like a command's answer.
@@ -389,6 +426,10 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         match status {
             Ok(Some(Status::Done { id, ok, observations })) => {
                 self.completed(id, ok, &observations)
+            }
+            Ok(Some(Status::Failed { id, why, observations })) => {
+                self.failed_because(id, why);
+                self.completed(id, false, &observations)
             }
             Ok(Some(Status::Observed { observations })) => self.adopt(&observations),
             Ok(Some(Status::Event { event, observations })) => {
@@ -419,7 +460,14 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             utility: 0.0,
             reward: 0.0,
         });
-        self.stacks.push(Stack { record, started: now, state: StackState::Runnable });
+        self.stacks.push(Stack {
+            record,
+            started: now,
+            state: StackState::Runnable,
+            tries: Tries::default(),
+            held: None,
+            seen: self.belief,
+        });
     }
 
     fn adopt(&mut self, observations: &[D::Observation]) {
@@ -443,6 +491,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                     continue;
                 }
             }
+            self.belief += 1;
             if catch_unwind(AssertUnwindSafe(|| domain.observe(state, o))).is_err() {
                 self.report.problems.push(Problem::ObservePanic { observation: format!("{o:?}") });
             }
@@ -471,6 +520,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                     if !on_belief {
                         self.platform.cancel(id);
                     }
+                    self.timed_out(i);
                     self.resume(i, false, true, true);
                 }
             }
@@ -528,6 +578,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             state_after: Arc::new(self.state.clone()),
         }));
         stack.state = StackState::Runnable;
+        stack.tries.book(&command_kind(&self.report.commands[log].command), ok);
         let c = &mut self.report.commands[log];
         c.ended = Some(now);
         c.ok = Some(ok);
@@ -536,8 +587,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
 
     /// Re-run stack `i`'s root task up to its next command or decision.
     fn advance(&mut self, i: usize) -> Result<(), PlatformError> {
-        self.resumes_now(i);
         loop {
+            self.drop_stale_decision(i);
+            self.resumes_now(i);
             let now = self.platform.now();
             let (ended, tail, stop_state, request, baseline, panics, divergence, end_state) = {
                 let stack = &self.stacks[i];
@@ -592,9 +644,14 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             self.stacks[i].record.entries.extend(tail);
             if let Some(s) = stop_state.or(end_state) {
                 self.state = s;
+                self.belief += 1;
             }
+            self.stacks[i].seen = self.belief;
             match (ended, request) {
                 (Ended::Aborted(AbortKind::Stop), Some(Request::Dispatch(command))) => {
+                    if !self.may_send(i, &command, now) {
+                        return Ok(());
+                    }
                     if self.dispatch(i, command, now)? {
                         return Ok(());
                     }
@@ -655,7 +712,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
 
     /// Send stack `i`'s command to the robot; whether the stack now waits
     /// for it (false: it failed at once, refused or without a valid timeout).
-    fn dispatch(
+    pub(super) fn dispatch(
         &mut self,
         i: usize,
         command: D::Command,

@@ -135,7 +135,8 @@ mod report;
 mod sim;
 
 pub use actor::{
-    ActingCost, Actor, ActorError, ActorSettings, Mode, RolloutSink, SubmitError, TaskQueue,
+    ActingCost, Actor, ActorError, ActorSettings, Budget, Mode, RetryPolicy, RolloutSink,
+    SubmitError, TaskQueue,
 };
 pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};

@@ -26,6 +26,16 @@ pub enum Status<D: Domain> {
         /// State changes the robot reports.
         observations: Vec<D::Observation>,
     },
+    /// A command failed and the robot (or its bridge) says why: an aborted
+    /// goal, an error code. Booked as a failed `Done`, with the reason.
+    Failed {
+        /// Which command.
+        id: CommandId,
+        /// Why, in words naming what the robot reported.
+        why: String,
+        /// State changes the robot reports.
+        observations: Vec<D::Observation>,
+    },
     /// The robot saw something (a state change without a task), e.g. an
     /// object someone else moved.
     Observed {
@@ -46,6 +56,9 @@ impl<D: Domain> std::fmt::Debug for Status<D> {
         match self {
             Status::Done { id, ok, observations } => {
                 write!(f, "done #{} ok={ok} {observations:?}", id.0)
+            }
+            Status::Failed { id, why, observations } => {
+                write!(f, "failed #{} ({why}) {observations:?}", id.0)
             }
             Status::Observed { observations } => write!(f, "observed {observations:?}"),
             Status::Event { event, observations } => write!(f, "event {event:?} {observations:?}"),

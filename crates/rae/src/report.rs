@@ -211,6 +211,52 @@ pub enum Problem {
         /// The task of the same class it does not refine.
         not: String,
     },
+    /// The robot said a command failed, and why (an aborted goal, an error
+    /// code, its own reason); the command failed as any other.
+    Failed {
+        /// Which root task.
+        root: usize,
+        /// The command.
+        command: String,
+        /// The robot's reason, as the platform put it.
+        why: String,
+    },
+    /// A command passed its deadline: the actor stopped waiting (and asked
+    /// the robot to cancel it); it failed.
+    TimedOut {
+        /// Which root task.
+        root: usize,
+        /// The command.
+        command: String,
+        /// How long the actor waited.
+        after: Seconds,
+        /// Whether it was a wait on the belief (never sent to the robot).
+        on_belief: bool,
+    },
+    /// A root task used up its retry budget (see
+    /// [`crate::RetryPolicy`]): the next try was not sent, the root failed.
+    GaveUp {
+        /// Which root task.
+        root: usize,
+        /// The command it would have sent.
+        command: String,
+        /// The command's kind (its variant's name).
+        command_kind: String,
+        /// Which budget ran out.
+        budget: crate::Budget,
+        /// The failures that used it up.
+        failures: u32,
+    },
+    /// The belief changed between a decision and its body's next step (a
+    /// status adopted while the planner thought beside the loop or the actor
+    /// was paused): the decision was dropped and made again on the new
+    /// belief (it stays in the decision log).
+    StaleDecision {
+        /// Which root task.
+        root: usize,
+        /// The task decided on.
+        task: String,
+    },
     /// The link to the robot was lost; every root task still open failed.
     Disconnected {
         /// The platform's message.

@@ -5,7 +5,7 @@
 use super::{Actor, StackState};
 use crate::platform::{Platform, PlatformError};
 use crate::report::Problem;
-use opmodel::{Domain, Fail};
+use opmodel::{Domain, Entry, Fail};
 use std::time::Duration;
 
 impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
@@ -24,7 +24,7 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
                 c.ok = Some(false);
                 c.refused = Some(format!("cancelled: {why}"));
             }
-            StackState::Runnable => {}
+            StackState::Runnable | StackState::Resting { .. } => {}
         }
         self.report.problems.push(Problem::Cancelled { root, why: why.to_string() });
         let now = self.platform.now();
@@ -59,6 +59,39 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
             (Some(false), false) => "failed",
         };
         Some((&c.command, how))
+    }
+
+    /// A decision is valid only on the belief it was made on: what the body
+    /// reads past it is, on replay, the belief of the command before it. If
+    /// the belief changed since stack `i`'s body last stopped (statuses of
+    /// other roots adopted while the planner thought beside the loop or the
+    /// actor was paused, another body's writes), the body would go on from
+    /// the new belief live and from the old one on replay, and diverge from
+    /// its own record. So the entries past its last command are dropped and
+    /// the body resumes from that command on the new belief (deciding again).
+    pub(super) fn drop_stale_decision(&mut self, i: usize) {
+        let stack = &mut self.stacks[i];
+        if stack.seen == self.belief
+            || matches!(stack.record.entries.last(), Some(Entry::Command(_)) | None)
+        {
+            return;
+        }
+        let keep = stack
+            .record
+            .entries
+            .iter()
+            .rposition(|e| matches!(e, Entry::Command(_)))
+            .map_or(0, |k| k + 1);
+        let task = stack.record.entries[keep..].iter().rev().find_map(|e| match e {
+            Entry::Task(t) => Some(format!("{t:?}")),
+            _ => None,
+        });
+        stack.record.entries.truncate(keep);
+        stack.seen = self.belief;
+        self.report.problems.push(Problem::StaleDecision {
+            root: i,
+            task: task.unwrap_or_else(|| format!("{:?}", stack.record.root)),
+        });
     }
 
     /// Plan in a thread of its own while this one adopts what the robot

@@ -49,6 +49,28 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
         self.report.commands[log].refused = Some(why);
     }
 
+    /// The robot said why command `id` failed: booked with its command.
+    pub(super) fn failed_because(&mut self, id: CommandId, why: String) {
+        let waiting = self
+            .stacks
+            .iter()
+            .position(|s| matches!(s.state, StackState::Waiting { id: w, .. } if w == id));
+        let Some(i) = waiting else { return };
+        let StackState::Waiting { log, .. } = self.stacks[i].state else { return };
+        let command = format!("{:?}", self.report.commands[log].command);
+        self.report.problems.push(Problem::Failed { root: i, command, why });
+    }
+
+    /// Stack `i`'s command passed its deadline: booked before it fails.
+    pub(super) fn timed_out(&mut self, i: usize) {
+        let StackState::Waiting { log, dispatched, on_belief, .. } = self.stacks[i].state else {
+            return;
+        };
+        let command = format!("{:?}", self.report.commands[log].command);
+        let after = self.platform.now() - dispatched;
+        self.report.problems.push(Problem::TimedOut { root: i, command, after, on_belief });
+    }
+
     /// The robot refused command `id` after taking it.
     pub(super) fn refused_late(&mut self, id: CommandId, why: String) {
         let waiting = self
