@@ -2,6 +2,7 @@
 
 mod clash;
 mod eval;
+mod faults;
 mod foxglove;
 mod live;
 mod logs;
@@ -652,21 +653,28 @@ fn run(cli: Cli) -> Result<()> {
                 false => None,
             };
             let mut live = foxglove::Live::start(&fox, &sc)?;
+            let stop = faults::Interrupt::install()?;
+            let mut watch = faults::FaultWatch::default();
             // The robot's truth is in its own process: the scene shows the belief.
-            let result =
-                ros2cmd::run(&sc, &opts, &ros, wait_robot, rec, &mut |report, s, now, u| {
+            let (result, report) = ros2cmd::run(
+                &sc,
+                &opts,
+                &ros,
+                wait_robot,
+                rec,
+                &stop,
+                &mut |report, s, now, u| {
+                    watch.update(report, true);
                     if let Some(l) = &mut live {
                         l.observe(report, s, now, u, None);
                     }
-                })?;
+                },
+            )?;
             if let Some(l) = live {
                 l.stop();
             }
-            if json {
-                outln!("{}", serde_json::to_string_pretty(&result)?)?;
-            } else {
-                print_table(&[result])?;
-            }
+            let faults = faults::faults(&report, true);
+            print_run(&result, faults, json, stop.seen(), &mut |_| Ok(()))?;
         }
         Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, fox, .. } => {
             fox.check()?;
@@ -679,7 +687,18 @@ fn run(cli: Cli) -> Result<()> {
             let mut view = live::LiveView::default();
             let mut closed = None;
             let mut fox = foxglove::Live::start(&fox, &sc)?;
+            let stop = faults::Interrupt::install()?;
+            let mut watch = faults::FaultWatch::default();
             let run = logfiles.run(&sc, &opts, &mut |actor| {
+                watch.update(actor.report(), false);
+                if stop.seen() {
+                    // Every open root (events that start later too) is
+                    // cancelled: the run ends, its files closed as usual.
+                    let queue = actor.queue();
+                    for r in (0..actor.report().roots.len()).filter(|&r| !actor.root_ended(r)) {
+                        queue.cancel_root(r, faults::CANCELLED);
+                    }
+                }
                 if live && closed.is_none() {
                     closed = view.update(actor, &domain).err();
                 }
@@ -702,20 +721,42 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(e) = closed {
                 return Err(e);
             }
-            if json {
-                outln!("{}", serde_json::to_string_pretty(&run.result)?)?;
-                return Ok(());
-            }
-            for root in &run.report.roots {
-                if !root.event {
-                    outln!(
-                        "\n{}",
-                        opmodel::render_text(&domain, &opmodel::refinement_tree(&root.record))
-                    )?;
+            let faults = faults::faults(&run.report, false);
+            print_run(&run.result, faults, json, stop.seen(), &mut |()| {
+                for root in &run.report.roots {
+                    if !root.event {
+                        outln!(
+                            "\n{}",
+                            opmodel::render_text(&domain, &opmodel::refinement_tree(&root.record))
+                        )?;
+                    }
                 }
-            }
-            print_table(&[run.result])?;
+                Ok(())
+            })?;
         }
+    }
+    Ok(())
+}
+
+/// Print a run's result (JSON with `json`: the row, its faults and whether
+/// a signal stopped it; else `trees` then the table); a signalled run then
+/// ends with [`rae_cli::exit::Interrupted`].
+fn print_run(
+    result: &TrialResult,
+    faults: Vec<faults::Fault>,
+    json: bool,
+    interrupted: bool,
+    trees: &mut dyn FnMut(()) -> Result<()>,
+) -> Result<()> {
+    if json {
+        let out = faults::RunOutput { result, faults, interrupted };
+        outln!("{}", serde_json::to_string_pretty(&out)?)?;
+    } else {
+        trees(())?;
+        print_table(std::slice::from_ref(result))?;
+    }
+    if interrupted {
+        return Err(rae_cli::exit::Interrupted.into());
     }
     Ok(())
 }

@@ -174,8 +174,9 @@ pub fn run(
     ros: &RosArgs,
     wait_robot: Option<f64>,
     mut logs: Option<crate::logs::Recorder<'_>>,
+    stop: &crate::faults::Interrupt,
     observe: &mut Observer<'_>,
-) -> Result<TrialResult> {
+) -> Result<(TrialResult, RunReport<Mobipick>)> {
     let cfg = ros.config()?;
     let domain = sc.domain();
     let platform = platform(&domain, &cfg, wait_robot)?;
@@ -198,9 +199,18 @@ pub fn run(
         }
     };
     look(&actor);
-    // Observed after every step, the last too: it ends the root task.
+    // Observed after every step, the last too: it ends the root task. The
+    // steps are short (a quarter second of the robot's clock at most), so
+    // that a signal is seen while a command runs: it cancels every open
+    // root (and the goal in flight), and the run ends with what it has.
     loop {
-        let more = actor.step()?;
+        let more = actor.step_until(actor.platform().now() + opmodel::Seconds(0.25))?;
+        if stop.seen() {
+            // An ended root is not cancelled again (false).
+            for r in 0..actor.report().roots.len() {
+                actor.cancel_root(r, crate::faults::CANCELLED);
+            }
+        }
         look(&actor);
         if !more {
             break;
@@ -211,7 +221,8 @@ pub fn run(
         rec.finish(actor.report(), None)?;
     }
     let state = actor.state().clone();
-    Ok(summarise(sc, seed, actor.report(), &state, acting_s))
+    let row = summarise(sc, seed, actor.report(), &state, acting_s);
+    Ok((row, actor.into_report()))
 }
 
 /// The row of a run on a robot the actor cannot see into: what it believes

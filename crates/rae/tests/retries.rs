@@ -148,18 +148,18 @@ fn a_grasp_that_always_fails_is_retried_with_growing_pauses_then_given_up() {
     let (report, ended) =
         run_for(SimPlatform::new(Broken { never: false }), RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps in 600 s", report.commands.len());
-    assert_eq!(report.commands.len(), 8, "the default budget: 8 failures in a row of one kind");
+    assert_eq!(report.commands.len(), 12, "the default budget: 12 failures in a row of one kind");
     assert_eq!(
         pauses(&report),
-        [0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0],
-        "three at once, then 1, 2, 4 ... s"
+        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0],
+        "six at once, then 1, 2, 4 ... s up to 30 s"
     );
     let end = report.roots[0].ended.expect("it ended").0;
-    assert_eq!(end, 8.0 + 31.0, "8 grasps of 1 s and 31 s of pauses, on the platform's clock");
-    assert_eq!(gave_up(&report), [(Budget::Kind, 8, "Grasp(7)".to_string())]);
+    assert_eq!(end, 12.0 + 61.0, "12 grasps of 1 s and 61 s of pauses, on the platform's clock");
+    assert_eq!(gave_up(&report), [(Budget::Kind, 12, "Grasp(7)".to_string())]);
     let outcome = report.roots[0].outcome.as_ref().expect("ended");
     let why = format!("{outcome:?}");
-    assert!(why.contains("gave up on Grasp(7): Grasp failed 8 times in a row"), "{why}");
+    assert!(why.contains("gave up on Grasp(7): Grasp failed 12 times in a row"), "{why}");
 }
 
 #[test]
@@ -177,9 +177,9 @@ fn results_the_domain_cannot_read_are_given_up_on_like_failures() {
     let platform = Unreadable(SimPlatform::new(Broken { never: false }));
     let (report, ended) = run_for(platform, RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
-    assert_eq!(report.commands.len(), 8);
+    assert_eq!(report.commands.len(), 12);
     let refused = report.problems.iter().filter(|p| matches!(p, Problem::Refused { .. })).count();
-    assert_eq!(refused, 8, "each unreadable result is reported: {:?}", report.problems);
+    assert_eq!(refused, 12, "each unreadable result is reported: {:?}", report.problems);
     assert_eq!(gave_up(&report).len(), 1);
 }
 
@@ -188,7 +188,7 @@ fn a_command_that_never_answers_times_out_and_is_given_up_on() {
     let (report, ended) =
         run_for(SimPlatform::new(Broken { never: true }), RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
-    assert_eq!(report.commands.len(), 8);
+    assert_eq!(report.commands.len(), 12);
     assert!(report.commands.iter().all(|c| c.timed_out));
     let timeouts: Vec<f64> = report
         .problems
@@ -198,9 +198,9 @@ fn a_command_that_never_answers_times_out_and_is_given_up_on() {
             _ => None,
         })
         .collect();
-    assert_eq!(timeouts, [5.0; 8], "each timeout is reported with its command and wait");
+    assert_eq!(timeouts, [5.0; 12], "each timeout is reported with its command and wait");
     let end = report.roots[0].ended.expect("it ended").0;
-    assert_eq!(end, 8.0 * 5.0 + 31.0);
+    assert_eq!(end, 12.0 * 5.0 + 61.0);
 }
 
 #[test]

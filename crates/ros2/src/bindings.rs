@@ -98,6 +98,25 @@ pub enum Ended {
     },
 }
 
+impl Ended {
+    /// Why a goal that ended this way failed, in words (the actor books it
+    /// with its command): its end status, Nav2 error code or own message.
+    pub fn why_failed(&self) -> String {
+        match self {
+            Ended::Command { status: EndStatus::Succeeded, result } => {
+                format!("the robot answered ok=false: {:?}", result.message)
+            }
+            Ended::Command { status, result } => {
+                format!("the goal ended {status:?}: {:?}", result.message)
+            }
+            Ended::Navigate { status, result, .. } => format!(
+                "the drive ended {status:?}, Nav2 error code {}: {:?}",
+                result.error_code, result.error_msg
+            ),
+        }
+    }
+}
+
 /// A command, result or event that does not fit the domain.
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[error("{0}")]

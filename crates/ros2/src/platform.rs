@@ -379,7 +379,13 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
                 // A goal the actor already gave up on: its late end is dropped.
                 let Some(f) = self.inflight.remove(&id) else { return Ok(None) };
                 match self.bindings.ended(&f.command, &ended) {
-                    Ok((ok, observations)) => Ok(Some(Status::Done { id, ok, observations })),
+                    Ok((true, observations)) => {
+                        Ok(Some(Status::Done { id, ok: true, observations }))
+                    }
+                    // The reason goes with the failure, so that it can be told.
+                    Ok((false, observations)) => {
+                        Ok(Some(Status::Failed { id, why: ended.why_failed(), observations }))
+                    }
                     Err(e) => {
                         let why = format!("its result does not fit the domain: {e}");
                         self.logger.error(&format!("command #{} {:?}: {why}", id.0, f.command));

@@ -139,11 +139,19 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
                 one(Field::ProblemWhy, why)?;
             }
             Problem::Refused { command, why, .. }
+            | Problem::Failed { command, why, .. }
             | Problem::InvalidTimeout { command, why, .. } => {
                 one(Field::ProblemCommand, command)?;
                 one(Field::ProblemWhy, why)?;
             }
-            Problem::Stalled { command, .. } => one(Field::ProblemCommand, command)?,
+            Problem::Stalled { command, .. } | Problem::TimedOut { command, .. } => {
+                one(Field::ProblemCommand, command)?
+            }
+            Problem::GaveUp { command, command_kind, .. } => {
+                one(Field::ProblemCommand, command)?;
+                one(Field::Label, command_kind)?;
+            }
+            Problem::StaleDecision { task, .. } => one(Field::Label, task)?,
             Problem::Cancelled { why, .. } => one(Field::ProblemWhy, why)?,
             Problem::TaskClass { task, method, refines, not, .. } => {
                 one(Field::Label, task)?;

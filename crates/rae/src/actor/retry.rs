@@ -21,18 +21,20 @@ use std::collections::BTreeMap;
 pub struct RetryPolicy {
     /// Failures in a row of one command kind within one root task after
     /// which the root gives up (the next try is not sent; the root ends
-    /// failed). Default 8: far above what a robot that fails by chance
-    /// produces (the six trials never fail one kind more than 3 times in a
-    /// row), few enough that a robot failing every time is given up on
-    /// after about 30 s of pauses.
+    /// failed). Default 12: twice what a robot that fails by chance
+    /// produces (over 200 seeds of each of the six trials, one kind fails
+    /// at most 5 times in a row), few enough that a robot failing every time
+    /// is given up on after 12 tries and 61 s of pauses.
     pub per_kind: u32,
     /// Failed commands one root task may have in all before it gives up.
-    /// Default 60: the six trials fail at most 10 per root; a body that
-    /// alternates between kinds that all fail still ends.
+    /// Default 60: six times the most the six trials fail in one root over
+    /// 200 seeds each (10); a body that alternates between kinds that all
+    /// fail still ends.
     pub per_root: u32,
     /// Failures in a row of one kind retried at once, before the pauses
-    /// begin. Default 3: the trials' chance failures (at most 3 in a row)
-    /// are retried at once, as before this policy.
+    /// begin. Default 6: the trials' chance failures (at most 5 in a row
+    /// over 200 seeds each) are retried at once, as before this policy, so
+    /// that their figures do not move.
     pub free: u32,
     /// The first pause (platform time). Default 1 s: a robot's transient
     /// fault (a goal pre-empted, a driver restarting) usually clears in it.
@@ -46,9 +48,9 @@ pub struct RetryPolicy {
 impl Default for RetryPolicy {
     fn default() -> Self {
         RetryPolicy {
-            per_kind: 8,
+            per_kind: 12,
             per_root: 60,
-            free: 3,
+            free: 6,
             pause: Seconds(1.0),
             growth: 2.0,
             max_pause: Seconds(30.0),
@@ -237,8 +239,8 @@ mod tests {
     #[test]
     fn pauses_begin_after_the_free_tries_grow_and_stop_at_the_cap() {
         let p = RetryPolicy::default();
-        let pauses: Vec<f64> = (0..10).map(|n| p.pause_after(n).0).collect();
-        assert_eq!(pauses, [0.0, 0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0, 30.0]);
+        let pauses: Vec<f64> = (4..14).map(|n| p.pause_after(n).0).collect();
+        assert_eq!(pauses, [0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0, 30.0, 30.0]);
     }
 
     #[test]
