@@ -98,58 +98,62 @@ fn faults_of<'a>(json: &'a serde_json::Value, command: &str) -> Vec<&'a serde_js
 }
 
 /// The checks every case shares: ended by itself, the command and how on
-/// stderr, in the result, and given up on.
-fn check(r: &Faulty, command: &str, how: &str) {
+/// stderr and in the result; given up on (the retry budget) where the
+/// run's own limit does not come first.
+fn check(r: &Faulty, command: &str, how: &str, gives_up: bool) {
     assert_eq!(r.code, Some(0));
     let line = format!("rae: command {command}(");
     let named = r.stderr.lines().filter(|l| l.starts_with(&line) && l.contains(how)).count();
     assert!(named > 0, "stderr names no `{command}` {how}:\n{}", r.stderr);
     let gave_up = format!("{command}(");
-    assert!(
-        r.stderr.lines().any(|l| l.contains("gave up") && l.contains(&gave_up)),
-        "stderr says nothing was given up on:\n{}",
-        r.stderr
-    );
+    let said = r.stderr.lines().any(|l| l.contains("gave up") && l.contains(&gave_up));
+    assert!(said || !gives_up, "stderr says nothing was given up on:\n{}", r.stderr);
     let listed = faults_of(&r.json, command);
     assert!(
         listed.iter().any(|f| f["how"] == how.replace(' ', "_")),
         "the result lists no {how} fault of {command}: {}",
         r.json["faults"]
     );
-    assert!(listed.iter().any(|f| f["how"] == "gave_up"), "no gave_up in {}", r.json["faults"]);
+    let listed_gave_up = listed.iter().any(|f| f["how"] == "gave_up");
+    assert!(listed_gave_up || !gives_up, "no gave_up in {}", r.json["faults"]);
     eprintln!("{command} {how}: ended in {:.1} s, {} faults", r.took_s, listed.len());
 }
 
 #[test]
 fn a_grasp_answered_ok_false_every_time_is_given_up_on_and_named() {
     let r = faulty("grasp", "grasp", "fail", false, 150);
-    check(&r, "Grasp", "failed");
+    check(&r, "Grasp", "failed", true);
     assert!(r.stderr.contains("the gripper holds nothing"), "the robot's message:\n{}", r.stderr);
 }
 
 #[test]
 fn observations_the_domain_cannot_read_are_given_up_on_and_named() {
     let r = faulty("grasp", "grasp", "garbage", false, 150);
-    check(&r, "Grasp", "refused");
+    check(&r, "Grasp", "refused", true);
     assert!(r.stderr.contains("does not fit the domain"), "why:\n{}", r.stderr);
 }
 
 #[test]
 fn an_aborted_goal_is_named_with_its_status() {
     let r = faulty("grasp", "grasp", "abort", false, 150);
-    check(&r, "Grasp", "failed");
+    check(&r, "Grasp", "failed", true);
     assert!(r.stderr.contains("the goal ended Aborted"), "its status:\n{}", r.stderr);
 }
 
 #[test]
 fn a_nav2_error_code_is_named_with_its_drive() {
     let r = faulty("move", "navigate_to_pose", "nav_error", true, 150);
-    check(&r, "Move", "failed");
+    check(&r, "Move", "failed", true);
     assert!(r.stderr.contains("Nav2 error code 204"), "the code:\n{}", r.stderr);
 }
 
+/// Each grasp waits out its 90 s timeout: the collection loop's own limit
+/// (trial 1.1's `limit`, 900 s of the robot's clock) ends the run after 8
+/// tries, before the budget's 12; each timeout is said.
 #[test]
-fn a_command_that_never_answers_times_out_is_named_and_given_up_on() {
+fn a_command_that_never_answers_times_out_and_is_named() {
     let r = faulty("grasp", "grasp", "silent", false, 200);
-    check(&r, "Grasp", "timed out");
+    check(&r, "Grasp", "timed out", false);
+    let said = r.stderr.lines().filter(|l| l.contains("timed out: no answer within 9")).count();
+    assert!(said >= 2, "each timeout is said, with its wait:\n{}", r.stderr);
 }

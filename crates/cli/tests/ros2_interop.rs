@@ -4,15 +4,13 @@
 //! only), in the Python environment `ros2/env.sh` builds. A failing
 //! environment fails the test: it is never skipped.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::sync::Mutex;
 
 #[path = "support/ros.rs"]
 mod ros;
 use ros::{activate, quoted, run_bounded};
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 /// The machine has two cores: one case at a time (each starts an actor, a
