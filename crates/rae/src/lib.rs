@@ -8,8 +8,10 @@
 //! instances it consults UPOM (or, as baselines, takes the first or a random
 //! one); on failure it retries (Retry with per-method retry counts, as in the
 //! reference), propagating failure when no instance is left, rolling nothing
-//! back. Every command has a timeout (infinite: the actor waits as long
-//! as it takes); a command the robot refuses fails like any other, and a
+//! back. A command kind that keeps failing is retried after growing pauses
+//! and then given up on ([`RetryPolicy`]: a budget per kind and per root).
+//! Every command has a timeout (infinite: the actor waits as long as it
+//! takes); a command the robot refuses fails like any other, and a
 //! lost robot link ends the run with every open root task failed and the
 //! reason in the report.
 //!
