@@ -76,11 +76,14 @@ impl World<Gripper> for Broken {
     }
 }
 
-/// A platform whose every result the domain cannot read (the bridge
-/// refuses it late, as a ROS 2 bridge does with unparsable observations).
-struct Unreadable(SimPlatform<Gripper, Broken>);
+/// What a platform makes of a command's end.
+type Rewrite = fn(Status<Gripper>) -> Result<Option<Status<Gripper>>, PlatformError>;
 
-impl Platform<Gripper> for Unreadable {
+/// The simulated platform with every status passed through `Rewrite` (how
+/// a bridge reports a result it cannot read, or a reason).
+struct Rewriting(SimPlatform<Gripper, Broken>, Rewrite);
+
+impl Platform<Gripper> for Rewriting {
     fn now(&self) -> Seconds {
         self.0.now()
     }
@@ -91,13 +94,32 @@ impl Platform<Gripper> for Unreadable {
 
     fn wait(&mut self, until: Seconds) -> Result<Option<Status<Gripper>>, PlatformError> {
         match self.0.wait(until)? {
-            Some(Status::Done { id, .. }) => Err(PlatformError::Refused {
-                id: id.0,
-                why: "its result does not fit the domain: unknown variant `Held`".into(),
-            }),
-            other => Ok(other),
+            Some(status) => (self.1)(status),
+            None => Ok(None),
         }
     }
+}
+
+/// Every result refused late, as a ROS 2 bridge does with unparsable
+/// observations.
+fn unreadable(status: Status<Gripper>) -> Result<Option<Status<Gripper>>, PlatformError> {
+    match status {
+        Status::Done { id, .. } => Err(PlatformError::Refused {
+            id: id.0,
+            why: "its result does not fit the domain: unknown variant `Held`".into(),
+        }),
+        other => Ok(Some(other)),
+    }
+}
+
+/// Every failure with the robot's reason: the goal was aborted.
+fn aborted(status: Status<Gripper>) -> Result<Option<Status<Gripper>>, PlatformError> {
+    Ok(Some(match status {
+        Status::Done { id, observations, .. } => {
+            Status::Failed { id, why: "the goal was aborted".into(), observations }
+        }
+        other => other,
+    }))
 }
 
 /// Run for at most `limit` platform seconds; the report and whether the
@@ -174,7 +196,7 @@ fn the_root_budget_ends_a_root_whose_kinds_each_stay_under_theirs() {
 
 #[test]
 fn results_the_domain_cannot_read_are_given_up_on_like_failures() {
-    let platform = Unreadable(SimPlatform::new(Broken { never: false }));
+    let platform = Rewriting(SimPlatform::new(Broken { never: false }), unreadable);
     let (report, ended) = run_for(platform, RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
     assert_eq!(report.commands.len(), 12);
@@ -205,27 +227,9 @@ fn a_command_that_never_answers_times_out_and_is_given_up_on() {
 
 #[test]
 fn a_reason_the_robot_gives_is_booked_with_its_command() {
-    // A platform that says why: the goal was aborted.
-    struct Aborting(SimPlatform<Gripper, Broken>);
-    impl Platform<Gripper> for Aborting {
-        fn now(&self) -> Seconds {
-            self.0.now()
-        }
-        fn dispatch(&mut self, id: CommandId, command: &Cmd) -> Result<(), PlatformError> {
-            self.0.dispatch(id, command)
-        }
-        fn wait(&mut self, until: Seconds) -> Result<Option<Status<Gripper>>, PlatformError> {
-            Ok(match self.0.wait(until)? {
-                Some(Status::Done { id, observations, .. }) => {
-                    Some(Status::Failed { id, why: "the goal was aborted".into(), observations })
-                }
-                other => other,
-            })
-        }
-    }
     let retry = RetryPolicy { per_kind: 2, ..RetryPolicy::default() };
     let (report, ended) =
-        run_for(Aborting(SimPlatform::new(Broken { never: false })), retry, 600.0);
+        run_for(Rewriting(SimPlatform::new(Broken { never: false }), aborted), retry, 600.0);
     assert!(ended);
     let failed: Vec<_> = report
         .problems
