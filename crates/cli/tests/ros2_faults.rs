@@ -157,3 +157,40 @@ fn a_command_that_never_answers_times_out_and_is_named() {
     let said = r.stderr.lines().filter(|l| l.contains("timed out: no answer within 9")).count();
     assert!(said >= 2, "each timeout is said, with its wait:\n{}", r.stderr);
 }
+
+/// SIGTERM ends `rae run --ros2` within seconds with the partial result
+/// (`"interrupted": true`), exit code 130 and its log closed (the robot
+/// runs at 5 times real time, so the run is midway at 12 s).
+#[test]
+fn sigterm_ends_a_run_over_ros2_with_its_partial_result() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let root = repo();
+    let rae = quoted(env!("CARGO_BIN_EXE_rae"));
+    let log = std::env::temp_dir().join(format!("rae-faults-sigterm-{}.jsonl", std::process::id()));
+    let script = format!(
+        "ip link set lo up || exit 3
+        {rae} robot-sim --ros2 {SCENARIO} --seed 1 --speedup 5 >/dev/null 2>&1 &
+        SIM=$!
+        {rae} run {SCENARIO} --ros2 --use-sim-time --wait-robot 30 --json --log {log} &
+        RUN=$!
+        sleep 12
+        kill -TERM $RUN
+        wait $RUN
+        RC=$?
+        kill $SIM; wait $SIM
+        exit $RC",
+        log = quoted(&log.display().to_string()),
+    );
+    let mut cmd = Command::new("unshare");
+    cmd.args(["-n", "sh", "-c", &script]).current_dir(&root);
+    let (code, out, err) = run_bounded(cmd, Duration::from_secs(60));
+    assert_eq!(code, Some(130), "exit {code:?} (143: killed by the signal); stderr:\n{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&out).unwrap_or_else(|e| panic!("no JSON ({e}):\n{out}\n{err}"));
+    assert_eq!(json["interrupted"], true, "{json}");
+    let check = Command::new(env!("CARGO_BIN_EXE_rae")).arg("check").arg(&log).output();
+    let check = check.expect("rae check runs");
+    let said = String::from_utf8_lossy(&check.stderr);
+    assert!(check.status.success(), "the log was not closed: {said}");
+    let _ = std::fs::remove_file(&log);
+}
