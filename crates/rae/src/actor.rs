@@ -578,7 +578,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             state_after: Arc::new(self.state.clone()),
         }));
         stack.state = StackState::Runnable;
-        stack.tries.book(&command_kind(&self.report.commands[log].command), ok);
+        let done = &self.report.commands[log].command;
+        stack.tries.book(&command_kind(done), format!("{done:?}"), ok);
         let c = &mut self.report.commands[log];
         c.ended = Some(now);
         c.ok = Some(ok);

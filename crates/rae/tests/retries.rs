@@ -170,14 +170,14 @@ fn a_grasp_that_always_fails_is_retried_with_growing_pauses_then_given_up() {
     let (report, ended) =
         run_for(SimPlatform::new(Broken { never: false }), RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps in 600 s", report.commands.len());
-    assert_eq!(report.commands.len(), 12, "the default budget: 12 failures in a row of one kind");
+    assert_eq!(report.commands.len(), 13, "the default budget: a first failure, then 12 again");
     assert_eq!(
         pauses(&report),
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0],
-        "six at once, then 1, 2, 4 ... s up to 30 s"
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0],
+        "seven at once, then 1, 2, 4 ... s up to 30 s"
     );
     let end = report.roots[0].ended.expect("it ended").0;
-    assert_eq!(end, 12.0 + 61.0, "12 grasps of 1 s and 61 s of pauses, on the platform's clock");
+    assert_eq!(end, 13.0 + 61.0, "13 grasps of 1 s and 61 s of pauses, on the platform's clock");
     assert_eq!(gave_up(&report), [(Budget::Kind, 12, "Grasp(7)".to_string())]);
     let outcome = report.roots[0].outcome.as_ref().expect("ended");
     let why = format!("{outcome:?}");
@@ -189,8 +189,8 @@ fn the_root_budget_ends_a_root_whose_kinds_each_stay_under_theirs() {
     let retry = RetryPolicy { per_kind: 100, per_root: 5, free: 100, ..RetryPolicy::default() };
     let (report, ended) = run_for(SimPlatform::new(Broken { never: false }), retry, 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
-    assert_eq!(report.commands.len(), 5);
-    assert_eq!(pauses(&report), [0.0; 4], "no pauses: every try is free");
+    assert_eq!(report.commands.len(), 6, "a first failure, then 5 again");
+    assert_eq!(pauses(&report), [0.0; 5], "no pauses: every try is free");
     assert_eq!(gave_up(&report), [(Budget::Root, 5, "Grasp(7)".to_string())]);
 }
 
@@ -199,9 +199,9 @@ fn results_the_domain_cannot_read_are_given_up_on_like_failures() {
     let platform = Rewriting(SimPlatform::new(Broken { never: false }), unreadable);
     let (report, ended) = run_for(platform, RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
-    assert_eq!(report.commands.len(), 12);
+    assert_eq!(report.commands.len(), 13);
     let refused = report.problems.iter().filter(|p| matches!(p, Problem::Refused { .. })).count();
-    assert_eq!(refused, 12, "each unreadable result is reported: {:?}", report.problems);
+    assert_eq!(refused, 13, "each unreadable result is reported: {:?}", report.problems);
     assert_eq!(gave_up(&report).len(), 1);
 }
 
@@ -210,7 +210,7 @@ fn a_command_that_never_answers_times_out_and_is_given_up_on() {
     let (report, ended) =
         run_for(SimPlatform::new(Broken { never: true }), RetryPolicy::default(), 600.0);
     assert!(ended, "the root never ended: {} grasps", report.commands.len());
-    assert_eq!(report.commands.len(), 12);
+    assert_eq!(report.commands.len(), 13);
     assert!(report.commands.iter().all(|c| c.timed_out));
     let timeouts: Vec<f64> = report
         .problems
@@ -220,9 +220,9 @@ fn a_command_that_never_answers_times_out_and_is_given_up_on() {
             _ => None,
         })
         .collect();
-    assert_eq!(timeouts, [5.0; 12], "each timeout is reported with its command and wait");
+    assert_eq!(timeouts, [5.0; 13], "each timeout is reported with its command and wait");
     let end = report.roots[0].ended.expect("it ended").0;
-    assert_eq!(end, 12.0 * 5.0 + 61.0);
+    assert_eq!(end, 13.0 * 5.0 + 61.0);
 }
 
 #[test]
@@ -239,7 +239,7 @@ fn a_reason_the_robot_gives_is_booked_with_its_command() {
             _ => None,
         })
         .collect();
-    assert_eq!(failed, [("Grasp(7)", "the goal was aborted"); 2]);
+    assert_eq!(failed, [("Grasp(7)", "the goal was aborted"); 3]);
     assert!(report.commands.iter().all(|c| c.ok == Some(false)));
 }
 

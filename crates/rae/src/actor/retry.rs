@@ -19,8 +19,9 @@ use std::collections::BTreeMap;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RetryPolicy {
-    /// Failures in a row of one command kind within one root task after
-    /// which the root gives up (the next try is not sent; the root ends
+    /// Failures in a row of one command kind within one root task (each of
+    /// a command that failed before in this root) after which the root
+    /// gives up (the next try is not sent; the root ends
     /// failed). Default 12: twice what a robot that fails by chance
     /// produces (over 200 seeds of each of the six trials, one kind fails
     /// at most 5 times in a row), few enough that a robot failing every time
@@ -109,19 +110,25 @@ pub(crate) enum Verdict {
     GiveUp(Budget, u32),
 }
 
-/// One root task's failures so far.
+/// One root task's failures so far. Only a failure of a command that
+/// has failed before in this root counts (the robot failing the same way
+/// again): a body that tries a command once each with other arguments (a
+/// walk over hundreds of camera views, each failing once) is not cut
+/// short, while a grasp of the same object failing again and again is.
 #[derive(Debug, Default)]
 pub(crate) struct Tries {
     in_row: BTreeMap<String, u32>,
     failed: u32,
+    /// The commands (debug form) that have failed in this root.
+    seen: std::collections::BTreeSet<String>,
 }
 
 impl Tries {
-    /// Book the end of a command of `kind`.
-    pub(crate) fn book(&mut self, kind: &str, ok: bool) {
+    /// Book the end of `command` (debug form `shown`) of `kind`.
+    pub(crate) fn book(&mut self, kind: &str, shown: String, ok: bool) {
         if ok {
             self.in_row.remove(kind);
-        } else {
+        } else if !self.seen.insert(shown) {
             *self.in_row.entry(kind.to_string()).or_default() += 1;
             self.failed += 1;
         }
@@ -247,14 +254,20 @@ mod tests {
     fn a_success_clears_its_kind_but_not_the_roots_count() {
         let p = RetryPolicy { per_kind: 2, per_root: 3, free: 1, ..RetryPolicy::default() };
         let mut t = Tries::default();
-        t.book("Grasp", false);
+        let g = || "Grasp(1)".to_string();
+        t.book("Grasp", g(), false);
+        assert_eq!(t.verdict("Grasp", &p), Verdict::Go, "a first failure does not count");
+        t.book("Grasp", "Grasp(2)".into(), false);
+        assert_eq!(t.verdict("Grasp", &p), Verdict::Go, "nor one of another grasp");
+        t.book("Grasp", g(), false);
         assert_eq!(t.verdict("Grasp", &p), Verdict::Wait(Seconds(1.0)));
-        t.book("Grasp", false);
+        t.book("Grasp", g(), false);
         assert_eq!(t.verdict("Grasp", &p), Verdict::GiveUp(Budget::Kind, 2));
         assert_eq!(t.verdict("Look", &p), Verdict::Go);
-        t.book("Grasp", true);
+        t.book("Grasp", g(), true);
         assert_eq!(t.verdict("Grasp", &p), Verdict::Go);
-        t.book("Look", false);
+        t.book("Look", "Look".into(), false);
+        t.book("Look", "Look".into(), false);
         assert_eq!(t.verdict("Grasp", &p), Verdict::GiveUp(Budget::Root, 3));
     }
 
