@@ -140,10 +140,12 @@ fn an_aborted_goal_is_named_with_its_status() {
     assert!(r.stderr.contains("the goal ended Aborted"), "its status:\n{}", r.stderr);
 }
 
+/// The domain's own retry counts end this run first (each place is driven
+/// to three times, twice again: under the budget's 12).
 #[test]
 fn a_nav2_error_code_is_named_with_its_drive() {
     let r = faulty("move", "navigate_to_pose", "nav_error", true, 150);
-    check(&r, "Move", "failed", true);
+    check(&r, "Move", "failed", false);
     assert!(r.stderr.contains("Nav2 error code 204"), "the code:\n{}", r.stderr);
 }
 
