@@ -431,7 +431,7 @@ impl Mobipick {
     /// The learning model of a look at `tb` from (pan, lift), by
     /// perceive_table or by the view of a `read` of another object: each
     /// object is found with the belief's chance that it stands there times
-    /// the detection estimate.
+    /// the detection estimate. Returns whether it found any.
     fn sample_look(
         &self,
         s: &mut State,
@@ -439,7 +439,8 @@ impl Mobipick {
         (pan, lift): (i16, i16),
         read: Option<ObjId>,
         rng: &mut Rng,
-    ) {
+    ) -> bool {
+        let mut found = false;
         let look = self.look(s, tb, pan, lift);
         for o in Self::loose(s).filter(|&o| Some(o) != read).collect::<ObjSet>().iter() {
             // Nothing to find or learn where the belief puts no chance.
@@ -453,6 +454,7 @@ impl Mobipick {
                 continue;
             }
             if rng.chance(f64::from(p)) {
+                found = true;
                 let b = s.obj(o);
                 // Found where it was not believed: the model knows no pose
                 // but a cell's, drawn by how likely it is there.
@@ -475,6 +477,7 @@ impl Mobipick {
             }
         }
         belief::add_look(s, tb, look.cover, look.side);
+        found
     }
 
     /// `o` seen in passing at `pose` by a read of another object.
@@ -531,6 +534,26 @@ impl Mobipick {
         }
     }
 }
+
+/// A perception's outcome labelled by whether it found anything (beyond,
+/// for a read, its own object: that is its success), so that under label
+/// keys a look that found a tool does not share a node with one that did
+/// not: [`Label::OK`] or [`Label::FAILED`] when it found nothing, else
+/// [`FOUND`] or [`FOUND_FAILED`]. Which objects it found stays out of the
+/// label: a tree that branches on every found set learns too little below
+/// each (EVALUATION.md, "Outcome keys and depth").
+fn found_label(sampled: Sampled, found: bool) -> Sampled {
+    match (found, sampled.ok) {
+        (false, _) => sampled,
+        (true, true) => sampled.labelled(FOUND),
+        (true, false) => sampled.labelled(FOUND_FAILED),
+    }
+}
+
+/// A perception that found something and succeeded.
+const FOUND: Label = Label(2);
+/// A read that failed on its own object but found others in its view.
+const FOUND_FAILED: Label = Label(3);
 
 impl Domain for Mobipick {
     type State = State;
@@ -595,8 +618,8 @@ impl Domain for Mobipick {
                 Sampled::success(e.arm_time)
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
-                self.sample_look(s, tb, (pan, lift), None, rng);
-                Sampled::success(e.perceive_time)
+                let found = self.sample_look(s, tb, (pan, lift), None, rng);
+                found_label(Sampled::success(e.perceive_time), found)
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
             Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
@@ -612,14 +635,13 @@ impl Domain for Mobipick {
                 }
                 // The view also shows the others on the table in front, as
                 // the robot's `ReadEnded` report does.
-                if let Some(tb) = s.at.and_then(Place::beside) {
-                    self.sample_look(s, tb, (pan, lift), Some(o), rng);
-                }
-                if ok {
-                    Sampled::success(e.read_time)
-                } else {
-                    Sampled::failure(e.read_time)
-                }
+                let seen = match s.at.and_then(Place::beside) {
+                    Some(tb) => self.sample_look(s, tb, (pan, lift), Some(o), rng),
+                    None => false,
+                };
+                let read =
+                    if ok { Sampled::success(e.read_time) } else { Sampled::failure(e.read_time) };
+                found_label(read, seen)
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
                 if self.within_reach(s, o) && self.sees(s, o, pan, lift) {

@@ -9,7 +9,8 @@ use mobipick::{
     Methods, Mobipick, ObjId, ObjSet, Observation, Params, Place, Pose, Scenario, State, TableId,
     Task,
 };
-use opmodel::{Domain, Rng};
+use opmodel::{Domain, Label, Rng};
+use std::collections::BTreeSet;
 
 mod support;
 use support::offered;
@@ -519,4 +520,53 @@ fn a_glimpse_keeps_a_surer_belief() {
     assert_eq!(s.obj(DRILL).here, 1.0, "a fine read makes it certain");
     d.observe(&mut s, &Observation::Glimpsed(DRILL, pose));
     assert_eq!(s.obj(DRILL).here, 1.0, "a glimpse does not lower it to `stays`");
+}
+
+/// The labels of `command`'s sampled outcomes from `s` that found what
+/// `found` asks about, and of those that did not (each seen at least once).
+fn labels_found_and_not(
+    d: &Mobipick,
+    s: &State,
+    command: mobipick::Command,
+    found: impl Fn(&State) -> bool,
+) -> (BTreeSet<Label>, BTreeSet<Label>) {
+    let (mut hit, mut miss) = (BTreeSet::new(), BTreeSet::new());
+    let mut rng = Rng::seed(5);
+    for _ in 0..2_000 {
+        let mut t = s.clone();
+        let label = d.model(&command, &mut t, &mut rng).label;
+        if found(&t) { &mut hit } else { &mut miss }.insert(label);
+    }
+    assert!(!hit.is_empty() && !miss.is_empty(), "{command:?}: found {hit:?}, missed {miss:?}");
+    (hit, miss)
+}
+
+#[test]
+fn a_look_that_found_an_object_is_labelled_apart_from_one_that_found_none() {
+    let sc = scenario();
+    let d = sc.domain();
+    // A table perception of table_3, where the belief may put any loose
+    // object: a find moves an object's belief there, a miss does not.
+    let mut s = d.initial_state();
+    d.observe(&mut s, &Observation::Base(d.place_pose(Place::Base(T3)), Some(Place::Base(T3))));
+    d.observe(&mut s, &Observation::Arm(0, 0, mobipick::ArmPose::Observe));
+    let view = d.perception.default_view;
+    let scan = mobipick::Command::PerceiveTable(R, T3, view.0, view.1);
+    let before = s.clone();
+    let found =
+        |t: &State| t.object_ids().any(|o| t.obj(o).on == Some(T3) && before.obj(o).on != Some(T3));
+    let (hit, miss) = labels_found_and_not(&d, &s, scan, found);
+    assert!(hit.is_disjoint(&miss), "perceive_table: found {hit:?}, none {miss:?}");
+    // Which objects it found stays out of the label: one label for a find.
+    assert_eq!(hit.len(), 1, "perceive_table: {hit:?}");
+    // A read of the relay whose view shows the drill: a glimpse of it is
+    // a find, never labelled as a plain success or failure.
+    let mut s = seen_from(&sc, &d, Place::Base(T2));
+    d.observe(&mut s, &Observation::Arm(0, -85, mobipick::ArmPose::Observe));
+    let (pan, lift) = seeing_view(&d, &s, DRILL);
+    let read = mobipick::Command::ReadCurrentPose(R, RELAY, pan, lift);
+    let before = s.obj(DRILL).here;
+    let (hit, _) = labels_found_and_not(&d, &s, read, |t| t.obj(DRILL).here >= before);
+    let plain = [Label::OK, Label::FAILED];
+    assert!(hit.iter().all(|l| !plain.contains(l)), "read_current_pose: glimpsed {hit:?}");
 }

@@ -10,22 +10,7 @@ use mobipick::{Command, Exploration, Place, Scenario, TableId};
 use simrobot::{run, RunOptions, TrialRun};
 
 mod support;
-use support::{mean, mirrored, shipped, turned};
-
-/// An empty table about 57 m from the lab's centre: some 180 s of driving
-/// each way at the robot's speed, against a utility horizon of 500 s.
-const FAR_TABLE: &str =
-    "[[tables]]\nname = \"far_table\"\nx = 40.0\ny = -40.0\ndepth = 0.8\nwidth = 1.2\n\n";
-
-/// `file` with the far table, exploring as `explore` says.
-fn with_far_table(file: &str, explore: Exploration) -> Scenario {
-    let text = shipped(file);
-    let at = text.find("[[tables]]\nname = \"target_table\"").expect("a target table");
-    let text = format!("{}{FAR_TABLE}{}", &text[..at], &text[at..]);
-    let mut sc = Scenario::parse("far.toml", &text).expect("a valid variant");
-    sc.explore = explore;
-    sc
-}
+use support::{mean, mirrored, shipped, turned, with_far_table};
 
 /// The three labs: (name, shipped lab, with the far table planned, with
 /// the far table toured), each moved alike.

@@ -36,6 +36,7 @@ mod decision;
 pub mod exact;
 mod plan;
 mod pool;
+mod profile;
 mod settings;
 mod sim;
 mod statehash;
@@ -46,6 +47,7 @@ pub use plan::{
     plan, plan_with_clock, Answer, Candidate, Clock, RolloutEnd, RolloutRecord, WallClock,
 };
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
+pub use profile::{profile, TreeProfile};
 pub use settings::{
     DepthCut, Expansion, OutcomeKeys, Settings, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS, MAX_WORKERS,
     NORMALISED_EXPLORATION,

@@ -248,6 +248,58 @@ fn work<D: Domain>(
     quota: Option<u32>,
     deadline: Option<&Deadline<'_>>,
 ) -> Result<WorkerOut<D::Params>, PlanError> {
+    let run = rollouts(domain, utility, decision, settings, worker, quota, deadline, &mut |_| {})?;
+    let sim = &run.sim;
+    let root = sim.root.clone().unwrap_or_default();
+    if root.is_empty() {
+        return Err(PlanError::NoCandidates);
+    }
+    let stats = sim.root_stats(&root);
+    Ok(WorkerOut {
+        root,
+        stats,
+        rollouts: run.done,
+        nodes: sim.tree.node_count(),
+        bytes: sim.tree.bytes(),
+        records: run.records,
+        panics: run.panics,
+    })
+}
+
+/// What one worker's rollouts left.
+pub(crate) struct Searched<P> {
+    pub sim: Sim<P>,
+    pub done: u32,
+    records: Vec<RolloutRecord>,
+    panics: Vec<DomainPanic>,
+}
+
+/// One worker's search, with the settings' rollouts on one worker, for
+/// [`crate::profile`]; `after` sees the search after each rollout.
+pub(crate) fn search<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    after: &mut dyn FnMut(&Sim<D::Params>),
+) -> Result<Searched<D::Params>, PlanError> {
+    if let Some(problem) = settings.problem() {
+        return Err(PlanError::Settings(problem));
+    }
+    rollouts(domain, utility, decision, settings, 0, settings.rollouts, None, after)
+}
+
+#[allow(clippy::too_many_arguments)] // one worker's share of a call, as `plan` splits it
+fn rollouts<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    worker: usize,
+    quota: Option<u32>,
+    deadline: Option<&Deadline<'_>>,
+    after: &mut dyn FnMut(&Sim<D::Params>),
+) -> Result<Searched<D::Params>, PlanError> {
     let sim = Sim::new(
         Rng::stream(settings.seed, worker as u64),
         settings.depth,
@@ -298,23 +350,10 @@ fn work<D: Domain>(
             });
         }
         runner.live.finish(value);
+        after(&runner.live);
         done += 1;
     }
-    let sim = &runner.live;
-    let root = sim.root.clone().unwrap_or_default();
-    if root.is_empty() {
-        return Err(PlanError::NoCandidates);
-    }
-    let stats = sim.root_stats(&root);
-    Ok(WorkerOut {
-        root,
-        stats,
-        rollouts: done,
-        nodes: sim.tree.node_count(),
-        bytes: sim.tree.bytes(),
-        records,
-        panics,
-    })
+    Ok(Searched { sim: runner.live, done, records, panics })
 }
 
 /// When a call must stop, on its clock.

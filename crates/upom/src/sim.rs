@@ -44,6 +44,12 @@ pub(crate) struct Sim<P> {
     lo: f64,
     hi: f64,
     expanded: bool,
+    /// Whether this rollout's new node (under one-node expansion) was an
+    /// outcome's, and the last finished rollout's: for [`crate::profile`].
+    expanded_outcome: bool,
+    pub last_expanded_outcome: bool,
+    /// Choices the last finished rollout made on the tree.
+    pub last_path: u32,
     /// The candidate index of each interned instance id at this choice
     /// (`NONE` for the others), filled and emptied by `match_by_id`.
     slot: Vec<u32>,
@@ -104,6 +110,9 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             lo: f64::INFINITY,
             hi: f64::NEG_INFINITY,
             expanded: false,
+            expanded_outcome: false,
+            last_expanded_outcome: false,
+            last_path: 0,
             slot: Vec::new(),
             keys: Vec::new(),
             map: Vec::new(),
@@ -123,6 +132,8 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         for &e in &self.path {
             self.tree.back_up(e, utility);
         }
+        self.last_path = self.path.len() as u32;
+        self.last_expanded_outcome = std::mem::take(&mut self.expanded_outcome);
         self.path.clear();
         self.cursor = 0;
         self.depth = 0;
@@ -394,7 +405,10 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         if node != NONE {
             self.cursor = match self.tree.find_label(node, key) {
                 Some(e) => e,
-                None if self.may_expand() => self.tree.add_label(node, key).unwrap_or(NONE),
+                None if self.may_expand() => {
+                    self.expanded_outcome = self.expansion == Expansion::One;
+                    self.tree.add_label(node, key).unwrap_or(NONE)
+                }
                 None => NONE,
             };
         }

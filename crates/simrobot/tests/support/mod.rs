@@ -3,7 +3,7 @@
 
 #![allow(dead_code)] // each test file uses its own part
 
-use mobipick::{Pose, Scenario};
+use mobipick::{Exploration, Pose, Scenario};
 use simrobot::TrialRun;
 
 /// The text of a shipped scenario file.
@@ -50,4 +50,19 @@ pub fn turned(sc: Scenario) -> Scenario {
 /// The mean of `f` over `runs`.
 pub fn mean(runs: &[TrialRun], f: impl Fn(&TrialRun) -> f64) -> f64 {
     runs.iter().map(f).sum::<f64>() / runs.len() as f64
+}
+
+/// An empty table about 57 m from the lab's centre: some 180 s of driving
+/// each way at the robot's speed, against a utility horizon of 500 s.
+const FAR_TABLE: &str =
+    "[[tables]]\nname = \"far_table\"\nx = 40.0\ny = -40.0\ndepth = 0.8\nwidth = 1.2\n\n";
+
+/// `file` with the far table, exploring as `explore` says.
+pub fn with_far_table(file: &str, explore: Exploration) -> Scenario {
+    let text = shipped(file);
+    let at = text.find("[[tables]]\nname = \"target_table\"").expect("a target table");
+    let text = format!("{}{FAR_TABLE}{}", &text[..at], &text[at..]);
+    let mut sc = Scenario::parse("far.toml", &text).expect("a valid variant");
+    sc.explore = explore;
+    sc
 }
