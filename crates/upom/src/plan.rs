@@ -166,7 +166,8 @@ pub fn plan_with_clock<D: Domain>(
     };
     let deadline = deadline.as_ref();
     let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
-        vec![work(domain, utility, decision, settings, 0, quota(0), deadline)]
+        vec![rollouts(domain, utility, decision, settings, 0, quota(0), deadline, &mut |_| {})
+            .and_then(worker_out)]
     } else {
         let pool = crate::pool::pool(workers).map_err(PlanError::Worker)?;
         let mut outs: Vec<Result<WorkerOut<D::Params>, PlanError>> =
@@ -175,9 +176,10 @@ pub fn plan_with_clock<D: Domain>(
             for (w, slot) in outs.iter_mut().enumerate() {
                 let q = quota(w);
                 scope.spawn(move |_| {
-                    // Domain panics are caught inside `work`; this is for the planner's own.
+                    // Domain panics are caught inside `rollouts`; this is for the planner's own.
                     let run = std::panic::AssertUnwindSafe(|| {
-                        work(domain, utility, decision, settings, w, q, deadline)
+                        rollouts(domain, utility, decision, settings, w, q, deadline, &mut |_| {})
+                            .and_then(worker_out)
                     });
                     *slot = std::panic::catch_unwind(run)
                         .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())));
@@ -239,16 +241,10 @@ pub fn plan_with_clock<D: Domain>(
     })
 }
 
-fn work<D: Domain>(
-    domain: &D,
-    utility: &Utility,
-    decision: &Decision<D>,
-    settings: &Settings,
-    worker: usize,
-    quota: Option<u32>,
-    deadline: Option<&Deadline<'_>>,
-) -> Result<WorkerOut<D::Params>, PlanError> {
-    let run = rollouts(domain, utility, decision, settings, worker, quota, deadline, &mut |_| {})?;
+/// A worker's answer from its search.
+fn worker_out<P: Clone + Eq + std::hash::Hash>(
+    run: Searched<P>,
+) -> Result<WorkerOut<P>, PlanError> {
     let sim = &run.sim;
     let root = sim.root.clone().unwrap_or_default();
     if root.is_empty() {

@@ -105,12 +105,12 @@ pub enum OutcomeKeys {
     /// The model's outcome label alone: every outcome sampled under one
     /// label shares a node and its statistics, whatever state it left; two
     /// outcomes of different value under one label are merged. The
-    /// default: keying Mobipick's perceptions apart (by state, or by labels
-    /// naming what was found) planned as well on the six trials and the
-    /// generated scenarios, but lost on a changing lab (the far table on
-    /// trial 3.2 mirrored: 19.7 against 35.6 over 10 seeds,
-    /// `crates/simrobot/tests/far_table.rs`), so the default stays until
-    /// that is understood (EVALUATION.md, "Outcome keys and depth").
+    /// default: on the far-table lab (trial 3.2 mirrored, exploration
+    /// planned, `crates/simrobot/tests/far_table.rs`) state keys split each
+    /// look into dozens of nodes whose rollouts run on at random, and the
+    /// planner ends exploring at once (19.7 against 35.6 over 10 seeds);
+    /// elsewhere the two are within each other's intervals
+    /// (EVALUATION.md, "Outcome keys and depth").
     #[default]
     Label,
     /// The label and the resulting state (a hash of its serialised form),
