@@ -166,7 +166,8 @@ pub fn plan_with_clock<D: Domain>(
     };
     let deadline = deadline.as_ref();
     let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
-        vec![work(domain, utility, decision, settings, 0, quota(0), deadline)]
+        vec![rollouts(domain, utility, decision, settings, 0, quota(0), deadline, &mut |_| {})
+            .and_then(worker_out)]
     } else {
         let pool = crate::pool::pool(workers).map_err(PlanError::Worker)?;
         let mut outs: Vec<Result<WorkerOut<D::Params>, PlanError>> =
@@ -175,9 +176,10 @@ pub fn plan_with_clock<D: Domain>(
             for (w, slot) in outs.iter_mut().enumerate() {
                 let q = quota(w);
                 scope.spawn(move |_| {
-                    // Domain panics are caught inside `work`; this is for the planner's own.
+                    // Domain panics are caught inside `rollouts`; this is for the planner's own.
                     let run = std::panic::AssertUnwindSafe(|| {
-                        work(domain, utility, decision, settings, w, q, deadline)
+                        rollouts(domain, utility, decision, settings, w, q, deadline, &mut |_| {})
+                            .and_then(worker_out)
                     });
                     *slot = std::panic::catch_unwind(run)
                         .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())));
@@ -239,7 +241,52 @@ pub fn plan_with_clock<D: Domain>(
     })
 }
 
-fn work<D: Domain>(
+/// A worker's answer from its search.
+fn worker_out<P: Clone + Eq + std::hash::Hash>(
+    run: Searched<P>,
+) -> Result<WorkerOut<P>, PlanError> {
+    let sim = &run.sim;
+    let root = sim.root.clone().unwrap_or_default();
+    if root.is_empty() {
+        return Err(PlanError::NoCandidates);
+    }
+    let stats = sim.root_stats(&root);
+    Ok(WorkerOut {
+        root,
+        stats,
+        rollouts: run.done,
+        nodes: sim.tree.node_count(),
+        bytes: sim.tree.bytes(),
+        records: run.records,
+        panics: run.panics,
+    })
+}
+
+/// What one worker's rollouts left.
+pub(crate) struct Searched<P> {
+    pub sim: Sim<P>,
+    pub done: u32,
+    records: Vec<RolloutRecord>,
+    panics: Vec<DomainPanic>,
+}
+
+/// One worker's search, with the settings' rollouts on one worker, for
+/// [`crate::profile`]; `after` sees the search after each rollout.
+pub(crate) fn search<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    after: &mut dyn FnMut(&Sim<D::Params>),
+) -> Result<Searched<D::Params>, PlanError> {
+    if let Some(problem) = settings.problem() {
+        return Err(PlanError::Settings(problem));
+    }
+    rollouts(domain, utility, decision, settings, 0, settings.rollouts, None, after)
+}
+
+#[allow(clippy::too_many_arguments)] // one worker's share of a call, as `plan` splits it
+fn rollouts<D: Domain>(
     domain: &D,
     utility: &Utility,
     decision: &Decision<D>,
@@ -247,7 +294,8 @@ fn work<D: Domain>(
     worker: usize,
     quota: Option<u32>,
     deadline: Option<&Deadline<'_>>,
-) -> Result<WorkerOut<D::Params>, PlanError> {
+    after: &mut dyn FnMut(&Sim<D::Params>),
+) -> Result<Searched<D::Params>, PlanError> {
     let sim = Sim::new(
         Rng::stream(settings.seed, worker as u64),
         settings.depth,
@@ -298,23 +346,10 @@ fn work<D: Domain>(
             });
         }
         runner.live.finish(value);
+        after(&runner.live);
         done += 1;
     }
-    let sim = &runner.live;
-    let root = sim.root.clone().unwrap_or_default();
-    if root.is_empty() {
-        return Err(PlanError::NoCandidates);
-    }
-    let stats = sim.root_stats(&root);
-    Ok(WorkerOut {
-        root,
-        stats,
-        rollouts: done,
-        nodes: sim.tree.node_count(),
-        bytes: sim.tree.bytes(),
-        records,
-        panics,
-    })
+    Ok(Searched { sim: runner.live, done, records, panics })
 }
 
 /// When a call must stop, on its clock.
