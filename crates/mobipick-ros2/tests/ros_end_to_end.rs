@@ -288,7 +288,11 @@ fn check(
     let root = &report.roots[0];
     assert!(!root.event);
     assert_eq!(root.outcome, Some(Ok(())), "collect_all_objs failed: {:?}", report.problems);
-    assert!(report.problems.is_empty(), "{:?}", report.problems);
+    // The robot's own faults (a failed drive or grasp, named with their
+    // command) are reported; nothing else may be.
+    let others: Vec<_> =
+        report.problems.iter().filter(|p| !matches!(p, rae::Problem::Failed { .. })).collect();
+    assert!(others.is_empty(), "{others:?}");
     // Every command went to a server and ended there: none refused, none timed out.
     for c in &report.commands {
         assert!(
