@@ -486,7 +486,7 @@ fn a_root_replays_the_state_it_resumed_with_after_a_simultaneous_timeout() {
     let run = run_first(&domain, world, &[Task::Job(1), Task::Job(2)]);
     let r = &run.report;
     assert!(r.commands[0].timed_out && r.commands[1].timed_out);
-    assert!(r.problems.is_empty(), "problems {:?}", r.problems);
+    assert!(only_timeouts(r, &["Op(11)", "Op(21)"]), "problems {:?}", r.problems);
     assert_eq!(r.roots[0].outcome, Some(Ok(())));
     assert_eq!(r.roots[1].outcome, Some(Ok(())), "record {:?}", r.roots[1].record);
 }
@@ -979,7 +979,7 @@ fn a_command_without_deadline_is_waited_for_while_other_roots_time_out_and_go_on
     assert_eq!(r.roots[0].outcome, Some(Ok(())));
     assert_eq!(r.roots[1].outcome, Some(Ok(())));
     assert_eq!(r.finished_at(), Seconds(100.0));
-    assert!(r.problems.is_empty(), "problems {:?}", r.problems);
+    assert!(only_timeouts(r, &["Op(21)"]), "problems {:?}", r.problems);
 }
 
 #[test]
@@ -1151,6 +1151,19 @@ fn a_negative_timeout_counts_as_zero() {
         assert_eq!(command_oks(r), vec![Some(false), Some(true)]);
         assert_eq!(r.roots[0].outcome, Some(Ok(())));
         assert_eq!(r.finished_at(), Seconds(1.0));
-        assert!(r.problems.is_empty(), "{:?}", r.problems);
+        assert!(only_timeouts(r, &["Op(1)"]), "{:?}", r.problems);
     }
+}
+
+/// Whether the run's problems are exactly the timeouts of `commands`, in
+/// order: a command that timed out is reported by name (and is nothing
+/// worse).
+fn only_timeouts(r: &RunReport<TestDomain>, commands: &[&str]) -> bool {
+    let timed_out: Vec<&str> = (r.problems.iter())
+        .filter_map(|p| match p {
+            rae::Problem::TimedOut { command, .. } => Some(command.as_str()),
+            _ => None,
+        })
+        .collect();
+    timed_out == commands && r.problems.len() == commands.len()
 }

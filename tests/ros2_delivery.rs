@@ -131,7 +131,12 @@ fn act(lines: &std::sync::mpsc::Receiver<String>) {
     for c in &report.commands {
         println!("  command {:?} ok={:?} refused={:?}", c.command, c.ok, c.refused);
     }
-    assert!(report.problems.is_empty(), "problems: {:?}", report.problems);
+    // The locked door is the robot's own fault, reported as such; nothing
+    // else may go wrong.
+    let faults = |p: &&rae::Problem| matches!(p, rae::Problem::Failed { command, .. } if command == "Move(CorridorOffice)");
+    let others: Vec<_> = report.problems.iter().filter(|p| !faults(p)).collect();
+    assert!(others.is_empty(), "problems: {others:?}");
+    assert_eq!(report.problems.len(), 1, "the locked door is reported: {:?}", report.problems);
     let root = &report.roots[0];
     assert!(
         root.outcome.as_ref().is_some_and(|o| o.is_ok()),
