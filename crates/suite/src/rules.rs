@@ -1,0 +1,90 @@
+//! How a run chooses, and the reference's rules where ours differ.
+
+use serde::{Deserialize, Serialize};
+
+/// One run of a problem: how it chooses, its seed, and the rules it follows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    /// Plan with UPOM (its settings), the first instance, or a random one.
+    pub mode: rae::Mode,
+    /// Seed of the actor's choices, its planner calls and the simulated
+    /// world's outcomes (each draws from its own generator derived from it).
+    pub seed: u64,
+    /// Ours or the reference's rules.
+    pub rules: Rules,
+}
+
+impl RunSpec {
+    /// A spec with our default rules.
+    pub fn new(mode: rae::Mode, seed: u64) -> Self {
+        RunSpec { mode, seed, rules: Rules::ours() }
+    }
+}
+
+/// Among candidates whose Q values tie, which one the planner answers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ties {
+    /// The first in the method order (ours).
+    #[default]
+    First,
+    /// The last (the reference keeps the last of equally good methods).
+    Last,
+}
+
+/// Where ours and the reference's code differ, each rule a setting: with
+/// [`Rules::reference`] a run follows the reference's, with [`Rules::ours`]
+/// this project's defaults. A domain applies the rules it has (a rule
+/// about the world, such as reseeding it, is documented by its domain).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rules {
+    /// Cost booked for a failed command, in acting and in rollouts (the
+    /// reference books 20); `None` books what the command took.
+    pub failure_cost: Option<f64>,
+    /// What tells a command's sampled outcomes apart in the planner's tree
+    /// (the reference keys them by the state they leave).
+    pub outcome_keys: upom::OutcomeKeys,
+    /// Where the depth limit cuts (the reference: only on entering a task).
+    pub depth_cut: upom::DepthCut,
+    /// Which of equally good candidates the planner answers.
+    pub ties: Ties,
+    /// The actor's budget for a command kind that keeps failing (the
+    /// reference has none: it retries as its methods say, forever).
+    pub retry_budget: bool,
+    /// The domain's own departures of its world from ours that the
+    /// reference makes (for example reseeding the world after every move);
+    /// each domain documents which.
+    pub reference_world: bool,
+}
+
+impl Rules {
+    /// This project's defaults.
+    pub fn ours() -> Self {
+        Rules {
+            failure_cost: None,
+            outcome_keys: upom::OutcomeKeys::Label,
+            depth_cut: upom::DepthCut::AnyStep,
+            ties: Ties::First,
+            retry_budget: true,
+            reference_world: false,
+        }
+    }
+
+    /// The reference's rules, as its code behaves.
+    pub fn reference() -> Self {
+        Rules {
+            failure_cost: Some(20.0),
+            outcome_keys: upom::OutcomeKeys::State,
+            depth_cut: upom::DepthCut::TaskEntry,
+            ties: Ties::Last,
+            retry_budget: false,
+            reference_world: true,
+        }
+    }
+}
+
+impl Default for Rules {
+    fn default() -> Self {
+        Rules::ours()
+    }
+}
