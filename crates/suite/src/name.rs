@@ -60,7 +60,9 @@ pub enum NameError {
     #[error("unknown domain {0:?}: the known domains are mobipick, fetch, nav, explore, rescue, deliver")]
     Unknown(String),
     /// The file's top-level `domain` is there but not a string.
-    #[error("`domain` must be a string naming one of mobipick, fetch, nav, explore, rescue, deliver")]
+    #[error(
+        "`domain` must be a string naming one of mobipick, fetch, nav, explore, rescue, deliver"
+    )]
     NotAString,
 }
 

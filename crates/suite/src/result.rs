@@ -26,6 +26,8 @@ pub struct RunResult {
     pub planning_s: f64,
     /// The run's utility as the actor reported it (the domain's own).
     pub utility: f64,
+    /// When the last root task ended, on the simulated clock, s.
+    pub acting_s: f64,
 }
 
 impl RunResult {
@@ -93,5 +95,6 @@ pub fn summarise<D: Domain>(report: &rae::RunReport<D>) -> RunResult {
         rollouts: report.decisions.iter().map(|d| d.rollouts as u64).sum(),
         planning_s: report.planning_s(),
         utility: report.utility(),
+        acting_s: report.finished_at().0,
     }
 }

@@ -1,6 +1,7 @@
 //! How a run chooses, and the reference's rules where ours differ.
 
 use serde::{Deserialize, Serialize};
+pub use upom::Ties;
 
 /// One run of a problem: how it chooses, its seed, and the rules it follows.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,17 +22,6 @@ impl RunSpec {
     }
 }
 
-/// Among candidates whose Q values tie, which one the planner answers.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Ties {
-    /// The first in the method order (ours).
-    #[default]
-    First,
-    /// The last (the reference keeps the last of equally good methods).
-    Last,
-}
-
 /// Where ours and the reference's code differ, each rule a setting: with
 /// [`Rules::reference`] a run follows the reference's, with [`Rules::ours`]
 /// this project's defaults. A domain applies the rules it has (a rule
@@ -46,7 +36,8 @@ pub struct Rules {
     pub outcome_keys: upom::OutcomeKeys,
     /// Where the depth limit cuts (the reference: only on entering a task).
     pub depth_cut: upom::DepthCut,
-    /// Which of equally good candidates the planner answers.
+    /// Which of equally scored children a rollout's UCB1 pick descends to
+    /// (the reference: the last, by its `v >= vmax`).
     pub ties: Ties,
     /// The actor's budget for a command kind that keeps failing (the
     /// reference has none: it retries as its methods say, forever).
@@ -79,6 +70,24 @@ impl Rules {
             ties: Ties::Last,
             retry_budget: false,
             reference_world: true,
+        }
+    }
+}
+
+impl Rules {
+    /// Apply the rules the engine has to an actor's settings: the failure
+    /// cost, and in a planning mode the outcome keys, the depth cut and the
+    /// tie rule; without a retry budget, a retry policy that never gives up.
+    /// A domain applies [`Rules::reference_world`] to its own world.
+    pub fn apply(&self, settings: &mut rae::ActorSettings) {
+        settings.failure_cost = self.failure_cost.map(opmodel::Seconds);
+        if let rae::Mode::Plan(p) = &mut settings.mode {
+            p.outcome_keys = self.outcome_keys;
+            p.depth_cut = self.depth_cut;
+            p.ties = self.ties;
+        }
+        if !self.retry_budget {
+            settings.retry = rae::RetryPolicy::unlimited();
         }
     }
 }

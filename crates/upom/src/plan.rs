@@ -308,6 +308,7 @@ fn rollouts<D: Domain>(
     .with_outcome_keys(settings.outcome_keys)
     .with_depth_cut(settings.depth_cut)
     .with_ucb(settings.ucb)
+    .with_ties(settings.ties)
     .with_cost_rule(settings.cost);
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)

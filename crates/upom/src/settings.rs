@@ -62,6 +62,9 @@ pub struct Settings {
     /// time). The actor sets its own rule here in every call, so that the
     /// rollouts book what the actor reports.
     pub cost: opmodel::CostRule,
+    /// Which of equally scored children a rollout's UCB1 pick descends to.
+    #[serde(default)]
+    pub ties: Ties,
 }
 
 /// The exploration constant [`Ucb::Normalised`] is meant to be used with:
@@ -123,6 +126,19 @@ pub enum OutcomeKeys {
     State,
 }
 
+/// Among children whose UCB1 scores are equal, which one a rollout takes.
+/// It decides the order in which equally promising instances are explored
+/// (and, with a constant C of 0, which is exploited).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ties {
+    /// The first in the method order.
+    #[default]
+    First,
+    /// The last, as the reference's `v >= vmax` comparison does.
+    Last,
+}
+
 /// Where a rollout past the depth limit is cut. Both count every method
 /// choice (a task entered, or entered again to retry) and every command
 /// from the decision point; they differ in which steps check the count.
@@ -171,6 +187,7 @@ impl Default for Settings {
             outcome_keys: OutcomeKeys::Label,
             ucb: Ucb::Raw,
             cost: opmodel::CostRule::default(),
+            ties: Ties::First,
         }
     }
 }

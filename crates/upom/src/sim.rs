@@ -1,7 +1,7 @@
 //! The planner's live driver: past the record, choices follow the tree
 //! (untried first, then UCB1) and commands are sampled from their models.
 
-use crate::settings::{DepthCut, Expansion, OutcomeKeys, Ucb};
+use crate::settings::{DepthCut, Expansion, OutcomeKeys, Ties, Ucb};
 use crate::tree::{Tree, NONE};
 use opmodel::{
     AbortKind, Cost, CostRule, Domain, Executed, Instance, Label, Live, MethodInstance, Rng,
@@ -38,6 +38,7 @@ pub(crate) struct Sim<P> {
     expansion: Expansion,
     outcome_keys: OutcomeKeys,
     ucb: Ucb,
+    ties: Ties,
     cost: CostRule,
     /// Lowest and highest rollout utility so far (`+inf`, `-inf` before
     /// the first): the range [`Ucb::Normalised`] maps Q by.
@@ -106,6 +107,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             expansion,
             outcome_keys: OutcomeKeys::Label,
             ucb: Ucb::Raw,
+            ties: Ties::First,
             cost: CostRule::default(),
             lo: f64::INFINITY,
             hi: f64::NEG_INFINITY,
@@ -177,6 +179,12 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
         self
     }
 
+    /// The same search, breaking UCB1 ties as `ties` says.
+    pub fn with_ties(mut self, ties: Ties) -> Self {
+        self.ties = ties;
+        self
+    }
+
     /// The same search, booking command costs by `rule`.
     pub fn with_cost_rule(mut self, rule: CostRule) -> Self {
         self.cost = rule;
@@ -205,14 +213,16 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     }
 
     /// The UCB1 pick among the children in `map` (all tried, `total`
-    /// visits between them) with constant `c`; the first of equals wins.
+    /// visits between them) with constant `c`; of equals, the first or the
+    /// last wins as [`Ties`] says.
     fn ucb_pick(&self, c: f64, total: u64) -> usize {
         let mut best = (0, f64::NEG_INFINITY);
         let ln_total = (total as f64).ln();
+        let last = self.ties == Ties::Last;
         for (i, &e) in self.map.iter().enumerate() {
             let edge = self.tree.get(e);
             let v = ucb_ln(edge.q, edge.n, ln_total, c);
-            if v > best.1 {
+            if v > best.1 || (last && v == best.1) {
                 best = (i, v);
             }
         }
@@ -441,6 +451,28 @@ mod tests {
         sim.finish(hi);
         let total = stats.iter().map(|&(_, n)| n as u64).sum();
         sim.ucb_pick(sim.exploration_now(), total)
+    }
+
+    #[test]
+    fn equal_ucb_scores_go_to_the_first_or_to_the_last_as_the_tie_rule_says() {
+        let pick_with = |ties: Ties, stats: &[(f64, u32)]| {
+            let mut sim = Sim::<u8>::new(Rng::seed(1), 10, 2.0, false, None, 100, Expansion::All)
+                .with_ties(ties);
+            for (i, &(q, n)) in stats.iter().enumerate() {
+                let e = sim.tree.add_instance(0, &inst(i as u8), i).expect("room");
+                sim.tree.set_stats(e, q, n);
+                sim.map.push(e);
+            }
+            let total = stats.iter().map(|&(_, n)| n as u64).sum();
+            sim.ucb_pick(2.0, total)
+        };
+        let equal = [(0.5, 4), (0.5, 4), (0.5, 4)];
+        assert_eq!(pick_with(Ties::First, &equal), 0);
+        assert_eq!(pick_with(Ties::Last, &equal), 2);
+        // A better score wins under either rule.
+        let one_better = [(0.5, 4), (0.9, 4), (0.5, 4)];
+        assert_eq!(pick_with(Ties::First, &one_better), 1);
+        assert_eq!(pick_with(Ties::Last, &one_better), 1);
     }
 
     /// Random choices: 2 to 6 children, Q within `[lo, hi]`, 1 to 40 visits.

@@ -60,6 +60,20 @@ impl Default for RetryPolicy {
 }
 
 impl RetryPolicy {
+    /// No budget and no pauses: a failing command is retried as often as
+    /// the methods say, at once (the reference's actor, and this actor
+    /// before the policy existed).
+    pub fn unlimited() -> Self {
+        RetryPolicy {
+            per_kind: u32::MAX,
+            per_root: u32::MAX,
+            free: u32::MAX,
+            pause: Seconds::ZERO,
+            growth: 1.0,
+            max_pause: Seconds::ZERO,
+        }
+    }
+
     /// What is wrong with these settings, if anything.
     pub fn problem(&self) -> Option<String> {
         let finite = |s: Seconds| s.0.is_finite() && s.0 >= 0.0;
@@ -273,6 +287,7 @@ mod tests {
 
     #[test]
     fn nonsense_settings_are_named() {
+        assert_eq!(RetryPolicy::unlimited().problem(), None);
         let bad = RetryPolicy { growth: 0.5, ..RetryPolicy::default() };
         assert!(bad.problem().is_some_and(|m| m.contains("growth")));
         assert!(RetryPolicy::default().problem().is_none());
