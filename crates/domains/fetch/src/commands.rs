@@ -1,0 +1,223 @@
+//! The reference's command functions, once: the planner's model and the
+//! simulated world both run them, as the reference runs the same functions
+//! when acting and when planning. Where its two modes differ (`perceive`
+//! reads the true contents of a location when acting and samples them when
+//! planning; `wait` spins on the flag when acting and clears it when
+//! planning) the caller says which it is.
+
+use crate::problem::{Durations, Problem};
+use crate::types::{Command, FailWhy, Loc, Pos, State, Thing};
+use opmodel::Rng;
+
+/// The reference's outcome probabilities (`FetchEnv.commandProb`): the
+/// chance that a command whose preconditions hold succeeds.
+pub mod chance {
+    /// `take`.
+    pub const TAKE: f64 = 0.9;
+    /// `put`.
+    pub const PUT: f64 = 0.99;
+    /// `charge`.
+    pub const CHARGE: f64 = 0.90;
+    /// `moveToEmergency`.
+    pub const MOVE_TO_EMERGENCY: f64 = 0.99;
+    /// `move`.
+    pub const MOVE: f64 = 0.95;
+    /// `addressEmergency`.
+    pub const ADDRESS_EMERGENCY: f64 = 0.98;
+}
+
+/// How `perceive` learns what a location holds.
+pub enum Perceive<'a> {
+    /// Acting: the location's true contents (`state.containers`).
+    Truth(&'a [Option<Vec<Thing>>]),
+    /// Planning: every object whose position is unknown is in one of the
+    /// unviewed locations, each as likely (the reference's `SenseObjects`).
+    Sample,
+}
+
+/// How a command ended: whether it succeeded, and how long it ran on the
+/// reference's clock (0 when it failed or succeeded before running, as the
+/// reference's functions that return before `IsCommandExecutionOver` do).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ran {
+    /// Success.
+    pub ok: bool,
+    /// Seconds.
+    pub seconds: f64,
+}
+
+const REFUSED: Ran = Ran { ok: false, seconds: 0.0 };
+const AT_ONCE: Ran = Ran { ok: true, seconds: 0.0 };
+
+fn draw(rng: &mut Rng, p: f64, seconds: f64) -> Ran {
+    Ran { ok: rng.chance(p), seconds }
+}
+
+/// Run `command` on `s` (the reference's command function of that name),
+/// drawing chance from `rng`.
+pub fn run(problem: &Problem, command: &Command, s: &mut State, rng: &mut Rng, how: Perceive) -> Ran {
+    let d: &Durations = &problem.counter;
+    match *command {
+        Command::Take { r, o } => {
+            if s.robot(r).load.is_some() || Pos::At(s.robot(r).loc) != s.pos(o) {
+                return REFUSED;
+            }
+            let ran = draw(rng, chance::TAKE, d.take);
+            if ran.ok {
+                s.pos[o.0 as usize] = Pos::With(r);
+                s.robot_mut(r).load = Some(o);
+            }
+            ran
+        }
+        Command::Put { r, o } => {
+            if s.pos(o) != Pos::With(r) {
+                return REFUSED;
+            }
+            let ran = draw(rng, chance::PUT, d.put);
+            if ran.ok {
+                s.pos[o.0 as usize] = Pos::At(s.robot(r).loc);
+                s.robot_mut(r).load = None;
+            }
+            ran
+        }
+        Command::Charge { r, c } => {
+            if Pos::At(s.robot(r).loc) != s.pos(c) && s.pos(c) != Pos::With(r) {
+                return REFUSED;
+            }
+            let ran = draw(rng, chance::CHARGE, d.charge);
+            if ran.ok {
+                s.robot_mut(r).charge = 4;
+            }
+            ran
+        }
+        Command::MoveToEmergency { r, l1, l2, dist } => {
+            let ran = if l1 == l2 {
+                AT_ONCE
+            } else {
+                let rs = s.robot(r);
+                let (here, enough) = (rs.loc == l1, rs.charge >= dist as i32);
+                if here && enough {
+                    // The reference times this command by DURATION['move'].
+                    let ran = draw(rng, chance::MOVE_TO_EMERGENCY, d.mv);
+                    if ran.ok {
+                        let rs = s.robot_mut(r);
+                        rs.loc = l2;
+                        rs.charge -= dist as i32;
+                    }
+                    ran
+                } else {
+                    if here {
+                        s.robot_mut(r).charge = 0;
+                    }
+                    REFUSED
+                }
+            };
+            if !ran.ok {
+                s.robot_mut(r).emergency = false;
+            }
+            ran
+        }
+        Command::Perceive { l } => {
+            let Some(li) = problem.map.index(l) else { return REFUSED };
+            if s.viewed[li] {
+                return AT_ONCE;
+            }
+            let found = match how {
+                Perceive::Truth(containers) => containers[li].clone().unwrap_or_default(),
+                Perceive::Sample => sample_contents(problem, s, li, rng),
+            };
+            for t in found {
+                s.pos[t.0 as usize] = Pos::At(l);
+            }
+            s.viewed[li] = true;
+            Ran { ok: true, seconds: d.perceive }
+        }
+        Command::Move { r, l1, l2, dist } => {
+            let charger = Some(problem.charger);
+            let rs = s.robot(r);
+            if rs.emergency {
+                return REFUSED;
+            }
+            if l1 == l2 {
+                return AT_ONCE;
+            }
+            let (here, enough, towing) = (rs.loc == l1, rs.charge >= dist as i32, rs.load == charger);
+            if here && (enough || towing) {
+                let ran = draw(rng, chance::MOVE, d.mv);
+                if ran.ok {
+                    let rs = s.robot_mut(r);
+                    rs.loc = l2;
+                    if !towing {
+                        rs.charge -= dist as i32;
+                    }
+                }
+                ran
+            } else {
+                if here {
+                    // Too little charge: the reference sets it to 0.
+                    s.robot_mut(r).charge = 0;
+                }
+                REFUSED
+            }
+        }
+        Command::AddressEmergency { r, l, .. } => {
+            let ran = if s.robot(r).loc == l {
+                draw(rng, chance::ADDRESS_EMERGENCY, d.address_emergency)
+            } else {
+                REFUSED
+            };
+            s.robot_mut(r).emergency = false;
+            ran
+        }
+        Command::Wait { r } => {
+            // Acting never gets here (the actor ends a wait on the belief);
+            // planning: the reference's environment clears every robot's flag.
+            let waited = s.robot(r).emergency;
+            for rs in &mut s.robots {
+                rs.emergency = false;
+            }
+            Ran { ok: true, seconds: if waited { d.wait } else { 0.0 } }
+        }
+        Command::Fail(why) => {
+            if let FailWhy::Drained(r) = why {
+                s.robot_mut(r).charge = 0;
+            }
+            REFUSED
+        }
+    }
+}
+
+/// The planner's guess of what unviewed location `li` holds: each object of
+/// unknown position is in one of the unviewed locations, uniformly, drawn in
+/// `rv.OBJECTS` order (the reference redraws them at every perceive).
+fn sample_contents(problem: &Problem, s: &State, li: usize, rng: &mut Rng) -> Vec<Thing> {
+    let unviewed: Vec<usize> = (0..s.viewed.len()).filter(|&i| !s.viewed[i]).collect();
+    let mut found = Vec::new();
+    for &o in &problem.objects {
+        if s.pos(o) == Pos::Unknown && unviewed[rng.below(unviewed.len())] == li {
+            found.push(o);
+        }
+    }
+    found
+}
+
+/// The reference's cost of a command that succeeded: its `DURATION.COUNTER`
+/// entry (what its efficiency counts; `fail` never succeeds).
+pub fn counter_cost(d: &Durations, command: &Command) -> Option<f64> {
+    Some(match command {
+        Command::Put { .. } => d.put,
+        Command::Take { .. } => d.take,
+        Command::Perceive { .. } => d.perceive,
+        Command::Charge { .. } => d.charge,
+        Command::MoveToEmergency { .. } => d.move_to_emergency,
+        Command::AddressEmergency { .. } => d.address_emergency,
+        Command::Move { .. } => d.mv,
+        Command::Wait { .. } => d.wait,
+        Command::Fail(_) => return None,
+    })
+}
+
+/// Whether `l` is a location of the problem's map.
+pub fn is_location(problem: &Problem, l: Loc) -> bool {
+    problem.map.index(l).is_some()
+}

@@ -1,0 +1,79 @@
+//! The suite's interface: check a problem file, run it on its world.
+
+use crate::domain::Fetch;
+use crate::problem::{parse, Problem};
+use crate::world::FetchWorld;
+use opmodel::{ActingCost, Seconds, Utility};
+use rae::{Actor, ActorSettings, Mode, RetryPolicy, SimPlatform};
+use std::sync::Arc;
+use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+
+/// The fetch domain as the CLI and the evaluations use it.
+pub struct DomainSuite;
+
+/// A retry policy that never gives up and never pauses (the reference has
+/// no budget: it retries as its methods say).
+pub fn never_give_up() -> RetryPolicy {
+    RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() }
+}
+
+/// The actor's settings for a run: the spec's mode and seed, the reference's
+/// COUNTER costs (`ActingCost::Model`), and the spec's rules.
+pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
+    let failure = spec.rules.failure_cost.map(Seconds);
+    let mut mode = spec.mode.clone();
+    if let Mode::Plan(s) = &mut mode {
+        s.outcome_keys = spec.rules.outcome_keys;
+        s.depth_cut = spec.rules.depth_cut;
+        // The actor puts its cost rule into every planner call; set it here too
+        // so that the settings say what the rollouts book.
+        s.cost.acting = ActingCost::Model;
+        s.cost.failure = failure;
+    }
+    let mut settings = ActorSettings {
+        seed: spec.seed,
+        acting_cost: ActingCost::Model,
+        failure_cost: failure,
+        ..ActorSettings::new(mode)
+    };
+    if !spec.rules.retry_budget {
+        settings.retry = never_give_up();
+    }
+    settings
+}
+
+/// Run a parsed problem: every task submitted at its arrival time, the
+/// world seeded from the spec's seed; the actor's report.
+pub fn run_problem(problem: &Arc<Problem>, spec: &RunSpec) -> Result<rae::RunReport<Fetch>, SuiteError> {
+    let domain = Fetch::new(problem.clone());
+    let world = FetchWorld::new(problem.clone(), spec.seed);
+    let mut actor = Actor::new(
+        &domain,
+        Utility::efficiency(),
+        actor_settings(spec),
+        SimPlatform::new(world),
+        problem.initial.clone(),
+    )
+    .map_err(|e| SuiteError::Run(e.to_string()))?;
+    for a in &problem.tasks {
+        actor.submit_at(a.task.clone(), Seconds(a.at)).map_err(|e| SuiteError::Run(e.to_string()))?;
+    }
+    actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
+    Ok(actor.into_report())
+}
+
+impl Suite for DomainSuite {
+    fn name(&self) -> DomainName {
+        DomainName::Fetch
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<ProblemSummary, SuiteError> {
+        let p = parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(ProblemSummary { name: p.name, roots: p.tasks.len() })
+    }
+
+    fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
+        let p = Arc::new(parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?);
+        Ok(summarise(&run_problem(&p, spec)?))
+    }
+}
