@@ -40,12 +40,19 @@ fn main() {
         let text = std::fs::read_to_string(file).expect("readable file");
         let (mut ok, mut roots, mut eff) = (0, 0, 0.0);
         for seed in 0..seeds {
-            let r = DomainSuite.run(&text, file, &RunSpec { mode: mode.clone(), seed, rules: rules.clone() }).expect("run");
+            let r = DomainSuite
+                .run(&text, file, &RunSpec { mode: mode.clone(), seed, rules: rules.clone() })
+                .expect("run");
             ok += r.succeeded;
             roots += r.roots;
             eff += r.efficiency;
         }
         let name = std::path::Path::new(file).file_stem().unwrap().to_string_lossy().to_string();
-        println!("{name} {} {:.3} {:.4}", roots / seeds as usize, ok as f64 / roots as f64, eff / seeds as f64);
+        println!(
+            "{name} {} {:.3} {:.4}",
+            roots / seeds as usize,
+            ok as f64 / roots as f64,
+            eff / seeds as f64
+        );
     }
 }

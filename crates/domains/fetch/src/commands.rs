@@ -55,7 +55,13 @@ fn draw(rng: &mut Rng, p: f64, seconds: f64) -> Ran {
 
 /// Run `command` on `s` (the reference's command function of that name),
 /// drawing chance from `rng`.
-pub fn run(problem: &Problem, command: &Command, s: &mut State, rng: &mut Rng, how: Perceive) -> Ran {
+pub fn run(
+    problem: &Problem,
+    command: &Command,
+    s: &mut State,
+    rng: &mut Rng,
+    how: Perceive,
+) -> Ran {
     let d: &Durations = &problem.counter;
     match *command {
         Command::Take { r, o } => {
@@ -141,7 +147,8 @@ pub fn run(problem: &Problem, command: &Command, s: &mut State, rng: &mut Rng, h
             if l1 == l2 {
                 return AT_ONCE;
             }
-            let (here, enough, towing) = (rs.loc == l1, rs.charge >= dist as i32, rs.load == charger);
+            let (here, enough, towing) =
+                (rs.loc == l1, rs.charge >= dist as i32, rs.load == charger);
             if here && (enough || towing) {
                 let ran = draw(rng, chance::MOVE, d.mv);
                 if ran.ok {
@@ -178,6 +185,7 @@ pub fn run(problem: &Problem, command: &Command, s: &mut State, rng: &mut Rng, h
             }
             Ran { ok: true, seconds: if waited { d.wait } else { 0.0 } }
         }
+        Command::Step => AT_ONCE,
         Command::Fail(why) => {
             if let FailWhy::Drained(r) = why {
                 s.robot_mut(r).charge = 0;
@@ -202,7 +210,7 @@ fn sample_contents(problem: &Problem, s: &State, li: usize, rng: &mut Rng) -> Ve
 }
 
 /// The reference's cost of a command that succeeded: its `DURATION.COUNTER`
-/// entry (what its efficiency counts; `fail` never succeeds).
+/// entry (what its efficiency counts; `fail` never succeeds, a step is free).
 pub fn counter_cost(d: &Durations, command: &Command) -> Option<f64> {
     Some(match command {
         Command::Put { .. } => d.put,
@@ -213,6 +221,7 @@ pub fn counter_cost(d: &Durations, command: &Command) -> Option<f64> {
         Command::AddressEmergency { .. } => d.address_emergency,
         Command::Move { .. } => d.mv,
         Command::Wait { .. } => d.wait,
+        Command::Step => 0.0,
         Command::Fail(_) => return None,
     })
 }

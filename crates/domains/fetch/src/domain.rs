@@ -27,13 +27,43 @@ use std::sync::Arc;
 pub struct Fetch {
     /// The problem: map, durations, charger.
     pub problem: Arc<Problem>,
+    /// Which clock the run keeps.
+    pub clock: Clock,
     methods: Vec<Method<Fetch>>,
 }
 
+/// The clock a run keeps: what task arrival times count, and how long
+/// commands take in the world.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Clock {
+    /// Ours: commands take their reference clock time (COUNTER seconds),
+    /// arrivals are read as seconds, method bodies start in no time.
+    #[default]
+    Seconds,
+    /// The reference's acting clock: one tick per round of its stacks.
+    /// There each stack takes one step per round, in the order the stacks
+    /// were made: the start of a method body, or a command, which runs at
+    /// once (its thread changes the one state before the next stack moves)
+    /// and is answered at the stack's next turn; the task counter that times
+    /// arrivals counts rounds, and a new stack moves after the old ones.
+    /// Here each method body starts with a [`Command::Step`], every command
+    /// is followed by one, a Step ends at the next whole tick (Steps ending
+    /// at one tick end in the order they were sent, a thousandth apart),
+    /// every other command takes no time, and a task arrives half a tick
+    /// after its counter value: so root tasks interleave step for step as
+    /// there, and see each other's effects as there (`Rules::reference_world`).
+    Steps,
+}
+
 impl Fetch {
-    /// The domain for `problem`.
+    /// The domain for `problem`, on our clock.
     pub fn new(problem: Arc<Problem>) -> Fetch {
-        Fetch { problem, methods: methods::all() }
+        Fetch::with_clock(problem, Clock::Seconds)
+    }
+
+    /// The domain for `problem`, on `clock`.
+    pub fn with_clock(problem: Arc<Problem>, clock: Clock) -> Fetch {
+        Fetch { problem, clock, methods: methods::all() }
     }
 }
 
@@ -108,10 +138,16 @@ impl Domain for Fetch {
     fn check_state(&self, s: &State) -> Result<(), Invalid> {
         let p = &self.problem;
         if s.robots.len() != p.robot_names.len() {
-            return Err(Invalid::new("robots", format!("{} robots, the problem has {}", s.robots.len(), p.robot_names.len())));
+            return Err(Invalid::new(
+                "robots",
+                format!("{} robots, the problem has {}", s.robots.len(), p.robot_names.len()),
+            ));
         }
         if s.pos.len() != p.thing_names.len() {
-            return Err(Invalid::new("pos", format!("{} things, the problem has {}", s.pos.len(), p.thing_names.len())));
+            return Err(Invalid::new(
+                "pos",
+                format!("{} things, the problem has {}", s.pos.len(), p.thing_names.len()),
+            ));
         }
         if s.viewed.len() != p.map.locations.len() {
             return Err(Invalid::new("viewed", "one entry per location"));
@@ -171,7 +207,7 @@ impl Domain for Fetch {
                 self.loc("l", l)
             }
             Command::Wait { r } | Command::Fail(FailWhy::Drained(r)) => self.robot("r", r),
-            Command::Fail(_) => Ok(()),
+            Command::Fail(_) | Command::Step => Ok(()),
         }
     }
 
@@ -194,7 +230,9 @@ impl Domain for Fetch {
                     Pos::With(r) => self.robot("ThingAt[1]", r),
                 }
             }
-            Observation::Viewed(li) => index("Viewed", li, self.problem.map.locations.len(), "location"),
+            Observation::Viewed(li) => {
+                index("Viewed", li, self.problem.map.locations.len(), "location")
+            }
         }
     }
 }

@@ -31,8 +31,8 @@ mod types;
 mod world;
 
 pub use commands::{chance, counter_cost, Ran};
-pub use domain::Fetch;
+pub use domain::{Clock, Fetch};
 pub use problem::{parse, Arrival, Durations, Map, NoEvent, Problem, ProblemError};
 pub use running::{actor_settings, never_give_up, run_problem, DomainSuite};
 pub use types::{Command, FailWhy, Loc, Observation, Pos, Robot, RobotState, State, Task, Thing};
-pub use world::{FetchWorld, WORLD_STREAM};
+pub use world::{FetchWorld, STEP_ORDER, WORLD_STREAM};

@@ -3,7 +3,7 @@
 //! is a candidate, and the actor tries each once (the reference pops a
 //! tried candidate and never retries it).
 
-use crate::domain::Fetch;
+use crate::domain::{Clock, Fetch};
 use crate::types::{Command, FailWhy, Loc, Pos, Robot, Task, Thing};
 use opmodel::{Context, Fail, Method, Outcome};
 
@@ -21,7 +21,9 @@ pub fn all() -> Vec<Method<Fetch>> {
         Method::new("Fetch_Method2", fetch, |cx, t, _| fetch_body(cx, t, true)),
         Method::new("Recharge_Method1", recharge, |cx, t, _| recharge_body(cx, t, GiveBack::Yes)),
         Method::new("Recharge_Method2", recharge, |cx, t, _| recharge_body(cx, t, GiveBack::No)),
-        Method::new("Recharge_Method3", recharge, |cx, t, _| recharge_body(cx, t, GiveBack::TakeAlong)),
+        Method::new("Recharge_Method3", recharge, |cx, t, _| {
+            recharge_body(cx, t, GiveBack::TakeAlong)
+        }),
         Method::new("MoveTo_Method1", |t| matches!(t, Task::MoveTo { .. }), move_to),
         Method::new("Emergency_Method1", |t| matches!(t, Task::Emergency { .. }), emergency),
         Method::new(
@@ -41,6 +43,31 @@ fn robot_and_thing(t: &Task) -> (Robot, Thing) {
     }
 }
 
+/// The start of a method body: on the reference's step clock, one turn of
+/// its round-robin (see [`crate::Clock::Steps`]); on ours, nothing.
+fn begin(cx: &mut Cx) -> Outcome {
+    match cx.domain().clock {
+        Clock::Steps => cx.command(Command::Step),
+        Clock::Seconds => Ok(()),
+    }
+}
+
+/// Run a command; on the reference's step clock, then wait for the stack's
+/// next turn (the reference answers a command at the next round, and its
+/// effects are seen by the other stacks at once: the world answers in no
+/// time, and the [`Command::Step`] after it takes the tick).
+fn command(cx: &mut Cx, c: Command) -> Outcome {
+    let done = cx.command(c);
+    match (&done, cx.domain().clock) {
+        (Err(f), _) if f.is_abort() => done,
+        (_, Clock::Steps) => {
+            cx.command(Command::Step)?;
+            done
+        }
+        (_, Clock::Seconds) => done,
+    }
+}
+
 /// The charger the reference's methods name (`'c1'`).
 fn charger(cx: &Cx) -> Thing {
     cx.domain().problem.charger
@@ -52,16 +79,18 @@ fn location_of(pos: Pos) -> Result<Loc, Fail> {
     match pos {
         Pos::At(l) => Ok(l),
         Pos::With(_) => Err(Fail::because("moveTo a robot: the reference raises KeyError here")),
-        Pos::Unknown => Err(Fail::because("moveTo an unknown position: the reference raises KeyError here")),
+        Pos::Unknown => {
+            Err(Fail::because("moveTo an unknown position: the reference raises KeyError here"))
+        }
     }
 }
 
 /// Put down whatever `r` carries, then take `o` (the end of a search or fetch).
 fn put_down_and_take(cx: &mut Cx, r: Robot, o: Thing) -> Outcome {
     if let Some(load) = cx.state().robot(r).load {
-        cx.command(Command::Put { r, o: load })?;
+        command(cx, Command::Put { r, o: load })?;
     }
-    cx.command(Command::Take { r, o })
+    command(cx, Command::Take { r, o })
 }
 
 /// Search_Method1 (`recharge_first` false) and Search_Method2 (true): if `o`
@@ -69,13 +98,14 @@ fn put_down_and_take(cx: &mut Cx, r: Robot, o: Thing) -> Outcome {
 /// first in Method2), perceive it, and take `o` if it is there; otherwise
 /// search on. With every location viewed, fail.
 fn search_body(cx: &mut Cx, t: &Task, recharge_first: bool) -> Outcome {
+    begin(cx)?;
     let (r, o) = robot_and_thing(t);
     if cx.state().pos(o) != Pos::Unknown {
         return Ok(()); // "Position of o is already known": nothing to do.
     }
     let first_unviewed = cx.state().viewed.iter().position(|v| !v);
     let Some(li) = first_unviewed else {
-        return cx.command(Command::Fail(FailWhy::NotFound));
+        return command(cx, Command::Fail(FailWhy::NotFound));
     };
     let l = cx.domain().problem.map.locations[li];
     if recharge_first {
@@ -83,7 +113,7 @@ fn search_body(cx: &mut Cx, t: &Task, recharge_first: bool) -> Outcome {
         cx.task(Task::Recharge { r, c })?;
     }
     cx.task(Task::MoveTo { r, l })?;
-    cx.command(Command::Perceive { l })?;
+    command(cx, Command::Perceive { l })?;
     if cx.state().pos(o) == Pos::At(l) {
         put_down_and_take(cx, r, o)
     } else {
@@ -95,6 +125,7 @@ fn search_body(cx: &mut Cx, t: &Task, recharge_first: bool) -> Outcome {
 /// for `o` if its position is unknown; else go there (recharging at c1 first
 /// in Method2), put down any load, and take it.
 fn fetch_body(cx: &mut Cx, t: &Task, recharge_first: bool) -> Outcome {
+    begin(cx)?;
     let (r, o) = robot_and_thing(t);
     let pos_o = cx.state().pos(o);
     if pos_o == Pos::Unknown {
@@ -125,6 +156,7 @@ enum GiveBack {
 /// Recharge_Method1..3: go to charger `c` (if another robot carries it, that
 /// robot puts it down first), charge, then what `give_back` says.
 fn recharge_body(cx: &mut Cx, t: &Task, give_back: GiveBack) -> Outcome {
+    begin(cx)?;
     let (r, c) = robot_and_thing(t);
     let mut carrier = None;
     let pos_c = cx.state().pos(c);
@@ -132,7 +164,7 @@ fn recharge_body(cx: &mut Cx, t: &Task, give_back: GiveBack) -> Outcome {
         match pos_c {
             Pos::With(other) => {
                 carrier = Some(other);
-                cx.command(Command::Put { r: other, o: c })?;
+                command(cx, Command::Put { r: other, o: c })?;
                 let l = location_of(cx.state().pos(c))?;
                 cx.task(Task::MoveTo { r, l })?;
             }
@@ -142,10 +174,10 @@ fn recharge_body(cx: &mut Cx, t: &Task, give_back: GiveBack) -> Outcome {
             }
         }
     }
-    cx.command(Command::Charge { r, c })?;
+    command(cx, Command::Charge { r, c })?;
     match (give_back, carrier) {
-        (GiveBack::Yes, Some(other)) => cx.command(Command::Take { r: other, o: c }),
-        (GiveBack::TakeAlong, _) => cx.command(Command::Take { r, o: c }),
+        (GiveBack::Yes, Some(other)) => command(cx, Command::Take { r: other, o: c }),
+        (GiveBack::TakeAlong, _) => command(cx, Command::Take { r, o: c }),
         _ => Ok(()),
     }
 }
@@ -153,6 +185,7 @@ fn recharge_body(cx: &mut Cx, t: &Task, give_back: GiveBack) -> Outcome {
 /// MoveTo_Method1: move if the charge covers the distance (or the robot
 /// tows the charger); else the reference zeroes the charge and fails.
 fn move_to(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
+    begin(cx)?;
     let Task::MoveTo { r, l } = *t else { unreachable!("refined only by moveTo methods") };
     let x = cx.state().robot(r).loc;
     let dist = cx
@@ -166,20 +199,21 @@ fn move_to(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
         cx.task(Task::NonEmergencyMove { r, l1: x, l2: l, dist })
     } else {
         cx.state_mut().robot_mut(r).charge = 0;
-        cx.command(Command::Fail(FailWhy::Drained(r)))
+        command(cx, Command::Fail(FailWhy::Drained(r)))
     }
 }
 
 /// Emergency_Method1: unless already busy with one, flag the robot busy,
 /// put down its load, go to `l` and address emergency `i`.
 fn emergency(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
+    begin(cx)?;
     let Task::Emergency { r, l, i } = *t else { unreachable!("refined only by emergency methods") };
     if cx.state().robot(r).emergency {
-        return cx.command(Command::Fail(FailWhy::Busy));
+        return command(cx, Command::Fail(FailWhy::Busy));
     }
     cx.state_mut().robot_mut(r).emergency = true;
     if let Some(load) = cx.state().robot(r).load {
-        cx.command(Command::Put { r, o: load })?;
+        command(cx, Command::Put { r, o: load })?;
     }
     let l1 = cx.state().robot(r).loc;
     let dist = cx
@@ -188,18 +222,19 @@ fn emergency(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
         .map
         .distance(l1, l)
         .ok_or_else(|| Fail::because("no path: the reference raises KeyError here"))?;
-    cx.command(Command::MoveToEmergency { r, l1, l2: l, dist })?;
-    cx.command(Command::AddressEmergency { r, l, i })
+    command(cx, Command::MoveToEmergency { r, l1, l2: l, dist })?;
+    command(cx, Command::AddressEmergency { r, l, i })
 }
 
 /// NonEmergencyMove_Method1: move, after waiting out an emergency if the
 /// robot is handling one.
 fn non_emergency_move(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
+    begin(cx)?;
     let Task::NonEmergencyMove { r, l1, l2, dist } = *t else {
         unreachable!("refined only by nonEmergencyMove methods")
     };
     if cx.state().robot(r).emergency {
-        cx.command(Command::Wait { r })?;
+        command(cx, Command::Wait { r })?;
     }
-    cx.command(Command::Move { r, l1, l2, dist })
+    command(cx, Command::Move { r, l1, l2, dist })
 }

@@ -246,7 +246,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Problem, ProblemError> {
     }
     for (i, l) in locations.iter().enumerate() {
         if locations[..i].contains(l) {
-            return Err(cx.err(format!("location[{i}].id"), format!("location {} is listed twice", l.0)));
+            return Err(
+                cx.err(format!("location[{i}].id"), format!("location {} is listed twice", l.0))
+            );
         }
     }
     let index = |l: u32| locations.iter().position(|&x| x.0 == l);
@@ -271,11 +273,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Problem, ProblemError> {
         }
     }
     let thing = |field: String, n: &str| -> Result<Thing, ProblemError> {
-        thing_names
-            .iter()
-            .position(|x| x == n)
-            .map(|i| Thing(i as u8))
-            .ok_or_else(|| cx.err(field, format!("no item {n:?} (the [[item]] tables name the things)")))
+        thing_names.iter().position(|x| x == n).map(|i| Thing(i as u8)).ok_or_else(|| {
+            cx.err(field, format!("no item {n:?} (the [[item]] tables name the things)"))
+        })
     };
     if thing_names.len() > u8::MAX as usize || file.robot.len() > u8::MAX as usize {
         return Err(cx.err("item", "at most 255 items and 255 robots"));
@@ -295,11 +295,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Problem, ProblemError> {
     // Robots.
     let robot_names: Vec<String> = file.robot.iter().map(|r| r.name.clone()).collect();
     let robot = |field: String, n: &str| -> Result<Robot, ProblemError> {
-        robot_names
-            .iter()
-            .position(|x| x == n)
-            .map(|i| Robot(i as u8))
-            .ok_or_else(|| cx.err(field, format!("no robot {n:?} (the [[robot]] tables place the robots)")))
+        robot_names.iter().position(|x| x == n).map(|i| Robot(i as u8)).ok_or_else(|| {
+            cx.err(field, format!("no robot {n:?} (the [[robot]] tables place the robots)"))
+        })
     };
     let mut robots = Vec::new();
     for (i, r) in file.robot.iter().enumerate() {
@@ -307,12 +305,16 @@ pub fn parse(text: &str, origin: &str) -> Result<Problem, ProblemError> {
             return Err(cx.err(format!("robot[{i}].name"), format!("{:?} is listed twice", r.name)));
         }
         if !file.robots.contains(&r.name) {
-            return Err(cx.err(format!("robot[{i}].name"), format!("{:?} is not in `robots`", r.name)));
+            return Err(
+                cx.err(format!("robot[{i}].name"), format!("{:?} is not in `robots`", r.name))
+            );
         }
         index(r.loc)
             .ok_or_else(|| cx.err(format!("robot[{i}].loc"), format!("no location {}", r.loc)))?;
         if !(0..=1000).contains(&r.charge) {
-            return Err(cx.err(format!("robot[{i}].charge"), format!("{} is not in 0..=1000", r.charge)));
+            return Err(
+                cx.err(format!("robot[{i}].charge"), format!("{} is not in 0..=1000", r.charge))
+            );
         }
         let load = match r.load.as_str() {
             "nil" => None,
@@ -540,7 +542,10 @@ object = "o1"
         assert_eq!(p.charger, Thing(0));
         assert_eq!(p.initial.pos, vec![Pos::At(Loc(1)), Pos::Unknown]);
         assert_eq!(p.containers[1], Some(vec![Thing(1)]));
-        assert_eq!(p.tasks, vec![Arrival { at: 3.0, task: Task::Fetch { r: Robot(0), o: Thing(1) } }]);
+        assert_eq!(
+            p.tasks,
+            vec![Arrival { at: 3.0, task: Task::Fetch { r: Robot(0), o: Thing(1) } }]
+        );
     }
 
     #[test]
@@ -549,8 +554,14 @@ object = "o1"
         assert_eq!(e.to_string(), "f.toml: location[0].edges[0]: no location 9");
         let e = parse(&SMALL.replace("object = \"o1\"", "object = \"o7\""), "f.toml").unwrap_err();
         assert!(e.to_string().starts_with("f.toml: task[0].object: no item \"o7\""), "{e}");
-        let e = parse(&SMALL.replace("viewed = false\n[[location]]\nid = 3", "viewd = false\n[[location]]\nid = 3"), "f.toml")
-            .unwrap_err();
+        let e = parse(
+            &SMALL.replace(
+                "viewed = false\n[[location]]\nid = 3",
+                "viewd = false\n[[location]]\nid = 3",
+            ),
+            "f.toml",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("f.toml") && e.to_string().contains("viewd"), "{e}");
         let e = parse(&SMALL.replace("events = []", "events = [1]"), "f.toml").unwrap_err();
         assert!(matches!(e, ProblemError::Format { .. }), "{e}");

@@ -1,6 +1,6 @@
 //! The suite's interface: check a problem file, run it on its world.
 
-use crate::domain::Fetch;
+use crate::domain::{Clock, Fetch};
 use crate::problem::{parse, Problem};
 use crate::world::FetchWorld;
 use opmodel::{ActingCost, Seconds, Utility};
@@ -44,9 +44,13 @@ pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
 
 /// Run a parsed problem: every task submitted at its arrival time, the
 /// world seeded from the spec's seed; the actor's report.
-pub fn run_problem(problem: &Arc<Problem>, spec: &RunSpec) -> Result<rae::RunReport<Fetch>, SuiteError> {
-    let domain = Fetch::new(problem.clone());
-    let world = FetchWorld::new(problem.clone(), spec.seed);
+pub fn run_problem(
+    problem: &Arc<Problem>,
+    spec: &RunSpec,
+) -> Result<rae::RunReport<Fetch>, SuiteError> {
+    let clock = if spec.rules.reference_world { Clock::Steps } else { Clock::Seconds };
+    let domain = Fetch::with_clock(problem.clone(), clock);
+    let world = FetchWorld::new(problem.clone(), clock, spec.seed);
     let mut actor = Actor::new(
         &domain,
         Utility::efficiency(),
@@ -55,8 +59,13 @@ pub fn run_problem(problem: &Arc<Problem>, spec: &RunSpec) -> Result<rae::RunRep
         problem.initial.clone(),
     )
     .map_err(|e| SuiteError::Run(e.to_string()))?;
+    // On the step clock a task arrives half a tick after its counter value:
+    // after the old stacks' step of that round, as in the reference.
+    let offset = if clock == Clock::Steps { 0.5 } else { 0.0 };
     for a in &problem.tasks {
-        actor.submit_at(a.task.clone(), Seconds(a.at)).map_err(|e| SuiteError::Run(e.to_string()))?;
+        actor
+            .submit_at(a.task.clone(), Seconds(a.at + offset))
+            .map_err(|e| SuiteError::Run(e.to_string()))?;
     }
     actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
     Ok(actor.into_report())

@@ -120,6 +120,11 @@ pub enum Command {
     Wait { r: Robot },
     /// `fail`: fails at once.
     Fail(FailWhy),
+    /// One turn of the reference's round-robin at the start of a method
+    /// (its `CallMethod_OperationalModel` yields before running a body):
+    /// issued only on the reference's step clock ([`crate::Clock::Steps`]);
+    /// it costs nothing and always succeeds.
+    Step,
 }
 
 /// What the robot reports: one changed state variable.

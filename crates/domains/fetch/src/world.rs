@@ -5,7 +5,7 @@
 //! generator, and reports every variable a command changed.
 
 use crate::commands::{self, Perceive, Ran};
-use crate::domain::Fetch;
+use crate::domain::{Clock, Fetch};
 use crate::problem::Problem;
 use crate::types::{Command, Observation, State};
 use opmodel::{Rng, Seconds};
@@ -20,18 +20,33 @@ pub const WORLD_STREAM: u64 = 0xF37C;
 /// The truth behind a simulated fetch run.
 pub struct FetchWorld {
     problem: Arc<Problem>,
+    clock: Clock,
     /// The true state variables (the initial ones, then what commands did).
     pub truth: State,
     rng: Rng,
     /// Commands started and not yet answered: how they ended, what to report.
     running: BTreeMap<CommandId, (Ran, Vec<Observation>)>,
+    /// On the step clock: how many Steps end at each tick so far.
+    steps_at: BTreeMap<u64, u32>,
 }
+
+/// On the step clock, Steps that end at one tick end this far apart, in the
+/// order they were sent (the reference's stacks move in a fixed order).
+pub const STEP_ORDER: f64 = 1e-3;
 
 impl FetchWorld {
     /// The world of `problem`, its chance drawn from stream [`WORLD_STREAM`] of `seed`.
-    pub fn new(problem: Arc<Problem>, seed: u64) -> FetchWorld {
+    /// Commands take the time `clock` says (one tick each on the step clock).
+    pub fn new(problem: Arc<Problem>, clock: Clock, seed: u64) -> FetchWorld {
         let truth = problem.initial.clone();
-        FetchWorld { problem, truth, rng: Rng::stream(seed, WORLD_STREAM), running: BTreeMap::new() }
+        FetchWorld {
+            problem,
+            clock,
+            truth,
+            rng: Rng::stream(seed, WORLD_STREAM),
+            running: BTreeMap::new(),
+            steps_at: BTreeMap::new(),
+        }
     }
 }
 
@@ -66,7 +81,7 @@ fn changes(before: &State, after: &State) -> Vec<Observation> {
 impl World<Fetch> for FetchWorld {
     /// The command runs at once on the truth, as the reference's command
     /// thread does when it is dispatched; it answers after its clock time.
-    fn start(&mut self, id: CommandId, command: &Command, _now: Seconds) -> Option<Seconds> {
+    fn start(&mut self, id: CommandId, command: &Command, now: Seconds) -> Option<Seconds> {
         let before = self.truth.clone();
         let ran = commands::run(
             &self.problem,
@@ -80,15 +95,34 @@ impl World<Fetch> for FetchWorld {
         // these commands' doing, so they report it whatever the truth held.
         match *command {
             Command::AddressEmergency { r, .. } => seen.push(Observation::EmergencyOver(r)),
-            Command::MoveToEmergency { r, .. } if !ran.ok => seen.push(Observation::EmergencyOver(r)),
+            Command::MoveToEmergency { r, .. } if !ran.ok => {
+                seen.push(Observation::EmergencyOver(r))
+            }
             _ => {}
         }
-        let seconds = ran.seconds;
+        let seconds = match (self.clock, command) {
+            (Clock::Seconds, _) => ran.seconds,
+            (Clock::Steps, Command::Step) => {
+                // Times stay far below 2^52, so the tick is exact.
+                let tick = now.0.floor() as u64 + 1;
+                let order = self.steps_at.entry(tick).or_default();
+                let ends = tick as f64 + STEP_ORDER * *order as f64;
+                *order += 1;
+                ends - now.0
+            }
+            (Clock::Steps, _) => 0.0,
+        };
         self.running.insert(id, (ran, seen));
         Some(Seconds(seconds))
     }
 
-    fn finish(&mut self, id: CommandId, _command: &Command, _started: Seconds, _now: Seconds) -> Report<Fetch> {
+    fn finish(
+        &mut self,
+        id: CommandId,
+        _command: &Command,
+        _started: Seconds,
+        _now: Seconds,
+    ) -> Report<Fetch> {
         match self.running.remove(&id) {
             Some((ran, observations)) => Report { ok: ran.ok, observations },
             // Only a command this world started is finished by the platform.
