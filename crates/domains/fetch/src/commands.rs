@@ -230,3 +230,100 @@ pub fn counter_cost(d: &Durations, command: &Command) -> Option<f64> {
 pub fn is_location(problem: &Problem, l: Loc) -> bool {
     problem.map.index(l).is_some()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::parse;
+    use crate::types::Robot;
+
+    fn problem() -> Problem {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../problems/reference/fetch/auto/problem1.toml"
+        ))
+        .expect("the converted problem1");
+        parse(&text, "problem1").expect("parses")
+    }
+
+    /// How often `command` succeeds from `state` over many draws.
+    fn rate(p: &Problem, command: &Command, state: &State) -> f64 {
+        let mut rng = Rng::seed(5);
+        let n = 20_000;
+        let ok = (0..n)
+            .filter(|_| run(p, command, &mut state.clone(), &mut rng, Perceive::Sample).ok)
+            .count();
+        ok as f64 / n as f64
+    }
+
+    #[test]
+    fn commands_succeed_with_the_references_probabilities_when_they_can_run() {
+        let p = problem();
+        let (r, c1, o1) = (Robot(0), Thing(0), Thing(1));
+        let mut s = p.initial.clone();
+        s.pos[o1.0 as usize] = Pos::At(s.robot(r).loc);
+        let near = |x: f64, y: f64| (x - y).abs() < 0.01;
+        assert!(near(rate(&p, &Command::Take { r, o: o1 }, &s), chance::TAKE));
+        assert!(near(rate(&p, &Command::Charge { r, c: c1 }, &s), chance::CHARGE));
+        let mv = Command::Move { r, l1: Loc(1), l2: Loc(3), dist: 1 };
+        assert!(near(rate(&p, &mv, &s), chance::MOVE));
+        let em = Command::MoveToEmergency { r, l1: Loc(1), l2: Loc(3), dist: 1 };
+        assert!(near(rate(&p, &em, &s), chance::MOVE_TO_EMERGENCY));
+        s.pos[o1.0 as usize] = Pos::With(r);
+        s.robot_mut(r).load = Some(o1);
+        assert!(near(rate(&p, &Command::Put { r, o: o1 }, &s), chance::PUT));
+        assert!(near(
+            rate(&p, &Command::AddressEmergency { r, l: Loc(1), i: 1 }, &s),
+            chance::ADDRESS_EMERGENCY
+        ));
+    }
+
+    #[test]
+    fn refused_commands_fail_in_no_time_and_a_short_charge_is_drained() {
+        let p = problem();
+        let r = Robot(0);
+        let mut s = p.initial.clone();
+        let mut rng = Rng::seed(1);
+        // o1's position is unknown: it cannot be taken.
+        assert_eq!(
+            run(&p, &Command::Take { r, o: Thing(1) }, &mut s, &mut rng, Perceive::Sample),
+            REFUSED
+        );
+        // Four edges away with charge 4 minus nothing: 1 -> 3 is one edge; ask for 9.
+        let far = Command::Move { r, l1: Loc(1), l2: Loc(4), dist: 9 };
+        assert_eq!(run(&p, &far, &mut s, &mut rng, Perceive::Sample), REFUSED);
+        assert_eq!(s.robot(r).charge, 0, "the reference zeroes a charge too short for the move");
+        // A move to where the robot is succeeds at once.
+        let stay = Command::Move { r, l1: Loc(1), l2: Loc(1), dist: 0 };
+        assert_eq!(run(&p, &stay, &mut s, &mut rng, Perceive::Sample), AT_ONCE);
+        // A failed move to an emergency ends the emergency.
+        s.robot_mut(r).emergency = true;
+        let em = Command::MoveToEmergency { r, l1: Loc(2), l2: Loc(3), dist: 0 };
+        assert_eq!(run(&p, &em, &mut s, &mut rng, Perceive::Sample), REFUSED);
+        assert!(!s.robot(r).emergency);
+        assert_eq!(counter_cost(&p.counter, &Command::Fail(FailWhy::NotFound)), None);
+        assert_eq!(counter_cost(&p.counter, &stay), Some(p.counter.mv));
+    }
+
+    #[test]
+    fn the_planners_perceive_finds_an_unknown_object_as_often_as_one_in_the_unviewed() {
+        let p = problem();
+        let mut rng = Rng::seed(3);
+        let mut s = p.initial.clone();
+        s.viewed[0] = true; // three of four unviewed
+        let n = 30_000;
+        let found = (0..n)
+            .filter(|_| {
+                let mut t = s.clone();
+                run(&p, &Command::Perceive { l: Loc(2) }, &mut t, &mut rng, Perceive::Sample);
+                t.pos[1] == Pos::At(Loc(2))
+            })
+            .count();
+        assert!((found as f64 / n as f64 - 1.0 / 3.0).abs() < 0.01);
+        // Acting reads the truth: problem1's o1 is at 1.
+        let mut t = p.initial.clone();
+        run(&p, &Command::Perceive { l: Loc(1) }, &mut t, &mut rng, Perceive::Truth(&p.containers));
+        assert_eq!(t.pos[1], Pos::At(Loc(1)));
+        assert!(t.viewed[0]);
+    }
+}

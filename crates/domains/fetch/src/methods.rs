@@ -238,3 +238,37 @@ fn non_emergency_move(cx: &mut Cx, t: &Task, _: &()) -> Outcome {
     }
     command(cx, Command::Move { r, l1, l2, dist })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::domain::Fetch;
+    use crate::problem::parse;
+    use crate::types::{Loc, Robot, Task, Thing};
+    use opmodel::{describe, instances};
+    use std::sync::Arc;
+
+    #[test]
+    fn each_task_lists_the_references_methods_in_its_order() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../problems/reference/fetch/auto/problem1.toml"
+        ))
+        .expect("the converted problem1");
+        let p = Arc::new(parse(&text, "problem1").expect("parses"));
+        let d = Fetch::new(p.clone());
+        let names = |t: Task| -> Vec<String> {
+            instances(&d, &t, &p.initial).iter().map(|i| describe(&d, i)).collect()
+        };
+        let (r, o, c) = (Robot(0), Thing(1), Thing(0));
+        assert_eq!(names(Task::Fetch { r, o }), ["Fetch_Method1", "Fetch_Method2"]);
+        assert_eq!(names(Task::Search { r, o }), ["Search_Method1", "Search_Method2"]);
+        assert_eq!(
+            names(Task::Recharge { r, c }),
+            ["Recharge_Method1", "Recharge_Method2", "Recharge_Method3"]
+        );
+        assert_eq!(names(Task::MoveTo { r, l: Loc(2) }), ["MoveTo_Method1"]);
+        assert_eq!(names(Task::Emergency { r, l: Loc(2), i: 1 }), ["Emergency_Method1"]);
+        let nem = Task::NonEmergencyMove { r, l1: Loc(1), l2: Loc(2), dist: 1 };
+        assert_eq!(names(nem), ["NonEmergencyMove_Method1"]);
+    }
+}
