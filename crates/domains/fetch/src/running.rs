@@ -86,3 +86,27 @@ impl Suite for DomainSuite {
         Ok(summarise(&run_problem(&p, spec)?))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use suite::Rules;
+
+    #[test]
+    fn the_rules_reach_the_actor_and_the_planner() {
+        let plan = Mode::Plan(upom::Settings::default().with_rollouts(10));
+        let ours = actor_settings(&RunSpec::new(plan.clone(), 4));
+        assert_eq!((ours.seed, ours.failure_cost, ours.acting_cost), (4, None, ActingCost::Model));
+        assert_eq!(ours.retry, RetryPolicy::default());
+        let spec = RunSpec { mode: plan, seed: 5, rules: Rules::reference() };
+        let theirs = actor_settings(&spec);
+        assert_eq!(theirs.failure_cost, Some(Seconds(20.0)));
+        assert_eq!(theirs.retry.per_kind, u32::MAX);
+        let Mode::Plan(s) = &theirs.mode else { panic!("still planning") };
+        assert_eq!(
+            (s.outcome_keys, s.depth_cut),
+            (upom::OutcomeKeys::State, upom::DepthCut::TaskEntry)
+        );
+        assert_eq!(s.cost.failure, Some(Seconds(20.0)));
+    }
+}
