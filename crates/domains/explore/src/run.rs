@@ -1,0 +1,94 @@
+//! The explore domain as a benchmark suite: check a problem file, run it on
+//! its simulated world in a mode with a seed, under ours or the reference's
+//! rules.
+
+use crate::domain::Explore;
+use crate::problem::Problem;
+use crate::world::{Field, Pace};
+use opmodel::{ActingCost, Rng, Seconds, Utility};
+use rae::{Actor, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+
+/// The world's generator is this stream of the run's seed (the actor draws
+/// its choices and planner seeds from the seed itself).
+const WORLD_STREAM: u64 = 0x4545_574f_524c_44; // "EEWORLD"
+
+/// The explore domain's suite (see the crate's README for the rules it honours).
+pub struct DomainSuite;
+
+/// The actor's settings for a spec: its mode and seed; the reference's cost
+/// table (`ActingCost::Model`); the rules' failure cost; with planning, the
+/// rules' outcome keys and depth cut; without a retry budget, a policy that
+/// never gives up and never pauses.
+pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
+    let rules = &spec.rules;
+    let mode = match &spec.mode {
+        Mode::Plan(s) => {
+            let mut s = s.clone();
+            s.outcome_keys = rules.outcome_keys;
+            s.depth_cut = rules.depth_cut;
+            Mode::Plan(s)
+        }
+        m => m.clone(),
+    };
+    let retry = if rules.retry_budget {
+        RetryPolicy::default()
+    } else {
+        RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() }
+    };
+    ActorSettings {
+        seed: spec.seed,
+        acting_cost: ActingCost::Model,
+        failure_cost: rules.failure_cost.map(Seconds),
+        retry,
+        ..ActorSettings::new(mode)
+    }
+}
+
+/// Run a checked problem: its tasks submitted at their times, its events
+/// from the world, until nothing is left to do. The report keeps every
+/// root, events included.
+pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, SuiteError> {
+    let domain = Explore::new(p.terrain.clone());
+    let pace = if spec.rules.reference_world { Pace::Rounds } else { Pace::Durations };
+    let world = Field::new(
+        p.terrain.clone(),
+        p.state.clone(),
+        p.storm,
+        p.events.clone(),
+        pace,
+        Rng::stream(spec.seed, WORLD_STREAM),
+    );
+    let settings = actor_settings(spec);
+    let mut actor = Actor::new(&domain, Utility::efficiency(), settings, SimPlatform::new(world), p.state.clone())
+        .map_err(|e| SuiteError::Run(e.to_string()))?;
+    for (at, task) in &p.tasks {
+        actor.submit_at(task.clone(), Seconds(*at)).map_err(|e| SuiteError::Run(e.to_string()))?;
+    }
+    actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
+    Ok(actor.into_report())
+}
+
+/// The reference's measures of a run: over its root tasks, without the
+/// alien sightings (events the reference's environment only prints; its
+/// results list tasks alone).
+pub fn measures(mut report: RunReport<Explore>) -> RunResult {
+    report.roots.retain(|r| !r.event);
+    summarise(&report)
+}
+
+impl Suite for DomainSuite {
+    fn name(&self) -> DomainName {
+        DomainName::Explore
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<ProblemSummary, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(ProblemSummary { name: p.name, roots: p.tasks.len() + p.events.len() })
+    }
+
+    fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(measures(run_problem(&p, spec)?))
+    }
+}
