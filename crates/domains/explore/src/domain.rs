@@ -56,9 +56,7 @@ impl Explore {
                 let from = s.bot(*robot).at;
                 activities.iter().map(|&(_, l)| t.distance(from, l).unwrap_or(0.0)).sum::<f64>()
             }
-            Task::HandleEmergency { robot, at } => {
-                t.distance(s.bot(*robot).at, *at).unwrap_or(0.0)
-            }
+            Task::HandleEmergency { robot, at } => t.distance(s.bot(*robot).at, *at).unwrap_or(0.0),
             _ => return 0.0,
         };
         if dist == 0.0 {

@@ -35,8 +35,13 @@ pub enum Activity {
 
 impl Activity {
     /// Every activity, in the reference's order.
-    pub const ALL: [Activity; 5] =
-        [Activity::Survey, Activity::Monitor, Activity::Screen, Activity::Sample, Activity::Process];
+    pub const ALL: [Activity; 5] = [
+        Activity::Survey,
+        Activity::Monitor,
+        Activity::Screen,
+        Activity::Sample,
+        Activity::Process,
+    ];
 
     /// Its index in [`Activity::ALL`].
     pub fn index(self) -> usize {

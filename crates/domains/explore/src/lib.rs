@@ -31,8 +31,8 @@ mod domain;
 mod ids;
 mod methods;
 mod problem;
-mod state;
 mod run;
+mod state;
 mod terrain;
 mod world;
 
@@ -40,7 +40,7 @@ pub use domain::{Explore, Observation, NO_PENALTY};
 pub use ids::{Activity, Loc, Robot, Thing, Where};
 pub use methods::{Params, Task};
 pub use problem::{Problem, ProblemError};
-pub use state::{duration, p, run, touched, Bot, Command, Ran, State, DATA_CAPACITY, FULL_CHARGE};
 pub use run::{actor_settings, measures, run_problem, DomainSuite};
+pub use state::{duration, p, run, touched, Bot, Command, Ran, State, DATA_CAPACITY, FULL_CHARGE};
 pub use terrain::{Durations, Terrain};
 pub use world::{Field, Pace};

@@ -254,7 +254,10 @@ fn deposit_2(cx: &mut dyn Context<Explore>, t: &Task, _: &Params) -> Outcome {
     cx.command(Command::Deposit { robot: uav })
 }
 
-fn activities(t: &Task) -> Result<(Robot, &[(Activity, Loc)]), Fail> {
+/// A `doActivities` list: each activity with its location.
+type Activities<'a> = &'a [(Activity, Loc)];
+
+fn activities(t: &Task) -> Result<(Robot, Activities<'_>), Fail> {
     match t {
         Task::DoActivities { robot, activities } => Ok((*robot, activities)),
         _ => Err(wrong(t)),

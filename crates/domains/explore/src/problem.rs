@@ -258,10 +258,9 @@ impl Problem {
         let mut equipment_type = vec![None; c.things.len()];
         for (k, v) in &f.equipment_type {
             let t = c.thing(format!("equipment_type.{k}"), k)?;
-            let a = Activity::ALL
-                .into_iter()
-                .find(|a| a.name() == v)
-                .ok_or_else(|| c.bad(format!("equipment_type.{k}"), format!("{v:?} is not an activity")))?;
+            let a = Activity::ALL.into_iter().find(|a| a.name() == v).ok_or_else(|| {
+                c.bad(format!("equipment_type.{k}"), format!("{v:?} is not an activity"))
+            })?;
             equipment_type[t.0 as usize] = Some(a);
         }
         let mut bots = Vec::with_capacity(f.robots.len());
@@ -270,7 +269,11 @@ impl Problem {
             if !r.charge.is_finite() {
                 return Err(c.bad(format!("robots[{i}].charge"), "must be a number"));
             }
-            let load = if r.load == NIL { None } else { Some(c.thing(format!("robots[{i}].load"), &r.load)?) };
+            let load = if r.load == NIL {
+                None
+            } else {
+                Some(c.thing(format!("robots[{i}].load"), &r.load)?)
+            };
             bots.push(Bot { at, charge: r.charge, data: r.data, load });
         }
         let mut pos = Vec::with_capacity(f.things.len());
@@ -279,7 +282,10 @@ impl Problem {
             let w = match c.loc(field.clone(), &t.at) {
                 Ok(l) => Where::At(l),
                 Err(_) => Where::With(c.robot(field, &t.at).map_err(|_| {
-                    c.bad(format!("things[{i}].at"), format!("{:?} is neither a location nor a robot", t.at))
+                    c.bad(
+                        format!("things[{i}].at"),
+                        format!("{:?} is neither a location nor a robot", t.at),
+                    )
                 })?),
             };
             pos.push(w);

@@ -11,7 +11,7 @@ use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, Su
 
 /// The world's generator is this stream of the run's seed (the actor draws
 /// its choices and planner seeds from the seed itself).
-const WORLD_STREAM: u64 = 0x4545_574f_524c_44; // "EEWORLD"
+const WORLD_STREAM: u64 = 0x0045_4557_4f52_4c44; // "EEWORLD"
 
 /// The explore domain's suite (see the crate's README for the rules it honours).
 pub struct DomainSuite;
@@ -34,7 +34,12 @@ pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
     let retry = if rules.retry_budget {
         RetryPolicy::default()
     } else {
-        RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() }
+        RetryPolicy {
+            per_kind: u32::MAX,
+            per_root: u32::MAX,
+            free: u32::MAX,
+            ..RetryPolicy::default()
+        }
     };
     ActorSettings {
         seed: spec.seed,
@@ -60,8 +65,14 @@ pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, Su
         Rng::stream(spec.seed, WORLD_STREAM),
     );
     let settings = actor_settings(spec);
-    let mut actor = Actor::new(&domain, Utility::efficiency(), settings, SimPlatform::new(world), p.state.clone())
-        .map_err(|e| SuiteError::Run(e.to_string()))?;
+    let mut actor = Actor::new(
+        &domain,
+        Utility::efficiency(),
+        settings,
+        SimPlatform::new(world),
+        p.state.clone(),
+    )
+    .map_err(|e| SuiteError::Run(e.to_string()))?;
     for (at, task) in &p.tasks {
         actor.submit_at(task.clone(), Seconds(*at)).map_err(|e| SuiteError::Run(e.to_string()))?;
     }

@@ -252,14 +252,8 @@ mod tests {
         // base -> a -> c and base -> b -> c are both 2 long; a comes first.
         let names = ["base", "a", "b", "c", "d"].map(String::from).to_vec();
         let (base, a, b, c, d) = (Loc(0), Loc(1), Loc(2), Loc(3), Loc(4));
-        let edges = [
-            (base, a, 1.0),
-            (base, b, 1.0),
-            (a, c, 1.0),
-            (b, c, 1.0),
-            (c, d, 5.0),
-            (d, base, 1.0),
-        ];
+        let edges =
+            [(base, a, 1.0), (base, b, 1.0), (a, c, 1.0), (b, c, 1.0), (c, d, 5.0), (d, base, 1.0)];
         let t = Terrain::new(names, &edges, vec![], vec![], [None; 5], vec![], durations());
         assert_eq!(t.route(base, c), Some(&[a, c][..]));
         assert_eq!(t.distance(base, c), Some(2.0));

@@ -73,7 +73,13 @@ impl World<Explore> for Field {
         }))
     }
 
-    fn finish(&mut self, id: CommandId, c: &state::Command, _: Seconds, _: Seconds) -> Report<Explore> {
+    fn finish(
+        &mut self,
+        id: CommandId,
+        c: &state::Command,
+        _: Seconds,
+        _: Seconds,
+    ) -> Report<Explore> {
         let ok = match self.running.iter().position(|(i, _)| *i == id) {
             Some(k) => self.running.remove(k).1.ok,
             None => false,
