@@ -73,13 +73,25 @@ fn every_mode_runs_every_sampled_problem_to_its_end_without_engine_problems() {
     }
 }
 
-/// A report as JSON without the planner's wall-clock times.
-fn json(r: &RunReport<Explore>) -> serde_json::Value {
-    let mut v = serde_json::to_value(r).expect("serialisable");
-    for d in v["decisions"].as_array_mut().expect("decisions") {
-        d["planning_s"] = serde_json::Value::Null;
+/// What a run did, to compare runs: every command with its outcome and
+/// times, every root's end and recorded costs, every decision's candidates
+/// (the planner's wall-clock times left out).
+fn fingerprint(r: &RunReport<Explore>) -> Vec<String> {
+    let mut out = Vec::new();
+    for c in &r.commands {
+        out.push(format!("{} {:?} {:?} {} {:?}", c.root, c.command, c.ok, c.dispatched.0, c.ended));
     }
-    v
+    for x in &r.roots {
+        let costs: Vec<(f64, bool)> = x.record.commands().map(|c| (c.cost.0, c.ok)).collect();
+        out.push(format!("{} {:?} {:?} {} {costs:?}", x.started.0, x.ended, x.outcome, x.utility));
+    }
+    for d in &r.decisions {
+        out.push(format!(
+            "{} {:?} {:?} {} {:?} {}",
+            d.root, d.task, d.candidates, d.chosen, d.by, d.rollouts
+        ));
+    }
+    out
 }
 
 #[test]
@@ -87,7 +99,7 @@ fn the_same_seed_gives_the_same_run_and_other_seeds_other_worlds() {
     let p = common::problem("auto", "problem172");
     for (_, mode) in modes() {
         let s = spec(mode.clone(), 5, Rules::reference());
-        assert_eq!(json(&run(&p, &s)), json(&run(&p, &s)));
+        assert_eq!(fingerprint(&run(&p, &s)), fingerprint(&run(&p, &s)));
     }
     let runs: std::collections::BTreeSet<String> = (0..8)
         .map(|seed| {
