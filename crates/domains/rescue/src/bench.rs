@@ -1,0 +1,91 @@
+//! The benchmark interface: check a problem file, run it in a mode with a
+//! seed under ours or the reference's rules.
+
+use crate::domain::Rescue;
+use crate::problem::Problem;
+use crate::world::RescueWorld;
+use opmodel::{ActingCost, Rng, Seconds, Utility};
+use rae::{Actor, ActorSettings, Mode, RetryPolicy, SimPlatform};
+use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+
+/// The stream of a run's seed the simulated world draws from (the actor and
+/// its planner calls draw from others).
+pub const WORLD_STREAM: u64 = 0x5245_5343;
+
+/// The rescue domain as the CLI and the evaluations use it.
+pub struct DomainSuite;
+
+/// The actor's settings for a run: the spec's mode and seed, the domain's
+/// cost table, and the rules (failure cost; outcome keys and depth cut for
+/// the planner; no retry budget if the rules say so).
+pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
+    let rules = &spec.rules;
+    let mode = match &spec.mode {
+        Mode::Plan(s) => {
+            let mut s = s.clone();
+            s.outcome_keys = rules.outcome_keys;
+            s.depth_cut = rules.depth_cut;
+            Mode::Plan(s)
+        }
+        m => m.clone(),
+    };
+    let mut settings = ActorSettings {
+        seed: spec.seed,
+        acting_cost: ActingCost::Model,
+        failure_cost: rules.failure_cost.map(Seconds),
+        ..ActorSettings::new(mode)
+    };
+    if !rules.retry_budget {
+        // The reference retries as its methods say, without a budget or pauses.
+        settings.retry = RetryPolicy {
+            per_kind: u32::MAX,
+            per_root: u32::MAX,
+            free: u32::MAX,
+            ..RetryPolicy::default()
+        };
+    }
+    settings
+}
+
+/// Run a problem as `spec` says and return the actor's report.
+pub fn run_problem(
+    problem: &Problem,
+    spec: &RunSpec,
+) -> Result<rae::RunReport<Rescue>, SuiteError> {
+    let domain = Rescue::new(problem.map.clone());
+    let world = RescueWorld::new(
+        problem.map.clone(),
+        problem.initial.clone(),
+        Rng::stream(spec.seed, WORLD_STREAM),
+        spec.rules.reference_world,
+    );
+    let mut actor = Actor::new(
+        &domain,
+        Utility::efficiency(),
+        actor_settings(spec),
+        SimPlatform::new(world),
+        problem.initial.clone(),
+    )
+    .map_err(|e| SuiteError::Run(e.to_string()))?;
+    for (at, task) in &problem.tasks {
+        actor.submit_at(task.clone(), Seconds(*at)).map_err(|e| SuiteError::Run(e.to_string()))?;
+    }
+    actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
+    Ok(actor.into_report())
+}
+
+impl Suite for DomainSuite {
+    fn name(&self) -> DomainName {
+        DomainName::Rescue
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<ProblemSummary, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(ProblemSummary { name: p.name, roots: p.tasks.len() })
+    }
+
+    fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(summarise(&run_problem(&p, spec)?))
+    }
+}
