@@ -11,8 +11,13 @@ use suite::{summarise, Rules, RunSpec};
 fn table(label: &str, mode: Mode, rules: Rules, seeds: u64, limit: usize) {
     let mut by_weather: std::collections::BTreeMap<String, (f64, f64, usize)> = Default::default();
     let (mut sr, mut eff, mut n) = (0.0, 0.0, 0usize);
-    for name in common::names("auto").into_iter().take(limit) {
+    let names: Vec<String> = match std::env::var("PROBLEMS") {
+        Ok(list) => list.split(',').map(|n| format!("problem{n}")).collect(),
+        Err(_) => common::names("auto").into_iter().take(limit).collect(),
+    };
+    for name in names {
         let p = common::problem("auto", &name);
+        let (mut psr, mut peff) = (0.0, 0.0);
         for seed in 0..seeds {
             let spec = RunSpec { mode: mode.clone(), seed, rules: rules.clone() };
             let r = summarise(&run_problem(&p, &spec).expect("runs"));
@@ -22,7 +27,17 @@ fn table(label: &str, mode: Mode, rules: Rules, seeds: u64, limit: usize) {
             e.2 += 1;
             sr += r.success_ratio();
             eff += r.efficiency;
+            psr += r.success_ratio();
+            peff += r.efficiency;
             n += 1;
+        }
+        if std::env::var("PER_PROBLEM").is_ok() {
+            println!(
+                "  {name:11} {:8} success {:.2} efficiency {:.5}",
+                common::weather(&p),
+                psr / seeds as f64,
+                peff / seeds as f64
+            );
         }
     }
     println!(
