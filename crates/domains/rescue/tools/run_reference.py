@@ -22,6 +22,10 @@ and this adapter supplies (the reference's own files are not changed):
    `domain_searchAndRescue` gives `rv` (the actor's), UNK and OK.
 4. shared/gui.py imports gym_minigrid, which needs gym (not a dependency of
    the planners): empty stand-ins for its modules.
+5. main.py starts the actor's thread before gui.start() defines
+   gui.gParams; a command that prints at once (a failed first
+   changeAltitude) then dies with a NameError and the run hangs (seen in 1
+   of 10 runs of problem91). gParams is set before the actor starts.
 """
 
 import importlib.util
@@ -88,6 +92,9 @@ def setup_init(self, domain, problem, actor, useLearningStrategy, planner, plann
 
 
 rae_module.rae.InitializeDomain = initialize_domain
+from shared import gui  # noqa: E402
+
+gui.gParams = gui.GUIParams("rescue", "off", False)
 setup.Setup.__init__ = setup_init
 
 if "--domain" not in sys.argv:
