@@ -4,7 +4,7 @@
 use crate::commands;
 use crate::map::Map;
 use crate::types::{assign, Command, Observation, Params, State, Task};
-use opmodel::{Cost, Domain, Method, Rng, Sampled, Seconds};
+use opmodel::{Cost, Domain, Invalid, Method, Rng, Sampled, Seconds};
 use std::sync::Arc;
 
 /// What the reference's heuristic `h2` returns as infinity, made finite: the
@@ -99,6 +99,22 @@ impl Domain for Rescue {
             }
             _ => 0.0,
         }
+    }
+
+    fn check_state(&self, state: &State) -> Result<(), Invalid> {
+        crate::check::state(&self.map, state)
+    }
+
+    fn check_task(&self, task: &Task) -> Result<(), Invalid> {
+        crate::check::task(&self.map, task)
+    }
+
+    fn check_command(&self, command: &Command) -> Result<(), Invalid> {
+        crate::check::command(&self.map, command)
+    }
+
+    fn check_observation(&self, seen: &Observation) -> Result<(), Invalid> {
+        crate::check::observation(&self.map, seen)
     }
 
     /// Every method refines whole variants of `Task`.

@@ -16,6 +16,7 @@
 //! opmodel, rae and upom through their public API and the suite's trait.
 
 mod bench;
+mod check;
 mod commands;
 mod domain;
 mod map;

@@ -22,6 +22,15 @@ fn every_converted_problem_parses_and_passes_check() {
             let summary = DomainSuite.check(&text, &origin).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(summary.name, name);
             assert_eq!(summary.roots, 1, "{origin}: every reference rescue problem has one task");
+            // What the file builds passes the domain's checks of outside data.
+            let p = common::problem(set, &name);
+            let domain = domain_rescue::Rescue::new(p.map.clone());
+            opmodel::Domain::check_state(&domain, &p.initial)
+                .unwrap_or_else(|e| panic!("{origin}: {e:?}"));
+            for (_, t) in &p.tasks {
+                opmodel::Domain::check_task(&domain, t)
+                    .unwrap_or_else(|e| panic!("{origin}: {e:?}"));
+            }
             count += 1;
         }
     }
