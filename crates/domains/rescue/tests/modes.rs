@@ -173,7 +173,7 @@ fn the_reference_world_rule_makes_every_move_after_a_successful_one_succeed() {
 
 /// The reference, RAE alone on auto/problem19 (run through
 /// tools/run_reference.py, 2 of 3 runs), printed efficiency
-/// 0.005794420622698628: changeAltitude, captureImage, fail (Rescue_Method1
+/// 0.005794420622698628 and 3 retries: changeAltitude, captureImage, fail (Rescue_Method1
 /// for the drone), fail (MoveTo_Method4 for w1), moveCurved to the base,
 /// replenishSupplies, fail, moveCurved to (22,30), inspectLocation,
 /// clearLocation; 4 failures at 20 plus 3 + 2 + 4 + 5 + 5 and the two
@@ -187,5 +187,7 @@ fn a_run_books_what_the_reference_booked() {
     );
     assert_eq!(r.success_ratio(), 1.0);
     assert_eq!(r.commands, 10);
+    // The reference's retry count: Rescue_Method1, MoveTo_Method4 twice.
+    assert_eq!(r.retries, 3);
     assert!((r.efficiency - 0.005794420622698628).abs() < 1e-15, "{}", r.efficiency);
 }
