@@ -147,3 +147,126 @@ pub fn run(map: &Map, side: Side, c: &Command, s: &mut State, rng: &mut Rng) -> 
         Command::Fail => REFUSED,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{Durations, HELP_ROBOT_COST};
+    use crate::types::{Door, DoorKind, Loc, Obj, Robot, Status};
+
+    /// 1 - 2 = 3 (a spring door d0 between 2 and 3), robots r0 at 2, r1 at 3.
+    fn map() -> Map {
+        Map {
+            locations: vec![Loc(1), Loc(2), Loc(3)],
+            edges: vec![
+                (Loc(1), vec![Loc(2)]),
+                (Loc(2), vec![Loc(1), Loc(3)]),
+                (Loc(3), vec![Loc(2)]),
+            ],
+            door_locations: vec![((Loc(2), Loc(3)), Door(0))],
+            door_types: vec![DoorKind::Spring],
+            robots: vec!["r1".into(), "r2".into()],
+            doors: vec!["d1".into()],
+            objects: vec!["o1".into()],
+            durations: Durations {
+                unlatch1: 5.0,
+                unlatch2: 5.0,
+                hold_door: 2.0,
+                pass_door: 3.0,
+                release_door: 2.0,
+                r#move: 7.0,
+                take: 2.0,
+                put: 2.0,
+                help_robot: HELP_ROBOT_COST,
+            },
+        }
+    }
+
+    fn state() -> State {
+        State {
+            load: vec![Load::Nil, Load::Nil],
+            status: vec![Status::Free, Status::Free],
+            loc: vec![Loc(2), Loc(3)],
+            pos: vec![Place::At(Loc(2))],
+            door_status: vec![DoorStatus::Closed],
+            door_type: vec![DoorKind::Unknown],
+        }
+    }
+
+    fn rate(side: Side, c: &Command, s: &State, n: usize) -> f64 {
+        let (m, mut rng) = (map(), Rng::seed(9));
+        let ok = (0..n).filter(|_| run(&m, side, c, &mut s.clone(), &mut rng).ok).count();
+        ok as f64 / n as f64
+    }
+
+    #[test]
+    fn random_commands_succeed_at_the_reference_rates() {
+        let (r, d) = (Robot(0), Door(0));
+        let n = 20_000;
+        let close = |got: f64, p: f64| (got - p).abs() < 0.015;
+        assert!(close(
+            rate(Side::World, &Command::Unlatch1 { robot: r, door: d }, &state(), n),
+            0.8
+        ));
+        assert!(close(
+            rate(Side::World, &Command::Unlatch2 { robot: r, door: d }, &state(), n),
+            0.5
+        ));
+        let mv = Command::Move { robot: r, from: Loc(2), to: Loc(1) };
+        assert!(close(rate(Side::Model, &mv, &state(), n), 0.95));
+        // An opened door of unknown kind: the model flips a coin, the world knows.
+        let mut opened = state();
+        opened.door_status[0] = DoorStatus::Opened;
+        let pass = Command::PassDoor { robot: r, door: d, to: Loc(3) };
+        assert!(close(rate(Side::Model, &pass, &opened, n), 0.5));
+        assert_eq!(rate(Side::World, &pass, &opened, 100), 0.0, "a spring door not held");
+        opened.door_status[0] = DoorStatus::Held;
+        assert_eq!(rate(Side::World, &pass, &opened, 100), 1.0);
+    }
+
+    #[test]
+    fn commands_check_and_change_the_state_as_the_reference_does() {
+        let (m, mut rng) = (map(), Rng::seed(1));
+        let (r, d) = (Robot(0), Door(0));
+        let mut s = state();
+        // Nothing passes a closed door, and it costs no time.
+        let pass = Command::PassDoor { robot: r, door: d, to: Loc(3) };
+        assert_eq!(run(&m, Side::World, &pass, &mut s, &mut rng), REFUSED);
+        // A move across a door is refused; helpRobot needs the two together.
+        let across = Command::Move { robot: r, from: Loc(2), to: Loc(3) };
+        assert_eq!(run(&m, Side::World, &across, &mut s, &mut rng), REFUSED);
+        let help = Command::HelpRobot { helper: Robot(1), robot: r };
+        assert!(!run(&m, Side::World, &help, &mut s, &mut rng).ok);
+        // Take, then the arm is busy: no hold.
+        let take = Command::Take { robot: r, object: Obj(0) };
+        assert_eq!(run(&m, Side::World, &take, &mut s, &mut rng), ran(true));
+        assert_eq!((s.load[0], s.pos[0]), (Load::Object(Obj(0)), Place::With(r)));
+        s.door_status[0] = DoorStatus::Opened;
+        let hold = Command::HoldDoor { robot: r, door: d };
+        assert_eq!(run(&m, Side::World, &hold, &mut s, &mut rng), REFUSED);
+        // A failed pass through a spring door leaves it opened and shows its kind.
+        assert_eq!(run(&m, Side::World, &pass, &mut s, &mut rng), ran(false));
+        assert_eq!(
+            (s.door_status[0], s.door_type[0], s.loc[0]),
+            (DoorStatus::Opened, DoorKind::Spring, Loc(2))
+        );
+        // Robot 1 holds it, robot 0 passes with its load, robot 1 lets go.
+        let hold1 = Command::HoldDoor { robot: Robot(1), door: d };
+        assert_eq!(run(&m, Side::World, &hold1, &mut s, &mut rng), ran(true));
+        assert_eq!(run(&m, Side::World, &pass, &mut s, &mut rng), ran(true));
+        assert_eq!(s.loc[0], Loc(3));
+        // Releasing a door one does not hold "succeeds" doing nothing.
+        let release0 = Command::ReleaseDoor { robot: r, door: d };
+        assert_eq!(run(&m, Side::World, &release0, &mut s, &mut rng), NOTHING_TO_DO);
+        let release1 = Command::ReleaseDoor { robot: Robot(1), door: d };
+        assert_eq!(run(&m, Side::World, &release1, &mut s, &mut rng), ran(true));
+        assert_eq!((s.door_status[0], s.load[1]), (DoorStatus::Closed, Load::Nil));
+        // Unlatching an open door needs no free arm; a closed one does.
+        let unlatch = Command::Unlatch1 { robot: r, door: d };
+        assert_eq!(run(&m, Side::World, &unlatch, &mut s, &mut rng), REFUSED);
+        let put = Command::Put { robot: r, object: Obj(0) };
+        assert_eq!(run(&m, Side::World, &put, &mut s, &mut rng), ran(true));
+        assert_eq!((s.pos[0], s.load[0]), (Place::At(Loc(3)), Load::Nil));
+        assert_eq!(run(&m, Side::World, &Command::Fail, &mut s, &mut rng), REFUSED);
+    }
+}

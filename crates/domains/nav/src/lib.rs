@@ -25,22 +25,26 @@
 //! COUNTER (`ActingCost::Model`) and keeps TIME only as data. Yet the
 //! reference's simulated time decides nothing: tasks arrive by *round* of
 //! its actor's loop (`tasks = {5: ...}` is the fifth round), and its stacks
-//! advance one step per round whatever a command's duration. Under
-//! `Rules::reference_world` our world therefore lasts one second per
-//! command ([`Clock::Rounds`]) and a task arrives at second `at`; under our
-//! rules a command lasts its COUNTER entry ([`Clock::Durations`]).
+//! advance one step per round whatever a command's duration (a step is a
+//! command or a method attempt). Under `Rules::reference_world` our clock
+//! therefore counts rounds ([`RoundPlatform`]): a task arrives in round
+//! `at`, and a command takes effect after the method attempts its root
+//! made since its previous command, one round each, and is answered a
+//! round later. Under our rules a command lasts its COUNTER entry
+//! ([`Clock::Durations`]).
 //!
 //! Files: `types.rs` the vocabulary, `map.rs` the rigid variables and the
 //! path search, `commands.rs` what each command does (model and world),
 //! `methods.rs` the methods, `domain.rs` the `Domain` impl, `problem.rs`
-//! the problem format, `world.rs` the simulated world, `suite.rs` the
-//! `Suite`.
+//! the problem format, `world.rs` the simulated world, `rounds.rs`
+//! the reference's round clock, `suite.rs` the `Suite`.
 
 mod commands;
 mod domain;
 mod map;
 mod methods;
 mod problem;
+mod rounds;
 mod suite;
 mod types;
 mod world;
@@ -51,9 +55,10 @@ pub use commands::{
 pub use domain::{Nav, AT_GOAL, NO_FREE_ROBOT};
 pub use map::{Durations, Map, HELP_ROBOT_COST};
 pub use problem::{Arrival, DurationTable, Problem, ProblemError};
-pub use suite::{actor_settings, clock, never_give_up, run_problem, DomainSuite};
+pub use rounds::{run_in_rounds, RoundPlatform};
+pub use suite::{actor_settings, clock, never_give_up, run_problem, Clock, DomainSuite};
 pub use types::{
     Command, Door, DoorKind, DoorStatus, Load, Loc, Obj, Observation, Params, Place, Robot, State,
     Status, Target, Task,
 };
-pub use world::{Clock, NavWorld};
+pub use world::NavWorld;

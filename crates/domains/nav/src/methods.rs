@@ -12,6 +12,9 @@ use opmodel::{Context, Fail, Method, Outcome};
 
 type Cx<'a> = &'a mut dyn Context<Nav>;
 
+/// The index of our own `collision` method in [`methods`].
+pub const COLLISION: opmodel::MethodId = opmodel::MethodId(8);
+
 /// The methods, by task, in the reference's order.
 ///
 /// | task | methods (instances) |
@@ -264,4 +267,14 @@ fn recover(cx: Cx<'_>, t: &Task, p: &Params) -> Outcome {
     cx.command(Command::HelpRobot { helper, robot })?;
     free_robot(cx, helper);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_collision_index_names_our_collision_method() {
+        let m = super::methods();
+        assert_eq!(m[super::COLLISION.0 as usize].name(), "collision");
+        assert_eq!(m.len(), 10);
+    }
 }

@@ -3,10 +3,11 @@
 use std::sync::Arc;
 
 use crate::problem::Problem;
-use crate::world::{Clock, NavWorld};
+use crate::rounds::{arrival, run_in_rounds, RoundPlatform};
+use crate::world::NavWorld;
 use crate::Nav;
 use opmodel::{ActingCost, Seconds, Utility};
-use rae::{Actor, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use rae::{Actor, ActorError, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
 use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite, SuiteError};
 
 /// The nav domain as the CLI and the evaluations use it.
@@ -35,7 +36,16 @@ pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
     }
 }
 
-/// The world's clock under `rules` (the reference's rounds, or ours).
+/// The clock a run keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// The reference's rounds ([`RoundPlatform`]).
+    Rounds,
+    /// Ours: seconds, a command lasting its `DURATION.COUNTER` entry.
+    Durations,
+}
+
+/// The clock under `rules` (`reference_world`: the reference's rounds).
 pub fn clock(rules: &Rules) -> Clock {
     if rules.reference_world {
         Clock::Rounds
@@ -51,29 +61,38 @@ pub fn run_problem(
     spec: &RunSpec,
 ) -> Result<(RunReport<Nav>, NavWorld), SuiteError> {
     let domain = Nav::new(problem.map.clone());
-    let world = NavWorld::new(
-        Arc::new(problem.map.clone()),
-        problem.state.clone(),
-        clock(&spec.rules),
-        spec.seed,
-    );
-    let platform = SimPlatform::new(world);
-    let mut actor = Actor::new(
-        &domain,
-        Utility::efficiency(),
-        actor_settings(spec),
-        platform,
-        problem.state.clone(),
-    )
-    .map_err(|e| SuiteError::Run(e.to_string()))?;
-    for a in &problem.tasks {
-        actor
-            .submit_at(a.task.clone(), Seconds(a.at as f64))
-            .map_err(|e| SuiteError::Run(format!("{}: task {:?}: {e}", problem.name, a.task)))?;
+    let world = NavWorld::new(Arc::new(problem.map.clone()), problem.state.clone(), spec.seed);
+    let run = |e: ActorError| SuiteError::Run(format!("{}: {e}", problem.name));
+    let submit = |e: rae::SubmitError, t: &crate::Task| {
+        SuiteError::Run(format!("{}: task {t:?}: {e}", problem.name))
+    };
+    let utility = Utility::efficiency();
+    let settings = actor_settings(spec);
+    let start = problem.state.clone();
+    match clock(&spec.rules) {
+        Clock::Rounds => {
+            let platform = RoundPlatform::new(world);
+            let mut actor = Actor::new(&domain, utility, settings, platform, start).map_err(run)?;
+            for a in &problem.tasks {
+                actor.submit_at(a.task.clone(), arrival(a.at)).map_err(|e| submit(e, &a.task))?;
+            }
+            run_in_rounds(&mut actor).map_err(run)?;
+            let (report, platform) = actor.into_parts();
+            Ok((report, platform.world))
+        }
+        Clock::Durations => {
+            let platform = SimPlatform::new(world);
+            let mut actor = Actor::new(&domain, utility, settings, platform, start).map_err(run)?;
+            for a in &problem.tasks {
+                actor
+                    .submit_at(a.task.clone(), Seconds(a.at as f64))
+                    .map_err(|e| submit(e, &a.task))?;
+            }
+            actor.run_until_idle().map_err(run)?;
+            let (report, platform) = actor.into_parts();
+            Ok((report, platform.world))
+        }
     }
-    actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
-    let (report, platform) = actor.into_parts();
-    Ok((report, platform.world))
 }
 
 impl Suite for DomainSuite {

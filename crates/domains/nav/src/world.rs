@@ -11,22 +11,9 @@ use crate::types::{Command, Door, Obj, Observation, Robot, State};
 use opmodel::{Rng, Seconds};
 use rae::{CommandId, Report};
 
-/// How long a command lasts on the world's clock.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Clock {
-    /// The reference's: one round per command, whatever it does (its
-    /// stacks advance one step per round and its arrivals are counted in
-    /// rounds, so the stacks interleave by steps, not by durations).
-    Rounds,
-    /// Ours: a command lasts its `DURATION.COUNTER` entry if it ran its
-    /// course, nothing if it was refused at once.
-    Durations,
-}
-
 /// The truth of one run.
 pub struct NavWorld {
     map: Arc<Map>,
-    clock: Clock,
     /// The true state (the status variable is the methods' own and unused here).
     pub truth: State,
     rng: Rng,
@@ -40,10 +27,9 @@ const WORLD_STREAM: u64 = 0x5D_0000;
 
 impl NavWorld {
     /// The world of a problem starting in `truth`, its chance drawn from `seed`.
-    pub fn new(map: Arc<Map>, truth: State, clock: Clock, seed: u64) -> NavWorld {
+    pub fn new(map: Arc<Map>, truth: State, seed: u64) -> NavWorld {
         NavWorld {
             map,
-            clock,
             truth,
             rng: Rng::stream(seed, WORLD_STREAM),
             running: Vec::new(),
@@ -52,7 +38,7 @@ impl NavWorld {
     }
 
     /// Everything the commands change, as it stands now.
-    fn observations(&self) -> Vec<Observation> {
+    pub fn observations(&self) -> Vec<Observation> {
         let t = &self.truth;
         let mut out = Vec::new();
         for (i, (load, loc)) in t.load.iter().zip(&t.loc).enumerate() {
@@ -72,16 +58,14 @@ impl NavWorld {
 
 impl rae::World<crate::Nav> for NavWorld {
     /// The command runs at once on the truth, as the reference's command
-    /// thread does; its answer comes after its duration.
+    /// thread does; its answer comes after its `DURATION.COUNTER` entry if
+    /// it ran its course, at once if it was refused (our clock; the
+    /// reference's is [`crate::RoundPlatform`]'s).
     fn start(&mut self, id: CommandId, command: &Command, _now: Seconds) -> Option<Seconds> {
         let ended = run(&self.map, Side::World, command, &mut self.truth, &mut self.rng);
         self.log.push((command.clone(), ended.ok));
         self.running.push((id, ended.ok));
-        let took = match self.clock {
-            Clock::Rounds => 1.0,
-            Clock::Durations if ended.ran => self.map.durations.of(command).unwrap_or(0.0),
-            Clock::Durations => 0.0,
-        };
+        let took = if ended.ran { self.map.durations.of(command).unwrap_or(0.0) } else { 0.0 };
         Some(Seconds(took))
     }
 

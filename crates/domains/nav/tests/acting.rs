@@ -6,7 +6,7 @@ mod common;
 
 use std::sync::Arc;
 
-use domain_nav::{run_problem, Clock, Nav, NavWorld, Problem};
+use domain_nav::{run_problem, Nav, NavWorld, Problem};
 use opmodel::{testkit::check_domain, Utility};
 use rae::Mode;
 use suite::{Rules, RunSpec};
@@ -49,7 +49,7 @@ fn the_test_kit_finds_no_contract_break_on_a_dozen_problems() {
 fn the_world_reports_every_effect_the_model_has() {
     for p in varied() {
         let domain = Nav::new(p.map.clone());
-        let mut world = NavWorld::new(Arc::new(p.map.clone()), p.state.clone(), Clock::Rounds, 3);
+        let mut world = NavWorld::new(Arc::new(p.map.clone()), p.state.clone(), 3);
         let roots: Vec<_> = p.tasks.iter().map(|a| a.task.clone()).collect();
         let r = rae::check_world(&domain, &mut world, &roots, p.state.clone(), &Default::default())
             .unwrap_or_else(|e| panic!("{}: {e}", p.name));
@@ -111,7 +111,7 @@ fn the_same_seed_gives_the_same_run() {
         (rb.succeeded, rb.efficiency, rb.retries, rb.commands, rb.rollouts)
     );
     let records = |r: &rae::RunReport<Nav>| {
-        r.roots.iter().map(|x| serde_json::to_string(&x.record).expect("json")).collect::<Vec<_>>()
+        r.roots.iter().map(|x| format!("{:?}", x.record)).collect::<Vec<_>>()
     };
     assert_eq!(records(&a), records(&b));
     // Another seed, another world.
