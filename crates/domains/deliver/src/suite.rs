@@ -1,0 +1,85 @@
+//! The benchmark interface: [`DomainSuite`] checks and runs problem files
+//! for the CLI and the evaluations.
+
+use opmodel::{ActingCost, Seconds, Utility};
+use rae::{Actor, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use suite::{DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+
+use crate::problem::Problem;
+use crate::world::Factory;
+use crate::Deliver;
+
+/// Platform seconds per round of the reference's round-robin loop: a task
+/// of the reference's round `k` is submitted at `(k - 1) * ROUND_SECONDS`.
+/// The reference starts its tasks by rounds (each round advances every
+/// stack by one command), not by time; its acting clock adds one tick per
+/// round, so one second per round keeps the tasks arriving in the same
+/// order, a few commands apart.
+pub const ROUND_SECONDS: f64 = 1.0;
+
+/// The deliver domain as a benchmark.
+pub struct DomainSuite;
+
+/// How a run is set up, from a [`RunSpec`].
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// The actor's settings.
+    pub settings: ActorSettings,
+    /// Whether the world keeps the reference's reseeding quirk.
+    pub reference_world: bool,
+}
+
+impl RunOptions {
+    /// The options a spec gives: its mode and seed, and its rules.
+    pub fn from_spec(spec: &RunSpec) -> RunOptions {
+        let rules = &spec.rules;
+        let mut mode = spec.mode.clone();
+        if let Mode::Plan(s) = &mut mode {
+            s.outcome_keys = rules.outcome_keys;
+            s.depth_cut = rules.depth_cut;
+            s.cost.failure = rules.failure_cost.map(Seconds);
+            s.cost.acting = ActingCost::Model;
+        }
+        let mut settings = ActorSettings { seed: spec.seed, ..ActorSettings::new(mode) };
+        settings.acting_cost = ActingCost::Model;
+        settings.failure_cost = rules.failure_cost.map(Seconds);
+        if !rules.retry_budget {
+            // The reference has no budget: its loops are bounded by its methods.
+            settings.retry = RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() };
+        }
+        RunOptions { settings, reference_world: rules.reference_world }
+    }
+}
+
+/// Run every root task of `domain`'s problem, each submitted at its round,
+/// on its simulated factory.
+pub fn run(domain: &Deliver, options: &RunOptions) -> Result<RunReport<Deliver>, SuiteError> {
+    let world = Factory::new(domain, options.settings.seed, options.reference_world);
+    let start = domain.problem().start.clone();
+    let mut actor = Actor::new(domain, Utility::efficiency(), options.settings.clone(), SimPlatform::new(world), start)
+        .map_err(|e| SuiteError::Run(e.to_string()))?;
+    for (round, task) in domain.roots() {
+        let at = Seconds((round.saturating_sub(1)) as f64 * ROUND_SECONDS);
+        actor.submit_at(task, at).map_err(|e| SuiteError::Run(e.to_string()))?;
+    }
+    actor.run_until_idle().map_err(|e| SuiteError::Run(e.to_string()))?;
+    Ok(actor.into_report())
+}
+
+impl Suite for DomainSuite {
+    fn name(&self) -> DomainName {
+        DomainName::Deliver
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<ProblemSummary, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        Ok(ProblemSummary { name: p.name.clone(), roots: p.tasks.len() })
+    }
+
+    fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let domain = Deliver::new(p);
+        let report = run(&domain, &RunOptions::from_spec(spec))?;
+        Ok(suite::summarise(&report))
+    }
+}
