@@ -63,10 +63,11 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
     let t = &p.durations.counter;
     match command {
         Command::Fail => Step::failed(),
-        Command::Wait => Step { ok: true, redo: false, seconds: t.wait.sample(0.0, chance), reseeds: false },
+        Command::Wait => {
+            Step { ok: true, redo: false, seconds: t.wait.sample(0.0, chance), reseeds: false }
+        }
         Command::AcquireRobot { robot } => {
             let r = s.robot_mut(*robot);
-            r.redo = false;
             if r.busy || r.load.is_some() {
                 return Step::failed();
             }
@@ -75,34 +76,29 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
         }
         Command::FreeRobot { robot } => {
             let r = s.robot_mut(*robot);
-            r.redo = false;
             if r.load.is_some() {
                 return Step::failed();
             }
             r.busy = false;
             Step { ok: true, redo: false, seconds: 0.0, reseeds: false }
         }
-        Command::MoveRobot { robot, from, to, dist } => {
+        Command::MoveRobot { robot, from, to, dist, .. } => {
             let reseeds = t.move_robot.is_function();
             if from == to {
-                s.robot_mut(*robot).redo = false;
                 return Step { ok: true, redo: false, seconds: 0.0, reseeds };
             }
             if s.robot(*robot).at != *from {
-                s.robot_mut(*robot).redo = false;
                 return Step::failed();
             }
             let seconds = t.move_robot.sample(*dist, chance);
             let ok = chance.sense(P_MOVE.0, P_MOVE.1);
-            let r = s.robot_mut(*robot);
             if ok {
-                r.at = *to;
+                s.robot_mut(*robot).at = *to;
             }
-            r.redo = !ok;
+            ask_redo(s, command, !ok);
             Step { ok: true, redo: !ok, seconds, reseeds }
         }
-        Command::Pickup { robot, item } => {
-            s.robot_mut(*robot).redo = false;
+        Command::Pickup { robot, item, .. } => {
             let Some(at) = s.place(*item) else { return Step::failed() };
             let r = *s.robot(*robot);
             if r.load.is_some() || at != Place::At(r.at) {
@@ -118,11 +114,10 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
                 s.set_place(*item, Place::OnRobot(*robot));
                 s.robot_mut(*robot).load = Some(*item);
             }
-            s.robot_mut(*robot).redo = !ok;
+            ask_redo(s, command, !ok);
             Step { ok: true, redo: !ok, seconds, reseeds: t.pickup.is_function() }
         }
-        Command::Putdown { robot, item } => {
-            s.robot_mut(*robot).redo = false;
+        Command::Putdown { robot, item, .. } => {
             if s.robot(*robot).load != Some(*item) {
                 return Step::failed();
             }
@@ -133,11 +128,10 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
                 s.set_place(*item, Place::At(at));
                 s.robot_mut(*robot).load = None;
             }
-            s.robot_mut(*robot).redo = !ok;
+            ask_redo(s, command, !ok);
             Step { ok: true, redo: !ok, seconds, reseeds: t.putdown.is_function() }
         }
-        Command::LoadMachine { order, robot, machine, item } => {
-            s.robot_mut(*robot).redo = false;
+        Command::LoadMachine { order, robot, machine, item, .. } => {
             if s.robot(*robot).at != p.machines[machine.0 as usize].at {
                 return Step::failed();
             }
@@ -153,11 +147,10 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
                 s.set_place(*item, Place::InMachine(*machine));
                 s.machine_mut(*machine).busy = Some(*order);
             }
-            s.robot_mut(*robot).redo = !ok;
+            ask_redo(s, command, !ok);
             Step { ok: true, redo: !ok, seconds, reseeds: t.load_machine.is_function() }
         }
-        Command::Wrap { order, machine, objects } => {
-            s.machine_mut(*machine).redo = false;
+        Command::Wrap { order, machine, objects, .. } => {
             if objects.iter().any(|o| s.object(*o).at != Place::InMachine(*machine)) {
                 return Step::failed();
             }
@@ -177,7 +170,7 @@ pub fn step(p: &Problem, command: &Command, s: &mut State, chance: &mut impl Cha
                 s.packages.push(Package { order: *order, at, weight });
                 s.machine_mut(*machine).busy = None;
             }
-            s.machine_mut(*machine).redo = !ok;
+            ask_redo(s, command, !ok);
             Step { ok: true, redo: !ok, seconds, reseeds: t.wrap.is_function() }
         }
     }
@@ -192,14 +185,14 @@ fn weight(p: &Problem, s: &State, item: Item) -> f64 {
     }
 }
 
-/// Whether `command` ended with its subject asking for a redo, in `s`.
-pub fn wants_redo(command: &Command, s: &State) -> bool {
-    match command {
-        Command::MoveRobot { robot, .. }
-        | Command::Pickup { robot, .. }
-        | Command::Putdown { robot, .. }
-        | Command::LoadMachine { robot, .. } => s.robot(*robot).redo,
-        Command::Wrap { machine, .. } => s.machine(*machine).redo,
-        Command::Fail | Command::Wait | Command::AcquireRobot { .. } | Command::FreeRobot { .. } => false,
+/// Note that `command`'s try must be done again (if `redo`).
+fn ask_redo(s: &mut State, command: &Command, redo: bool) {
+    if let (true, Some(id)) = (redo, command.redo_id()) {
+        s.redo.push(id);
     }
+}
+
+/// Whether try `command` asked to be done again, in `s`.
+pub fn wants_redo(command: &Command, s: &State) -> bool {
+    command.redo_id().is_some_and(|id| s.redo.contains(&id))
 }

@@ -93,7 +93,12 @@ impl Deliver {
             free: t.free_robot.reference_cost(0.0),
             wait: t.wait.reference_cost(0.0),
         };
-        Deliver { methods: methods::methods(&problem), machine_at: problem.machine_locations(), costs, problem }
+        Deliver {
+            methods: methods::methods(&problem),
+            machine_at: problem.machine_locations(),
+            costs,
+            problem,
+        }
     }
 
     /// The problem.
@@ -103,7 +108,11 @@ impl Deliver {
 
     /// The root tasks with their arrival rounds.
     pub fn roots(&self) -> Vec<(u32, Task)> {
-        self.problem.tasks.iter().map(|a| (a.round, Task::OrderStart { order: a.order.clone() })).collect()
+        self.problem
+            .tasks
+            .iter()
+            .map(|a| (a.round, Task::OrderStart { order: a.order.clone() }))
+            .collect()
     }
 
     /// The reference's heuristic `Heuristic2` for an order: 100 over one
@@ -140,7 +149,8 @@ impl Domain for Deliver {
     /// The reference's command functions, with the planner's generator.
     fn model(&self, c: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
         let st = step(&self.problem, c, s, rng);
-        let sampled = if st.ok { Sampled::success(st.seconds) } else { Sampled::failure(st.seconds) };
+        let sampled =
+            if st.ok { Sampled::success(st.seconds) } else { Sampled::failure(st.seconds) };
         sampled.labelled(st.label())
     }
 
@@ -153,6 +163,11 @@ impl Domain for Deliver {
                 Some(k) => *k = p,
                 None => s.packages.push(p),
             },
+            Observation::Redo(id) => {
+                if !s.redo.contains(&id) {
+                    s.redo.push(id);
+                }
+            }
         }
     }
 
@@ -166,7 +181,9 @@ impl Domain for Deliver {
             Command::Pickup { .. } => k.pickup,
             Command::Putdown { .. } => k.putdown,
             Command::LoadMachine { .. } => k.load,
-            Command::MoveRobot { dist, .. } => k.move_base + if k.move_plus_dist { *dist } else { 0.0 },
+            Command::MoveRobot { dist, .. } => {
+                k.move_base + if k.move_plus_dist { *dist } else { 0.0 }
+            }
             Command::AcquireRobot { .. } => k.acquire,
             Command::FreeRobot { .. } => k.free,
             Command::Wait => k.wait,
@@ -177,7 +194,9 @@ impl Domain for Deliver {
     /// planner evaluates the heuristic of the root task at every cut).
     fn heuristic(&self, root: &Task, _task: &Task, s: &State) -> f64 {
         match root {
-            Task::OrderStart { order } | Task::Order { order, .. } => self.order_heuristic(order, s),
+            Task::OrderStart { order } | Task::Order { order, .. } => {
+                self.order_heuristic(order, s)
+            }
             _ => 0.0,
         }
     }

@@ -22,7 +22,10 @@ use opmodel::{Context, Fail, Method, Outcome};
 use crate::commands::wants_redo;
 use crate::mt::PyRandom;
 use crate::problem::Problem;
-use crate::types::{ClassId, Command, Item, MachineId, ObjId, OrderId, PalletId, Params, Place, RobotId, State, Task};
+use crate::types::{
+    ClassId, Command, Item, MachineId, ObjId, OrderId, PalletId, Params, Place, RedoId, RobotId,
+    State, Task,
+};
 use crate::Deliver;
 
 /// Tries of a command that keeps asking for a redo (the reference's `Redoer`).
@@ -44,7 +47,10 @@ pub(crate) fn methods(problem: &Arc<Problem>) -> Vec<Method<Deliver>> {
             let machines = p1.machines.len() as u16;
             let lists = shuffled(focus, machines as usize, 0);
             for (m, list) in lists.into_iter().enumerate() {
-                out.extend(list.into_iter().map(|objects| Params::Direct { machine: MachineId(m as u16), objects }));
+                out.extend(
+                    list.into_iter()
+                        .map(|objects| Params::Direct { machine: MachineId(m as u16), objects }),
+                );
             }
         }),
         Method::new("order_via_pallet", is_order, order_via_pallet).params(move |t, _, out| {
@@ -62,11 +68,20 @@ pub(crate) fn methods(problem: &Arc<Problem>) -> Vec<Method<Deliver>> {
                 }
             }
         }),
-        Method::new("pickup_and_load", |t| matches!(t, Task::PickupAndLoad { .. }), pickup_and_load)
+        Method::new(
+            "pickup_and_load",
+            |t| matches!(t, Task::PickupAndLoad { .. }),
+            pickup_and_load,
+        )
+        .params(each_robot),
+        Method::new(
+            "unload_and_deliver",
+            |t| matches!(t, Task::UnloadAndDeliver { .. }),
+            unload_and_deliver,
+        )
+        .params(each_robot),
+        Method::new("move_to_pallet", |t| matches!(t, Task::MoveToPallet { .. }), move_to_pallet)
             .params(each_robot),
-        Method::new("unload_and_deliver", |t| matches!(t, Task::UnloadAndDeliver { .. }), unload_and_deliver)
-            .params(each_robot),
-        Method::new("move_to_pallet", |t| matches!(t, Task::MoveToPallet { .. }), move_to_pallet).params(each_robot),
         Method::new("redoer", |t| matches!(t, Task::Redo(_)), redoer),
     ]
 }
@@ -139,7 +154,11 @@ fn order_start(cx: &mut dyn Context<Deliver>, t: &Task, _: &Params) -> Outcome {
 }
 
 /// The checks and reservations both order methods start with.
-fn reserve(cx: &mut dyn Context<Deliver>, order: &[ClassId], objects: &[ObjId]) -> Result<(), Fail> {
+fn reserve(
+    cx: &mut dyn Context<Deliver>,
+    order: &[ClassId],
+    objects: &[ObjId],
+) -> Result<(), Fail> {
     if order.len() != objects.len() {
         return fail(cx);
     }
@@ -160,11 +179,21 @@ fn new_order(cx: &mut dyn Context<Deliver>) -> OrderId {
 }
 
 /// Load the objects into the machine, wrap them, ship the package.
-fn load_wrap_ship(cx: &mut dyn Context<Deliver>, id: OrderId, machine: MachineId, objects: &[ObjId]) -> Outcome {
+fn load_wrap_ship(
+    cx: &mut dyn Context<Deliver>,
+    id: OrderId,
+    machine: MachineId,
+    objects: &[ObjId],
+) -> Outcome {
     for o in objects {
         cx.task(Task::PickupAndLoad { order: id, object: *o, machine })?;
     }
-    cx.task(Task::Redo(Command::Wrap { order: id, machine, objects: objects.to_vec() }))?;
+    cx.task(Task::Redo(Command::Wrap {
+        id: RedoId(0),
+        order: id,
+        machine,
+        objects: objects.to_vec(),
+    }))?;
     cx.task(Task::UnloadAndDeliver { machine, package: id })
 }
 
@@ -221,7 +250,7 @@ fn drive(cx: &mut dyn Context<Deliver>, r: RobotId, to: crate::Loc) -> Outcome {
     let Some(dist) = cx.domain().problem().map.distance(from, to) else {
         return Err(Fail::because("no ground path"));
     };
-    redo(cx, Command::MoveRobot { robot: r, from, to, dist })
+    redo(cx, Command::MoveRobot { id: RedoId(0), robot: r, from, to, dist })
 }
 
 fn robot_of(p: &Params) -> Result<RobotId, Fail> {
@@ -240,15 +269,15 @@ fn pickup_and_load(cx: &mut dyn Context<Deliver>, t: &Task, p: &Params) -> Outco
     redo(cx, Command::AcquireRobot { robot: r })?;
     let item = Item::Object(object);
     if let Place::OnRobot(holder) = cx.state().object(object).at {
-        redo(cx, Command::Putdown { robot: holder, item })?;
+        redo(cx, Command::Putdown { id: RedoId(0), robot: holder, item })?;
     }
     let at = floor(cx, item)?;
     drive(cx, r, at)?;
-    redo(cx, Command::Pickup { robot: r, item })?;
+    redo(cx, Command::Pickup { id: RedoId(0), robot: r, item })?;
     let m_at = cx.domain().problem().machines[machine.0 as usize].at;
     drive(cx, r, m_at)?;
     wait_while(cx, |s| s.machine(machine).busy.is_some_and(|b| b != order))?;
-    redo(cx, Command::LoadMachine { order, robot: r, machine, item })?;
+    redo(cx, Command::LoadMachine { id: RedoId(0), order, robot: r, machine, item })?;
     redo(cx, Command::FreeRobot { robot: r })
 }
 
@@ -262,10 +291,10 @@ fn unload_and_deliver(cx: &mut dyn Context<Deliver>, t: &Task, p: &Params) -> Ou
     let m_at = cx.domain().problem().machines[machine.0 as usize].at;
     drive(cx, r, m_at)?;
     let item = Item::Package(package);
-    redo(cx, Command::Pickup { robot: r, item })?;
+    redo(cx, Command::Pickup { id: RedoId(0), robot: r, item })?;
     let doc = cx.domain().problem().shipping_doc;
     drive(cx, r, doc)?;
-    redo(cx, Command::Putdown { robot: r, item })?;
+    redo(cx, Command::Putdown { id: RedoId(0), robot: r, item })?;
     redo(cx, Command::FreeRobot { robot: r })
 }
 
@@ -279,20 +308,26 @@ fn move_to_pallet(cx: &mut dyn Context<Deliver>, t: &Task, p: &Params) -> Outcom
     let item = Item::Object(object);
     let at = floor(cx, item)?;
     drive(cx, r, at)?;
-    redo(cx, Command::Pickup { robot: r, item })?;
+    redo(cx, Command::Pickup { id: RedoId(0), robot: r, item })?;
     let Some(p_at) = cx.domain().problem().pallets[pallet.0 as usize].at else {
         return Err(Fail::because("the pallet has no location"));
     };
     drive(cx, r, p_at)?;
-    redo(cx, Command::Putdown { robot: r, item })?;
+    redo(cx, Command::Putdown { id: RedoId(0), robot: r, item })?;
     redo(cx, Command::FreeRobot { robot: r })
 }
 
 fn redoer(cx: &mut dyn Context<Deliver>, t: &Task, _: &Params) -> Outcome {
     let Task::Redo(c) = t else { return Err(Fail::because("not a redo")) };
     for _ in 0..REDO_TRIES {
+        let id = RedoId(cx.state().next_redo);
+        cx.state_mut().next_redo += 1;
+        let c = c.with_id(id);
         cx.command(c.clone())?;
-        if !wants_redo(c, cx.state()) {
+        let again = wants_redo(&c, cx.state());
+        // The reference pops the flag as it reads it.
+        cx.state_mut().redo.retain(|r| *r != id);
+        if !again {
             return Ok(());
         }
     }

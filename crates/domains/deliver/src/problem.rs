@@ -150,7 +150,11 @@ impl Duration {
                 mean.is_finite() && finite(sd) && min.is_none_or(finite)
             }
             Duration::Beta { .. } | Duration::Uniform { .. } => {
-                return Err(invalid(origin, field, "this command's duration must be fixed, plus_distance or normal"));
+                return Err(invalid(
+                    origin,
+                    field,
+                    "this command's duration must be fixed, plus_distance or normal",
+                ));
             }
         };
         if ok {
@@ -423,7 +427,11 @@ impl Problem {
         let f: ProblemFile = toml::from_str(text)
             .map_err(|e| ProblemError::Parse { origin: origin.into(), message: e.to_string() })?;
         if f.domain != "deliver" {
-            return Err(invalid(origin, "domain", format!("expected \"deliver\", got {:?}", f.domain)));
+            return Err(invalid(
+                origin,
+                "domain",
+                format!("expected \"deliver\", got {:?}", f.domain),
+            ));
         }
         let map = build_map(&f.map, origin)?;
         let loc = |l: u32, field: &str| -> Result<Loc, ProblemError> {
@@ -448,11 +456,15 @@ impl Problem {
         for (i, r) in f.robot.iter().enumerate() {
             unique(&r.name, format!("robot[{i}].name"))?;
             if !weight_ok(r.capacity) {
-                return Err(invalid(origin, &format!("robot[{i}].capacity"), "must be finite and not negative"));
+                return Err(invalid(
+                    origin,
+                    &format!("robot[{i}].capacity"),
+                    "must be finite and not negative",
+                ));
             }
             let at = loc(r.at, &format!("robot[{i}].at"))?;
             robots.push(RobotSpec { name: r.name.clone(), capacity: r.capacity });
-            robot_states.push(Robot { at, load: None, busy: r.busy, redo: false });
+            robot_states.push(Robot { at, load: None, busy: r.busy });
         }
         let mut machines = Vec::new();
         let mut machine_states = Vec::new();
@@ -460,7 +472,7 @@ impl Problem {
             unique(&m.name, format!("machine[{i}].name"))?;
             let at = loc(m.at, &format!("machine[{i}].at"))?;
             machines.push(MachineSpec { name: m.name.clone(), at });
-            machine_states.push(Machine { busy: None, uses: m.uses, redo: false });
+            machine_states.push(Machine { busy: None, uses: m.uses });
         }
         let mut pallets = Vec::new();
         for (i, p) in f.pallet.iter().enumerate() {
@@ -476,7 +488,11 @@ impl Problem {
         for (i, o) in f.object.iter().enumerate() {
             unique(&o.name, format!("object[{i}].name"))?;
             if !weight_ok(o.weight) {
-                return Err(invalid(origin, &format!("object[{i}].weight"), "must be finite and not negative"));
+                return Err(invalid(
+                    origin,
+                    &format!("object[{i}].weight"),
+                    "must be finite and not negative",
+                ));
             }
             let at = loc(o.at, &format!("object[{i}].at"))?;
             objects.push(ObjectSpec { name: o.name.clone(), weight: o.weight });
@@ -492,7 +508,11 @@ impl Problem {
         let mut classes: Vec<ClassSpec> = Vec::new();
         for (i, c) in f.class.iter().enumerate() {
             if classes.iter().any(|k| k.name == c.name) {
-                return Err(invalid(origin, &format!("class[{i}].name"), format!("the class {:?} is given twice", c.name)));
+                return Err(invalid(
+                    origin,
+                    &format!("class[{i}].name"),
+                    format!("the class {:?} is given twice", c.name),
+                ));
             }
             let objs = c
                 .objects
@@ -509,23 +529,37 @@ impl Problem {
                 return Err(invalid(origin, &format!("task[{i}].round"), "rounds count from 1"));
             }
             if t.order.is_empty() {
-                return Err(invalid(origin, &format!("task[{i}].order"), "an order names at least one class"));
+                return Err(invalid(
+                    origin,
+                    &format!("task[{i}].order"),
+                    "an order names at least one class",
+                ));
             }
             let order = t
                 .order
                 .iter()
                 .enumerate()
                 .map(|(j, c)| {
-                    classes.iter().position(|k| &k.name == c).map(|x| ClassId(x as u16)).ok_or_else(|| {
-                        invalid(origin, &format!("task[{i}].order[{j}]"), format!("no class is called {c:?}"))
-                    })
+                    classes.iter().position(|k| &k.name == c).map(|x| ClassId(x as u16)).ok_or_else(
+                        || {
+                            invalid(
+                                origin,
+                                &format!("task[{i}].order[{j}]"),
+                                format!("no class is called {c:?}"),
+                            )
+                        },
+                    )
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             tasks.push(Arrival { round: t.round, order });
         }
         tasks.sort_by_key(|t| t.round);
         let too_many = |n: usize| n > u16::MAX as usize;
-        if too_many(robots.len()) || too_many(machines.len()) || too_many(pallets.len()) || too_many(objects.len()) {
+        if too_many(robots.len())
+            || too_many(machines.len())
+            || too_many(pallets.len())
+            || too_many(objects.len())
+        {
             return Err(invalid(origin, "robot", "at most 65535 of each kind"));
         }
         Ok(Problem {
@@ -546,6 +580,8 @@ impl Problem {
                 objects: object_states,
                 packages: Vec::new(),
                 next_order: 0,
+                next_redo: 1,
+                redo: Vec::new(),
             },
         })
     }
@@ -563,13 +599,21 @@ fn build_map(m: &MapFile, origin: &str) -> Result<FloorMap, ProblemError> {
     let mut index = BTreeMap::new();
     for (i, &l) in m.locations.iter().enumerate() {
         if index.insert(Loc(l), i).is_some() {
-            return Err(invalid(origin, &format!("map.locations[{i}]"), format!("location {l} is listed twice")));
+            return Err(invalid(
+                origin,
+                &format!("map.locations[{i}]"),
+                format!("location {l} is listed twice"),
+            ));
         }
     }
     let mut roads = BTreeMap::new();
     for (i, r) in m.road.iter().enumerate() {
         if !(r.length.is_finite() && r.length >= 0.0) {
-            return Err(invalid(origin, &format!("map.road[{i}].length"), "must be finite and not negative"));
+            return Err(invalid(
+                origin,
+                &format!("map.road[{i}].length"),
+                "must be finite and not negative",
+            ));
         }
         let (a, b) = (r.between[0].min(r.between[1]), r.between[0].max(r.between[1]));
         roads.insert((a, b), r.length);
@@ -578,7 +622,11 @@ fn build_map(m: &MapFile, origin: &str) -> Result<FloorMap, ProblemError> {
     let mut adj: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
     for (i, a) in m.adjacent.iter().enumerate() {
         let Some(&from) = index.get(&Loc(a.from)) else {
-            return Err(invalid(origin, &format!("map.adjacent[{i}].from"), format!("location {} is not on the map", a.from)));
+            return Err(invalid(
+                origin,
+                &format!("map.adjacent[{i}].from"),
+                format!("location {} is not on the map", a.from),
+            ));
         };
         for (j, &t) in a.to.iter().enumerate() {
             let field = format!("map.adjacent[{i}].to[{j}]");
@@ -586,7 +634,11 @@ fn build_map(m: &MapFile, origin: &str) -> Result<FloorMap, ProblemError> {
                 return Err(invalid(origin, &field, format!("location {t} is not on the map")));
             };
             let Some(&len) = roads.get(&(a.from.min(t), a.from.max(t))) else {
-                return Err(invalid(origin, &field, format!("no map.road between {} and {t}", a.from)));
+                return Err(invalid(
+                    origin,
+                    &field,
+                    format!("no map.road between {} and {t}", a.from),
+                ));
             };
             adj[from].push((to, len));
         }
@@ -705,7 +757,10 @@ order = ["type1"]
         let bad = SMALL.replace("uses = 1", "uses = 1\ncolour = 3");
         let e = Problem::parse(&bad, "small.toml").unwrap_err().to_string();
         assert!(e.starts_with("small.toml: ") && e.contains("colour"), "{e}");
-        let bad = SMALL.replace("wrap = { kind = \"normal\", mean = 5.0, sd = 0.5, min = 1.0 }\npickup", "wrap = { kind = \"beta\", a = 2.0, b = 2.0 }\npickup");
+        let bad = SMALL.replace(
+            "wrap = { kind = \"normal\", mean = 5.0, sd = 0.5, min = 1.0 }\npickup",
+            "wrap = { kind = \"beta\", a = 2.0, b = 2.0 }\npickup",
+        );
         let e = Problem::parse(&bad, "small.toml").unwrap_err().to_string();
         assert!(e.contains("durations.counter.wrap"), "{e}");
     }

@@ -45,7 +45,12 @@ impl RunOptions {
         settings.failure_cost = rules.failure_cost.map(Seconds);
         if !rules.retry_budget {
             // The reference has no budget: its loops are bounded by its methods.
-            settings.retry = RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() };
+            settings.retry = RetryPolicy {
+                per_kind: u32::MAX,
+                per_root: u32::MAX,
+                free: u32::MAX,
+                ..RetryPolicy::default()
+            };
         }
         RunOptions { settings, reference_world: rules.reference_world }
     }
@@ -56,8 +61,14 @@ impl RunOptions {
 pub fn run(domain: &Deliver, options: &RunOptions) -> Result<RunReport<Deliver>, SuiteError> {
     let world = Factory::new(domain, options.settings.seed, options.reference_world);
     let start = domain.problem().start.clone();
-    let mut actor = Actor::new(domain, Utility::efficiency(), options.settings.clone(), SimPlatform::new(world), start)
-        .map_err(|e| SuiteError::Run(e.to_string()))?;
+    let mut actor = Actor::new(
+        domain,
+        Utility::efficiency(),
+        options.settings.clone(),
+        SimPlatform::new(world),
+        start,
+    )
+    .map_err(|e| SuiteError::Run(e.to_string()))?;
     for (round, task) in domain.roots() {
         let at = Seconds((round.saturating_sub(1)) as f64 * ROUND_SECONDS);
         actor.submit_at(task, at).map_err(|e| SuiteError::Run(e.to_string()))?;

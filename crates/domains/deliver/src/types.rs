@@ -26,6 +26,12 @@ pub struct ClassId(pub u16);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct OrderId(pub u32);
 
+/// One try of a command through its redoer (the reference's `redoId`):
+/// the world says by it whether that try must be done again. Commands in a
+/// [`Task::Redo`] carry 0; the redoer numbers each try afresh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct RedoId(pub u32);
+
 /// Something a robot can carry: an object, or the package of an order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Item {
@@ -55,9 +61,6 @@ pub struct Robot {
     pub load: Option<Item>,
     /// Acquired by a task (the reference's `busy`).
     pub busy: bool,
-    /// Its last command failed internally and should be done again (the
-    /// reference's `shouldRedo` of that command).
-    pub redo: bool,
 }
 
 /// A machine's state variables.
@@ -68,8 +71,6 @@ pub struct Machine {
     /// Packages wrapped so far, failed tries included (`numUses`): a wrap
     /// jams with probability 1 - exp(-uses / 100).
     pub uses: u32,
-    /// Its last wrap jammed and should be done again.
-    pub redo: bool,
 }
 
 /// An object's state variables.
@@ -107,6 +108,11 @@ pub struct State {
     pub packages: Vec<Package>,
     /// The next order id (the reference's `var1['redoId']` counter).
     pub next_order: u32,
+    /// The next redo id.
+    pub next_redo: u32,
+    /// Tries that failed internally and must be done again, until their
+    /// redoer reads them (the reference's `shouldRedo`, popped when read).
+    pub redo: Vec<RedoId>,
 }
 
 impl State {
@@ -209,13 +215,15 @@ pub enum Task {
     Redo(Command),
 }
 
-/// Commands (the reference's, with its argument lists less the redo id).
+/// Commands (the reference's, with its argument lists).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Command {
     /// Fail at once (the reference's `fail`).
     Fail,
     /// Wrap `objects`, loaded into `machine` for `order`, into a package.
     Wrap {
+        /// The try (see [`RedoId`]).
+        id: RedoId,
         /// The order.
         order: OrderId,
         /// The machine.
@@ -225,6 +233,8 @@ pub enum Command {
     },
     /// Pick `item` up.
     Pickup {
+        /// The try (see [`RedoId`]).
+        id: RedoId,
         /// The robot.
         robot: RobotId,
         /// The item.
@@ -237,6 +247,8 @@ pub enum Command {
     },
     /// Load the carried `item` into `machine` for `order`.
     LoadMachine {
+        /// The try (see [`RedoId`]).
+        id: RedoId,
         /// The order.
         order: OrderId,
         /// The robot.
@@ -248,6 +260,8 @@ pub enum Command {
     },
     /// Drive `robot` from `from` to `to`, `dist` long.
     MoveRobot {
+        /// The try (see [`RedoId`]).
+        id: RedoId,
         /// The robot.
         robot: RobotId,
         /// Where it should be.
@@ -264,6 +278,8 @@ pub enum Command {
     },
     /// Put the carried `item` down where the robot is.
     Putdown {
+        /// The try (see [`RedoId`]).
+        id: RedoId,
         /// The robot.
         robot: RobotId,
         /// The item.
@@ -310,4 +326,40 @@ pub enum Observation {
     Object(ObjId, Place),
     /// A package (new, or moved).
     Package(Package),
+    /// This try failed internally: do it again.
+    Redo(RedoId),
+}
+
+impl Command {
+    /// The same command as try `id` (commands without tries are unchanged).
+    pub fn with_id(&self, id: RedoId) -> Command {
+        let mut c = self.clone();
+        match &mut c {
+            Command::Wrap { id: i, .. }
+            | Command::Pickup { id: i, .. }
+            | Command::LoadMachine { id: i, .. }
+            | Command::MoveRobot { id: i, .. }
+            | Command::Putdown { id: i, .. } => *i = id,
+            Command::Fail
+            | Command::AcquireRobot { .. }
+            | Command::FreeRobot { .. }
+            | Command::Wait => {}
+        }
+        c
+    }
+
+    /// Its try, if it can fail internally.
+    pub fn redo_id(&self) -> Option<RedoId> {
+        match self {
+            Command::Wrap { id, .. }
+            | Command::Pickup { id, .. }
+            | Command::LoadMachine { id, .. }
+            | Command::MoveRobot { id, .. }
+            | Command::Putdown { id, .. } => Some(*id),
+            Command::Fail
+            | Command::AcquireRobot { .. }
+            | Command::FreeRobot { .. }
+            | Command::Wait => None,
+        }
+    }
 }

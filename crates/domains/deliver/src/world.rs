@@ -11,6 +11,14 @@
 //! `GetUtility`, then `GetEfficiency`), so from then on the draws follow
 //! from the sequence of commands alone. Under ours it is this project's
 //! `opmodel::Rng`, never reseeded.
+//!
+//! Time: the reference schedules its stacks by rounds, one step of each
+//! stack per round (a command, or a method call), and a task arrives at a
+//! round; its clock does not order anything. Under our rules a command
+//! takes its `COUNTER` draw; under the reference's it takes the rounds it
+//! stands for there (`reference_rounds`, [`ROUND_SECONDS`] each), so that
+//! waits for a busy robot last as many of the other stacks' steps as in
+//! the reference. Neither changes the booked cost (the crate doc).
 
 use std::sync::Arc;
 
@@ -21,7 +29,7 @@ use crate::commands::{step, Step};
 use crate::mt::NumpyLegacy;
 use crate::problem::{Chance, Duration, Problem};
 use crate::types::{Command, MachineId, ObjId, Observation, RobotId, State};
-use crate::Deliver;
+use crate::{Deliver, ROUND_SECONDS};
 
 /// The stream index of the world's generator under our rules (apart from
 /// the actor's and the planner's streams of the same seed).
@@ -47,6 +55,19 @@ impl Chance for Source {
     }
 }
 
+/// How many rounds of the reference's round-robin loop a command stands
+/// for: every command dispatch yields once, and so does every method call
+/// (`CallMethod_OperationalModel`); a command through its redoer is the
+/// redoer's call and the command, an `acquireRobot` also its task method's
+/// call, `wait` and `fail` are called directly.
+fn reference_rounds(c: &Command) -> f64 {
+    match c {
+        Command::Wait | Command::Fail => 1.0,
+        Command::AcquireRobot { .. } => 3.0,
+        _ => 2.0,
+    }
+}
+
 /// The truth of one run.
 pub struct Factory {
     problem: Arc<Problem>,
@@ -54,6 +75,8 @@ pub struct Factory {
     pub truth: State,
     source: Source,
     running: Vec<(CommandId, Step)>,
+    /// Commands take the reference's rounds, not their durations.
+    rounds: bool,
     /// Commands executed, in order, with how they ended.
     pub log: Vec<(Command, Step)>,
 }
@@ -74,6 +97,7 @@ impl Factory {
             truth: domain.problem().start.clone(),
             source,
             running: Vec::new(),
+            rounds: reference,
             log: Vec::new(),
         }
     }
@@ -98,6 +122,8 @@ impl Factory {
 impl World<Deliver> for Factory {
     fn start(&mut self, id: CommandId, command: &Command, _now: Seconds) -> Option<Seconds> {
         let out = step(&self.problem, command, &mut self.truth, &mut self.source);
+        // The truth keeps no redo list: the report says it (`finish`).
+        self.truth.redo.clear();
         if out.reseeds {
             if let Source::Numpy(_) = self.source {
                 // Booking the cost: seed(5000), call the function; twice.
@@ -111,10 +137,20 @@ impl World<Deliver> for Factory {
         }
         self.log.push((command.clone(), out));
         self.running.push((id, out));
-        Some(Seconds(out.seconds))
+        Some(Seconds(if self.rounds {
+            reference_rounds(command) * ROUND_SECONDS
+        } else {
+            out.seconds
+        }))
     }
 
-    fn finish(&mut self, id: CommandId, _command: &Command, _started: Seconds, _now: Seconds) -> Report<Deliver> {
+    fn finish(
+        &mut self,
+        id: CommandId,
+        command: &Command,
+        _started: Seconds,
+        _now: Seconds,
+    ) -> Report<Deliver> {
         let Some(i) = self.running.iter().position(|r| r.0 == id) else {
             return Report { ok: false, observations: Vec::new() };
         };
@@ -122,11 +158,25 @@ impl World<Deliver> for Factory {
         // Everything the reference's shared state holds that commands
         // change: robots, machines, objects' places, packages.
         let t = &self.truth;
-        let mut obs: Vec<Observation> =
-            t.robots.iter().enumerate().map(|(r, x)| Observation::Robot(RobotId(r as u16), *x)).collect();
-        obs.extend(t.machines.iter().enumerate().map(|(m, x)| Observation::Machine(MachineId(m as u16), *x)));
-        obs.extend(t.objects.iter().enumerate().map(|(o, x)| Observation::Object(ObjId(o as u16), x.at)));
+        let mut obs: Vec<Observation> = t
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(r, x)| Observation::Robot(RobotId(r as u16), *x))
+            .collect();
+        obs.extend(
+            t.machines
+                .iter()
+                .enumerate()
+                .map(|(m, x)| Observation::Machine(MachineId(m as u16), *x)),
+        );
+        obs.extend(
+            t.objects.iter().enumerate().map(|(o, x)| Observation::Object(ObjId(o as u16), x.at)),
+        );
         obs.extend(t.packages.iter().map(|p| Observation::Package(*p)));
+        if let (true, Some(id)) = (out.redo, command.redo_id()) {
+            obs.push(Observation::Redo(id));
+        }
         Report { ok: out.ok, observations: obs }
     }
 }

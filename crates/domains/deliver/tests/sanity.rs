@@ -28,6 +28,43 @@ fn first_instance_figures() {
                 n += 1.0;
             }
         }
-        println!("{label}: mean success ratio {:.3}, mean efficiency {:.5} over {n} runs", sr / n, eff / n);
+        println!(
+            "{label}: mean success ratio {:.3}, mean efficiency {:.5} over {n} runs",
+            sr / n,
+            eff / n
+        );
     }
+}
+
+/// The commands of one run, to see how it went (`DELIVER_PROBLEMS` names
+/// one problem, `DELIVER_SEED` the seed, `DELIVER_REFERENCE=1` its rules).
+#[test]
+#[ignore = "prints a trace; run by hand"]
+fn trace() {
+    let name = std::env::var("DELIVER_PROBLEMS").unwrap_or_else(|_| "auto/problem12".into());
+    let seed: u64 = std::env::var("DELIVER_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let rules =
+        if std::env::var("DELIVER_REFERENCE").is_ok() { Rules::reference() } else { Rules::ours() };
+    let d = common::domain(&name);
+    let mode = match std::env::var("DELIVER_MODE").as_deref() {
+        Ok("plan") => common::plan(100),
+        _ => rae::Mode::First,
+    };
+    let spec = suite::RunSpec { mode, seed, rules };
+    let report =
+        domain_deliver::run(&d, &domain_deliver::RunOptions::from_spec(&spec)).expect("a run");
+    for c in &report.commands {
+        println!(
+            "root {} at {:.1}-{:?}: {:?} ok {:?}",
+            c.root,
+            c.dispatched.0,
+            c.ended.map(|e| e.0),
+            c.command,
+            c.ok
+        );
+    }
+    for r in &report.roots {
+        println!("root {:?}: {:?}", r.record.root, r.outcome);
+    }
+    println!("problems: {:?}", report.problems);
 }

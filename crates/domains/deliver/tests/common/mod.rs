@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use domain_deliver::{Deliver, Problem};
-use suite::{RunResult, RunSpec, Rules, Suite};
+use suite::{Rules, RunResult, RunSpec, Suite};
 
 /// The converted problems' folder.
 pub fn problems_dir() -> PathBuf {
@@ -46,7 +46,9 @@ pub fn domain(name: &str) -> Deliver {
 /// Run a problem through the suite.
 pub fn run(name: &str, mode: rae::Mode, seed: u64, rules: Rules) -> RunResult {
     let spec = RunSpec { mode, seed, rules };
-    domain_deliver::DomainSuite.run(&text(name), name, &spec).unwrap_or_else(|e| panic!("{name}: {e}"))
+    domain_deliver::DomainSuite
+        .run(&text(name), name, &spec)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// UPOM with `rollouts` rollouts, the reference's depth and exploration.
