@@ -30,6 +30,12 @@ const SAMPLE: [&str; 12] = [
     "auto/problem88",
 ];
 
+/// Efficiency (the utility both maximise) is what UPOM must raise. Its
+/// success ratio is not asserted: under our rules it is lower (0.90 against
+/// 0.96 on this sample), since the planner plans one root task and does not
+/// simulate the others: in auto/problem12 it sends the only robot to the
+/// machine beside the dock (more efficient for its order), the robot stays
+/// busy longer, and the second order's five waits for it run out.
 #[test]
 fn upom_at_100_rollouts_beats_the_first_instance_on_efficiency() {
     for (label, rules) in [("ours", Rules::ours()), ("reference", Rules::reference())] {
