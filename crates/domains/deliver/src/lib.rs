@@ -25,7 +25,7 @@
 //! the reference (`Rules::failure_cost`); the `fail` command books 20 always.
 //!
 //! Files: `types.rs` the vocabulary and state, `problem.rs` the format and
-//! its checks, `commands.rs` what commands do (model and world share it),
+//! its checks (`map.rs` the floor plan, `durations.rs` the duration tables), `commands.rs` what commands do (model and world share it),
 //! `methods.rs` the methods, `world.rs` the simulated factory, `suite.rs`
 //! the benchmark interface, `mt.rs` the reference's random generators.
 //!
@@ -33,6 +33,8 @@
 //! scripts: it gives the engine a domain and the suite a [`DomainSuite`].
 
 mod commands;
+mod durations;
+mod map;
 mod methods;
 mod mt;
 pub mod problem;

@@ -6,12 +6,12 @@
 //! length, the durations the domain draws are of kinds it can draw. An
 //! error names the file and the field (`robot[2].at`).
 
-use std::collections::BTreeMap;
-
 use serde::Deserialize;
 use thiserror::Error;
 
-use crate::mt::NumpyLegacy;
+pub use crate::durations::{Chance, Duration, DurationTable, Durations};
+pub use crate::map::FloorMap;
+use crate::map::{build_map, MapFile};
 use crate::types::{ClassId, Loc, Machine, ObjId, Object, Place, Robot, State};
 
 /// What is wrong with a problem file.
@@ -35,213 +35,6 @@ pub enum ProblemError {
         /// What is wrong.
         message: String,
     },
-}
-
-/// How long a command takes, as the reference's `DURATION` tables say.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Duration {
-    /// A fixed number of seconds.
-    Fixed {
-        /// Seconds.
-        seconds: f64,
-    },
-    /// `seconds + dist` (the reference's `1 + dist` for a move).
-    PlusDistance {
-        /// Seconds added to the distance.
-        seconds: f64,
-    },
-    /// `max(min, normal(mean, sd))`.
-    Normal {
-        /// Mean.
-        mean: f64,
-        /// Standard deviation.
-        sd: f64,
-        /// Lower clip, if any.
-        min: Option<f64>,
-    },
-    /// `max(min, beta(a, b))` (only the unused `lookupDB` has one).
-    Beta {
-        /// Shape a.
-        a: f64,
-        /// Shape b.
-        b: f64,
-        /// Lower clip, if any.
-        min: Option<f64>,
-    },
-    /// `max(min, uniform(low, high))`.
-    Uniform {
-        /// Low end.
-        low: f64,
-        /// High end.
-        high: f64,
-        /// Lower clip, if any.
-        min: Option<f64>,
-    },
-}
-
-/// Where the draws of [`Duration::sample`] and of the commands' outcomes come from.
-pub trait Chance {
-    /// A normal draw.
-    fn normal(&mut self, mean: f64, sd: f64) -> f64;
-    /// The reference's `Sense`: true (success) with probability `p_ok / (p_ok + p_fail)`.
-    fn sense(&mut self, p_ok: f64, p_fail: f64) -> bool;
-}
-
-impl Chance for opmodel::Rng {
-    fn normal(&mut self, mean: f64, sd: f64) -> f64 {
-        opmodel::Rng::normal(self, mean, sd)
-    }
-    fn sense(&mut self, p_ok: f64, p_fail: f64) -> bool {
-        self.chance(p_ok / (p_ok + p_fail))
-    }
-}
-
-impl Chance for NumpyLegacy {
-    fn normal(&mut self, mean: f64, sd: f64) -> f64 {
-        NumpyLegacy::normal(self, mean, sd)
-    }
-    fn sense(&mut self, p_ok: f64, p_fail: f64) -> bool {
-        NumpyLegacy::sense(self, p_ok, p_fail)
-    }
-}
-
-impl Duration {
-    /// A draw of it, for a move of `dist` (ignored by the other kinds).
-    /// Only fixed, plus-distance and normal durations are drawn (the
-    /// checks refuse the others for the commands the domain has).
-    pub fn sample(&self, dist: f64, chance: &mut impl Chance) -> f64 {
-        match *self {
-            Duration::Fixed { seconds } => seconds,
-            Duration::PlusDistance { seconds } => seconds + dist,
-            Duration::Normal { mean, sd, min } => {
-                let x = chance.normal(mean, sd);
-                min.map_or(x, |m| x.max(m))
-            }
-            // Refused by `check_drawable` for every command of the domain.
-            Duration::Beta { .. } | Duration::Uniform { .. } => 0.0,
-        }
-    }
-
-    /// Whether drawing it needs a normal draw (the reference's cost
-    /// functions that call `numpy.random.normal`).
-    pub fn draws(&self) -> bool {
-        matches!(self, Duration::Normal { .. })
-    }
-
-    /// Whether the reference's table holds a function here (a fixed number
-    /// is not one: booking it does not reseed numpy).
-    pub fn is_function(&self) -> bool {
-        !matches!(self, Duration::Fixed { .. })
-    }
-
-    /// The cost the reference books for it: the table's function called
-    /// right after `numpy.random.seed(5000)` (its `GetEfficiency`), so one
-    /// fixed figure per command kind (plus the distance for a move).
-    pub fn reference_cost(&self, dist: f64) -> f64 {
-        self.sample(dist, &mut NumpyLegacy::seeded(5000))
-    }
-
-    fn check_drawable(&self, origin: &str, field: &str) -> Result<(), ProblemError> {
-        let finite = |x: f64| x.is_finite() && x >= 0.0;
-        let ok = match *self {
-            Duration::Fixed { seconds } | Duration::PlusDistance { seconds } => finite(seconds),
-            Duration::Normal { mean, sd, min } => {
-                mean.is_finite() && finite(sd) && min.is_none_or(finite)
-            }
-            Duration::Beta { .. } | Duration::Uniform { .. } => {
-                return Err(invalid(
-                    origin,
-                    field,
-                    "this command's duration must be fixed, plus_distance or normal",
-                ));
-            }
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(invalid(origin, field, "durations must be finite and not negative"))
-        }
-    }
-}
-
-/// One of the reference's `DURATION` tables.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DurationTable {
-    /// `lookupDB` (no command of the domain uses it).
-    pub lookup_db: Option<Duration>,
-    /// `wrap`.
-    pub wrap: Duration,
-    /// `pickup`.
-    pub pickup: Duration,
-    /// `putdown`.
-    pub putdown: Duration,
-    /// `loadMachine`.
-    pub load_machine: Duration,
-    /// `moveRobot`.
-    pub move_robot: Duration,
-    /// `acquireRobot`.
-    pub acquire_robot: Duration,
-    /// `freeRobot`.
-    pub free_robot: Duration,
-    /// `wait`.
-    pub wait: Duration,
-}
-
-impl DurationTable {
-    fn check(&self, origin: &str, table: &str) -> Result<(), ProblemError> {
-        let entries = [
-            ("wrap", &self.wrap),
-            ("pickup", &self.pickup),
-            ("putdown", &self.putdown),
-            ("load_machine", &self.load_machine),
-            ("move_robot", &self.move_robot),
-            ("acquire_robot", &self.acquire_robot),
-            ("free_robot", &self.free_robot),
-            ("wait", &self.wait),
-        ];
-        for (name, d) in entries {
-            d.check_drawable(origin, &format!("durations.{table}.{name}"))?;
-        }
-        Ok(())
-    }
-}
-
-/// Both tables: the reference runs in its `Counter` clock mode, where
-/// `COUNTER` gives both the simulated time and the booked cost; `TIME` is
-/// for its wall-clock mode only (kept, not used).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Durations {
-    /// `DURATION.COUNTER`.
-    pub counter: DurationTable,
-    /// `DURATION.TIME`.
-    pub time: DurationTable,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Adjacent {
-    from: u32,
-    to: Vec<u32>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Road {
-    between: [u32; 2],
-    length: f64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MapFile {
-    locations: Vec<u32>,
-    #[serde(default)]
-    adjacent: Vec<Adjacent>,
-    #[serde(default)]
-    road: Vec<Road>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -369,25 +162,6 @@ pub struct Arrival {
     pub order: Vec<ClassId>,
 }
 
-/// The floor plan: locations and shortest ground distances.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FloorMap {
-    /// The locations, in the file's order.
-    pub locations: Vec<Loc>,
-    index: BTreeMap<Loc, usize>,
-    /// `dist[i][j]`: shortest distance from location i to j, if reachable.
-    dist: Vec<Vec<Option<f64>>>,
-}
-
-impl FloorMap {
-    /// The shortest ground distance from `a` to `b` (the reference's
-    /// Dijkstra), if both are locations and `b` can be reached.
-    pub fn distance(&self, a: Loc, b: Loc) -> Option<f64> {
-        let (i, j) = (*self.index.get(&a)?, *self.index.get(&b)?);
-        self.dist[i][j]
-    }
-}
-
 /// A checked problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
@@ -417,7 +191,7 @@ pub struct Problem {
     pub start: State,
 }
 
-fn invalid(origin: &str, field: &str, message: impl Into<String>) -> ProblemError {
+pub(crate) fn invalid(origin: &str, field: &str, message: impl Into<String>) -> ProblemError {
     ProblemError::Invalid { origin: origin.into(), field: field.into(), message: message.into() }
 }
 
@@ -590,81 +364,6 @@ impl Problem {
     pub fn machine_locations(&self) -> Vec<Loc> {
         self.machines.iter().map(|m| m.at).collect()
     }
-}
-
-/// The map, with every shortest distance (the reference's Dijkstra: only
-/// the listed locations are expanded; each listed neighbour's road must have
-/// a length, keyed by its two ends in increasing order).
-fn build_map(m: &MapFile, origin: &str) -> Result<FloorMap, ProblemError> {
-    let mut index = BTreeMap::new();
-    for (i, &l) in m.locations.iter().enumerate() {
-        if index.insert(Loc(l), i).is_some() {
-            return Err(invalid(
-                origin,
-                &format!("map.locations[{i}]"),
-                format!("location {l} is listed twice"),
-            ));
-        }
-    }
-    let mut roads = BTreeMap::new();
-    for (i, r) in m.road.iter().enumerate() {
-        if !(r.length.is_finite() && r.length >= 0.0) {
-            return Err(invalid(
-                origin,
-                &format!("map.road[{i}].length"),
-                "must be finite and not negative",
-            ));
-        }
-        let (a, b) = (r.between[0].min(r.between[1]), r.between[0].max(r.between[1]));
-        roads.insert((a, b), r.length);
-    }
-    let n = m.locations.len();
-    let mut adj: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    for (i, a) in m.adjacent.iter().enumerate() {
-        let Some(&from) = index.get(&Loc(a.from)) else {
-            return Err(invalid(
-                origin,
-                &format!("map.adjacent[{i}].from"),
-                format!("location {} is not on the map", a.from),
-            ));
-        };
-        for (j, &t) in a.to.iter().enumerate() {
-            let field = format!("map.adjacent[{i}].to[{j}]");
-            let Some(&to) = index.get(&Loc(t)) else {
-                return Err(invalid(origin, &field, format!("location {t} is not on the map")));
-            };
-            let Some(&len) = roads.get(&(a.from.min(t), a.from.max(t))) else {
-                return Err(invalid(
-                    origin,
-                    &field,
-                    format!("no map.road between {} and {t}", a.from),
-                ));
-            };
-            adj[from].push((to, len));
-        }
-    }
-    let dist = (0..n)
-        .map(|s| {
-            let mut d: Vec<Option<f64>> = vec![None; n];
-            let mut done = vec![false; n];
-            d[s] = Some(0.0);
-            loop {
-                let next = (0..n)
-                    .filter(|&i| !done[i] && d[i].is_some())
-                    .min_by(|&a, &b| d[a].partial_cmp(&d[b]).unwrap_or(std::cmp::Ordering::Equal));
-                let Some(u) = next else { break };
-                done[u] = true;
-                let du = d[u].unwrap_or(0.0);
-                for &(v, len) in &adj[u] {
-                    if d[v].is_none_or(|dv| du + len < dv) {
-                        d[v] = Some(du + len);
-                    }
-                }
-            }
-            d
-        })
-        .collect();
-    Ok(FloorMap { locations: m.locations.iter().map(|&l| Loc(l)).collect(), index, dist })
 }
 
 #[cfg(test)]
