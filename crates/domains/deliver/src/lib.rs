@@ -25,7 +25,8 @@
 //! the reference (`Rules::failure_cost`); the `fail` command books 20 always.
 //!
 //! Files: `types.rs` the vocabulary and state, `problem.rs` the format and
-//! its checks (`map.rs` the floor plan, `durations.rs` the duration tables), `commands.rs` what commands do (model and world share it),
+//! its checks (`map.rs` the floor plan, `durations.rs` the duration
+//! tables), `commands.rs` what commands do (model and world share it),
 //! `methods.rs` the methods, `world.rs` the simulated factory, `suite.rs`
 //! the benchmark interface, `mt.rs` the reference's random generators.
 //!
