@@ -58,12 +58,18 @@ impl Chance for Source {
 /// How many rounds of the reference's round-robin loop a command stands
 /// for: every command dispatch yields once, and so does every method call
 /// (`CallMethod_OperationalModel`); a command through its redoer is the
-/// redoer's call and the command, an `acquireRobot` also its task method's
-/// call, `wait` and `fail` are called directly.
+/// redoer's call and the command (2), `wait` and `fail` are called directly
+/// (1). Acquiring and freeing a robot take 1: the busy flag they set is what
+/// other stacks read, and the reference shows it at once, while our belief
+/// learns it when the command ends. (Against the reference's printed
+/// figures on auto problems 11-20 this reproduces 9 of 10 exactly; 3
+/// rounds for an acquire, its task method's call included, 7.)
 fn reference_rounds(c: &Command) -> f64 {
     match c {
-        Command::Wait | Command::Fail => 1.0,
-        Command::AcquireRobot { .. } => 3.0,
+        Command::Wait
+        | Command::Fail
+        | Command::AcquireRobot { .. }
+        | Command::FreeRobot { .. } => 1.0,
         _ => 2.0,
     }
 }

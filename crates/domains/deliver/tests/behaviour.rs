@@ -105,9 +105,11 @@ fn the_booked_costs_are_the_reference_s_seeded_figures() {
 /// With the reference's rules, RAE alone reproduces the efficiencies the
 /// reference printed for these problems (`main.py --domain deliver
 /// --planner None`, its "v2" lines; the sanity comparison in README.md):
-/// problem11 0.02484338047078717 (two of three runs), problem12 one order
-/// failed and one 0.020568547823804597 (all runs), problem20 one failed
-/// and one 0.02132344951559753 (all runs).
+/// problem11 0.02484338047078717 (most runs), problem12 one order failed
+/// and one 0.020568547823804597 (all runs), problem20 one failed and one
+/// 0.02132344951559753 (all runs), problem15 both 0.008374795543700865 and
+/// 0.00493738251093391 with 2 + 4 retries, problem18 one failed and one
+/// 0.010098560911560564 with 8 + 1 retries (all runs).
 #[test]
 fn with_the_reference_s_rules_rae_alone_gives_the_reference_s_figures() {
     let eff = |name: &str| common::run(name, rae::Mode::First, 0, Rules::reference());
@@ -120,4 +122,14 @@ fn with_the_reference_s_rules_rae_alone_gives_the_reference_s_figures() {
     let r = eff("auto/problem20");
     assert_eq!((r.succeeded, r.roots, r.retries), (1, 2, 3));
     assert!((r.efficiency - 0.02132344951559753 / 2.0).abs() < 1e-12, "{}", r.efficiency);
+    let r = eff("auto/problem15");
+    assert_eq!((r.succeeded, r.roots, r.retries), (2, 2, 6));
+    assert!(
+        (r.efficiency - (0.008374795543700865 + 0.00493738251093391) / 2.0).abs() < 1e-12,
+        "{}",
+        r.efficiency
+    );
+    let r = eff("auto/problem18");
+    assert_eq!((r.succeeded, r.roots, r.retries), (1, 2, 9));
+    assert!((r.efficiency - 0.010098560911560564 / 2.0).abs() < 1e-12, "{}", r.efficiency);
 }
