@@ -139,3 +139,24 @@ fn the_same_seed_gives_the_same_run() {
     let c = domain_deliver::run(&d, &RunOptions::from_spec(&other)).expect("a run");
     assert_ne!(json(&a), json(&c), "another seed, another run");
 }
+
+#[test]
+fn every_converted_problem_runs_first_and_planned_without_engine_problems() {
+    for (name, text) in common::all_problems() {
+        let d = Deliver::new(
+            domain_deliver::Problem::parse(&text, &name).unwrap_or_else(|e| panic!("{e}")),
+        );
+        for (mode, rules) in
+            [(rae::Mode::First, Rules::reference()), (common::plan(10), Rules::ours())]
+        {
+            let spec = RunSpec { mode, seed: 1, rules };
+            let report = domain_deliver::run(&d, &RunOptions::from_spec(&spec)).expect("a run");
+            assert!(report.roots.iter().all(|r| r.outcome.is_some()), "{name}: a root did not end");
+            assert!(
+                report.problems.iter().all(|p| matches!(p, rae::Problem::GaveUp { .. })),
+                "{name}: {:?}",
+                report.problems
+            );
+        }
+    }
+}

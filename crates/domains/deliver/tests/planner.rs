@@ -1,5 +1,5 @@
 //! UPOM at 100 rollouts against the first-instance actor (RAE alone), paired
-//! over problems and seeds, and every mode on a sample of problems.
+//! over problems and seeds.
 
 mod common;
 
@@ -13,49 +13,50 @@ fn mean_ci(d: &[f64]) -> (f64, f64) {
     (mean, 1.96 * (var / n).sqrt())
 }
 
-/// A sample of the auto problems: one and two orders, one to five
-/// machines, with and without pallets.
-const SAMPLE: [&str; 12] = [
-    "auto/problem11",
-    "auto/problem12",
-    "auto/problem15",
-    "auto/problem16",
-    "auto/problem18",
-    "auto/problem20",
-    "auto/problem25",
-    "auto/problem33",
-    "auto/problem41",
-    "auto/problem57",
-    "auto/problem70",
-    "auto/problem88",
-];
-
-/// Efficiency (the utility both maximise) is what UPOM must raise. Its
-/// success ratio is not asserted: under our rules it is lower (0.90 against
-/// 0.96 on this sample), since the planner plans one root task and does not
-/// simulate the others: in auto/problem12 it sends the only robot to the
-/// machine beside the dock (more efficient for its order), the robot stays
-/// busy longer, and the second order's five waits for it run out.
+/// Efficiency (the utility both maximise) is what UPOM must raise, over
+/// every auto problem x 3 seeds, paired. The success ratio is printed, not
+/// asserted: the planner plans one root task and does not simulate the
+/// others, so where two orders share one robot it may raise one order's
+/// efficiency at the other's expense (auto/problem12: it sends the only
+/// robot to the machine beside the dock, the robot stays busy longer, and
+/// the second order's five waits for it run out); over all problems it is
+/// about even (0.950 against 0.942 under our rules).
 #[test]
 fn upom_at_100_rollouts_beats_the_first_instance_on_efficiency() {
+    let names: Vec<String> = common::all_problems()
+        .into_iter()
+        .map(|(n, _)| n)
+        .filter(|n| n.starts_with("auto/"))
+        .collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    assert_eq!(names.len(), 101);
+    compare(&names, 3);
+}
+
+/// Per problem, the mean over seeds of UPOM's efficiency minus First's (the
+/// same seeds, so the same worlds); the interval is over problems.
+fn compare(names: &[&str], seeds: u64) {
     for (label, rules) in [("ours", Rules::ours()), ("reference", Rules::reference())] {
         let mut diffs = Vec::new();
         let mut success = (0.0, 0.0);
-        for name in SAMPLE {
-            for seed in 0..3 {
+        for name in names {
+            let mut d = 0.0;
+            for seed in 0..seeds {
                 let first = common::run(name, rae::Mode::First, seed, rules.clone());
                 let plan = common::run(name, common::plan(100), seed, rules.clone());
-                diffs.push(plan.efficiency - first.efficiency);
+                d += plan.efficiency - first.efficiency;
                 success.0 += first.success_ratio();
                 success.1 += plan.success_ratio();
             }
+            diffs.push(d / seeds as f64);
         }
         let (mean, half) = mean_ci(&diffs);
-        let n = diffs.len() as f64;
+        let runs = (names.len() as u64 * seeds) as f64;
         println!(
-            "{label}: UPOM - First efficiency {mean:.5} +- {half:.5} (95 %), success {:.3} vs {:.3}, n = {n}",
-            success.1 / n,
-            success.0 / n
+            "{label}: UPOM - First efficiency {mean:.5} +- {half:.5} (95 %, over {} problems), success {:.3} vs {:.3}",
+            names.len(),
+            success.1 / runs,
+            success.0 / runs
         );
         assert!(mean - half > 0.0, "{label}: UPOM does not beat First: {mean} +- {half}");
     }
