@@ -65,6 +65,26 @@ pub struct Deliver {
     /// The reference's booked cost of each command kind (see the crate doc).
     costs: Costs,
     machine_at: Vec<Loc>,
+    /// The reference's planner quirk, if kept (see [`Deliver::reference_planner`]).
+    planner_sense: Option<f64>,
+}
+
+/// The draws of the reference's planner: numpy reseeded with 5000 by the
+/// booking of the command before, so every `Sense` reads the same uniform.
+struct ReseededSense<'a> {
+    rng: &'a mut Rng,
+    uniform: f64,
+}
+
+impl problem::Chance for ReseededSense<'_> {
+    fn normal(&mut self, mean: f64, sd: f64) -> f64 {
+        // Rollout durations only move the rollout's clock (the reference's
+        // planner draws none); keep them from the planner's generator.
+        self.rng.normal(mean, sd)
+    }
+    fn sense(&mut self, p_ok: f64, p_fail: f64) -> bool {
+        self.uniform < p_ok / (p_ok + p_fail)
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -101,7 +121,23 @@ impl Deliver {
             machine_at: problem.machine_locations(),
             costs,
             problem,
+            planner_sense: None,
         }
+    }
+
+    /// The domain with the reference's planner quirk: its rollouts run the
+    /// command functions with numpy's global generator, which booking every
+    /// command's cost reseeds with 5000 (`UPOM.GetUtility`), so each
+    /// `Sense` reads the first uniform after `seed(5000)` and one normal
+    /// draw: 0.7277 (the command before a wrap is always a load or a wrap,
+    /// both normal-cost; after a move the uniform is 0.2290, which decides
+    /// no probability of this domain differently). Commands then never fail
+    /// by chance in rollouts, and a wrap jams only from 32 uses on.
+    pub fn reference_planner(mut self) -> Deliver {
+        let mut n = NumpyLegacy::seeded(5000);
+        n.gauss();
+        self.planner_sense = Some(n.random_sample());
+        self
     }
 
     /// The problem.
@@ -151,7 +187,10 @@ impl Domain for Deliver {
 
     /// The reference's command functions, with the planner's generator.
     fn model(&self, c: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
-        let st = step(&self.problem, c, s, rng);
+        let st = match self.planner_sense {
+            None => step(&self.problem, c, s, rng),
+            Some(uniform) => step(&self.problem, c, s, &mut ReseededSense { rng, uniform }),
+        };
         let sampled =
             if st.ok { Sampled::success(st.seconds) } else { Sampled::failure(st.seconds) };
         sampled.labelled(st.label())

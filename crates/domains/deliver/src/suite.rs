@@ -89,7 +89,11 @@ impl Suite for DomainSuite {
 
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
-        let domain = Deliver::new(p);
+        let domain = if spec.rules.reference_world {
+            Deliver::new(p).reference_planner()
+        } else {
+            Deliver::new(p)
+        };
         let report = run(&domain, &RunOptions::from_spec(spec))?;
         Ok(suite::summarise(&report))
     }

@@ -133,3 +133,35 @@ fn with_the_reference_s_rules_rae_alone_gives_the_reference_s_figures() {
     assert_eq!((r.succeeded, r.roots, r.retries), (1, 2, 9));
     assert!((r.efficiency - 0.010098560911560564 / 2.0).abs() < 1e-12, "{}", r.efficiency);
 }
+
+/// Under the reference's planner quirk (numpy reseeded before every
+/// `Sense`), rollouts never see a chance failure, and a wrap jams from 32
+/// uses on (exp(-uses / 100) against the uniform 0.7277).
+#[test]
+fn the_reference_planner_quirk_makes_rollouts_deterministic() {
+    let d = common::domain("manual/problem2").reference_planner();
+    let mut rng = Rng::seed(3);
+    let mut s = d.problem().start.clone();
+    s.robots[1].at = Loc(2);
+    let pick = Command::Pickup { id: RedoId(1), robot: RobotId(1), item: Item::Object(ObjId(0)) };
+    for _ in 0..2_000 {
+        let mut t = s.clone();
+        assert_eq!(d.model(&pick, &mut t, &mut rng).label, opmodel::Label::OK);
+    }
+    let wrap = Command::Wrap {
+        id: RedoId(2),
+        order: domain_deliver::OrderId(0),
+        machine: MachineId(0),
+        objects: vec![ObjId(0)],
+    };
+    let mut s = d.problem().start.clone();
+    s.objects[0].at = Place::InMachine(MachineId(0));
+    s.machines[0].busy = Some(domain_deliver::OrderId(0));
+    for (uses, label) in
+        [(30, opmodel::Label::OK), (31, domain_deliver::REDO), (40, domain_deliver::REDO)]
+    {
+        let mut t = s.clone();
+        t.machines[0].uses = uses; // the wrap counts this try: uses + 1
+        assert_eq!(d.model(&wrap, &mut t, &mut rng).label, label, "uses {uses}");
+    }
+}
