@@ -210,7 +210,7 @@ pub enum Task {
         /// The pallet.
         pallet: PalletId,
     },
-    /// Run `0` up to three times while it fails internally (the reference's
+    /// Run the command up to three times while it fails internally (the reference's
     /// `redoer`).
     Redo(Command),
 }
