@@ -118,7 +118,31 @@ struct RunFlags {
     /// the plan goes to share u mod N + 1); needs --out.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
+    /// The domain: mobipick (generated scenarios, the default) or one of the
+    /// reference's benchmark domains (fetch, nav, explore, rescue, deliver),
+    /// run over its converted problems.
+    #[arg(long, value_name = "NAME")]
+    domain: Option<String>,
+    /// A benchmark domain's problem folder [default:
+    /// problems/reference/NAME/auto, from the repository's root].
+    #[arg(long, value_name = "DIR", requires = "domain")]
+    problems: Option<PathBuf>,
+    /// Benchmark domains: follow the reference's rules where ours differ
+    /// (failure cost 20, outcomes keyed by state, depth cut on entering a
+    /// task, last of tied UCB scores, no retry budget, the domain's own
+    /// world quirks).
+    #[arg(long, requires = "domain")]
+    reference_rules: bool,
 }
+
+/// A benchmark domain's quick preset: its first 8 problems x 2 seeds;
+/// first, random, upom at 10 and 100 rollouts (raw UCB, the reference's C = 2).
+const QUICK_PROBLEMS: usize = 8;
+const QUICK_DOMAIN_ROLLOUTS: [u32; 2] = [10, 100];
+/// A benchmark domain's full evaluation: every problem x 5 seeds, upom at
+/// 10, 100 and 1,000 rollouts.
+const DOMAIN_SEEDS: u64 = 5;
+const DOMAIN_ROLLOUTS: [u32; 3] = [10, 100, 1000];
 
 /// Bad input stays bad input (exit 2); anything else is a failure.
 fn classify(e: EvalError) -> anyhow::Error {
@@ -137,8 +161,115 @@ pub fn run(args: EvalArgs) -> Result<()> {
             print(&summary, json)
         }
         Some(EvalCmd::Report { summary, write }) => report(&summary, &write),
-        None => evaluate(&args.run),
+        None => {
+            let domain = match &args.run.domain {
+                None => suite::DomainName::Mobipick,
+                Some(n) => n.parse().map_err(|e| BadInput(format!("--domain: {e}")))?,
+            };
+            match crate::suites::suite_of(domain) {
+                None => evaluate(&args.run),
+                Some(s) => evaluate_domain(&args.run, s),
+            }
+        }
     }
+}
+
+/// `rae eval --domain NAME` for a benchmark domain: the modes over its
+/// converted problems (the problems take the generated scenarios' place in
+/// the plan and the summary: every interval is over problems).
+fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
+    if f.shard.is_some() || f.out.is_some() || !f.deadline.is_empty() || !f.ucb.is_empty() {
+        return Err(BadInput(
+            "--shard, --out, --deadline and --ucb are not available with a benchmark --domain yet"
+                .into(),
+        )
+        .into());
+    }
+    let dir = match &f.problems {
+        Some(d) => d.clone(),
+        None => PathBuf::from(format!("problems/reference/{}/auto", s.name())),
+    };
+    let mut files = crate::suites::problem_files(&dir)?;
+    let limit = if f.quick { Some(QUICK_PROBLEMS) } else { f.scenarios };
+    if let Some(n) = limit {
+        flags::check("--scenarios", n as f64)?;
+        files.truncate(n);
+    }
+    let seeds = if f.quick { QUICK_SEEDS } else { f.seeds.unwrap_or(DOMAIN_SEEDS) };
+    flags::check("--seeds", seeds as f64)?;
+    let modes: Vec<Mode> = if f.modes.is_empty() {
+        vec![Mode::First, Mode::Random, Mode::Upom]
+    } else {
+        f.modes
+            .iter()
+            .map(|m| m.trim().parse::<Mode>().map_err(|e| BadInput(format!("--modes: {e}"))))
+            .collect::<Result<_, _>>()?
+    };
+    let rollouts: Vec<u32> = if f.quick {
+        QUICK_DOMAIN_ROLLOUTS.to_vec()
+    } else if f.rollouts.is_empty() {
+        DOMAIN_ROLLOUTS.to_vec()
+    } else {
+        for &n in &f.rollouts {
+            flags::check("--rollouts", f64::from(n))?;
+        }
+        f.rollouts.clone()
+    };
+    let mut arms = Vec::new();
+    for m in modes {
+        match m {
+            Mode::First => arms.push(Arm::FIRST),
+            Mode::Random => arms.push(Arm::RANDOM),
+            Mode::Upom => arms.extend(rollouts.iter().map(|&n| crate::suites::upom_arm(n))),
+        }
+    }
+    let plan = Plan::new(
+        f.seed,
+        files.len(),
+        seeds as usize,
+        &arms,
+        mobipick::generate::GeneratorSettings::default(),
+    )
+    .map_err(classify)?;
+    let jobs =
+        f.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    flags::check("--jobs", jobs as f64)?;
+    let mut rules =
+        if f.reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    if let Some(keys) = &f.outcome_keys {
+        rules.outcome_keys = named("--outcome-keys", keys)?;
+    }
+    if let Some(cut) = &f.depth_cut {
+        rules.depth_cut = named("--depth-cut", cut)?;
+    }
+    let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs };
+    let bar = std::io::stderr().is_terminal();
+    let started = Instant::now();
+    let (mut summary, rows) = eval.run(&|done, total| {
+        if bar {
+            eprint!(
+                "\rrae eval --domain {} {done}/{total} runs, {:.0} s",
+                s.name(),
+                started.elapsed().as_secs_f64()
+            );
+        }
+    })?;
+    if bar {
+        eprint!("\r{:<79}\r", "");
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    summary.timing.shards =
+        vec![ShardTiming { shard: Shard::ALL.to_string(), runs: rows.len(), jobs, wall_s }];
+    if !f.json {
+        outln!(
+            "{} problems of {} from {} x {} seeds; utility: the reference's efficiency (1 / cost of a root task that succeeded, 0 otherwise), mean over root tasks",
+            eval.files.len(),
+            s.name(),
+            dir.display(),
+            seeds
+        )?;
+    }
+    print(&summary, f.json)
 }
 
 /// `rae eval report`: the tables of a summary, printed or written into

@@ -49,6 +49,11 @@ fn exposure(host: &str) -> Option<String> {
 }
 
 impl FoxgloveArgs {
+    /// Whether the live view is asked for.
+    pub fn any(&self) -> bool {
+        self.foxglove.is_some()
+    }
+
     /// Check the flags before anything runs (the scenario is not read yet).
     pub fn check(&self) -> Result<(), BadInput> {
         if let Some(addr) = &self.foxglove {

@@ -9,6 +9,7 @@ mod logs;
 mod paper;
 mod report;
 mod ros2cmd;
+mod suites;
 mod sweep;
 
 use anyhow::{Context, Result};
@@ -250,6 +251,10 @@ enum Cmd {
         wait_robot: Option<f64>,
         #[command(flatten)]
         fox: foxglove::FoxgloveArgs,
+        /// For a benchmark domain's problem file: follow the reference's
+        /// rules where ours differ (see `rae eval --reference-rules`).
+        #[arg(long)]
+        reference_rules: bool,
     },
     /// The simulated Mobipick as a ROS 2 node: serves every command of the
     /// scenario's domain (drives as nav2 NavigateToPose, the rest as
@@ -329,6 +334,24 @@ fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<Pa
     Ok(path)
 }
 
+/// The run spec of a benchmark problem from `rae run`'s flags (seed 1
+/// unless given; the planner at the reference's C = 2).
+fn benchmark_spec(args: &RunArgs, reference_rules: bool) -> Result<suite::RunSpec> {
+    let opts = args.planner.options()?;
+    let mode = match args.mode {
+        ModeArg::First => rae::Mode::First,
+        ModeArg::Random => rae::Mode::Random,
+        ModeArg::Planner => {
+            let mut p = suites::planner(opts.rollouts.unwrap_or(100));
+            p.deadline_s = opts.deadline_s;
+            p.workers = opts.workers.unwrap_or(1);
+            rae::Mode::Plan(p)
+        }
+    };
+    let rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    Ok(suite::RunSpec { mode, seed: args.seed.unwrap_or(1), rules })
+}
+
 /// What kind of input file a path names, by its extension.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum FileKind {
@@ -376,6 +399,52 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    // A problem file of a benchmark domain (`domain = "fetch"`) runs and is
+    // checked by its domain's suite.
+    match &cli.command {
+        Cmd::Run { file, run: args, json, ros, logs, fox, reference_rules, .. } => {
+            if let Some((s, text)) = suites::benchmark_file(file)? {
+                if ros.ros2 || logs.log.is_some() || logs.mcap.is_some() || fox.any() {
+                    return Err(BadInput(format!(
+                        "{}: --ros2, --log, --mcap and --foxglove run Mobipick scenarios only (this file's domain is {})",
+                        file.display(),
+                        s.name()
+                    ))
+                    .into());
+                }
+                let spec = benchmark_spec(args, *reference_rules)?;
+                return suites::run(s, &text, file, &spec, *json);
+            }
+        }
+        Cmd::Check { files, .. } => {
+            let mut rest = Vec::new();
+            for f in files {
+                match suites::benchmark_file(f)? {
+                    Some((s, text)) => {
+                        let p = suites::check(s, &text, f)?;
+                        outln!(
+                            "{}: valid ({} problem {}, {} root tasks)",
+                            f.display(),
+                            s.name(),
+                            p.name,
+                            p.roots
+                        )?;
+                    }
+                    None => rest.push(f.clone()),
+                }
+            }
+            if rest.is_empty() {
+                return Ok(());
+            }
+            if rest.len() < files.len() {
+                let Cmd::Check { scenario, planner, .. } = cli.command else {
+                    unreachable!("matched as Check above")
+                };
+                return run(Cli { command: Cmd::Check { files: rest, scenario, planner } });
+            }
+        }
+        _ => {}
+    }
     match cli.command {
         Cmd::Trials { dir, json, run, report, logs: LogArgs { log, mcap } } => {
             let logfiles = logs::LogFiles { log, mcap };
@@ -637,9 +706,16 @@ fn run(cli: Cli) -> Result<()> {
             let sc = load_scenario(&file, &opts)?;
             ros2cmd::serve(&sc, &opts, &ros, wait_robot, max_goals)?;
         }
-        Cmd::Run { file, run: args, json, ros, wait_robot, fox, logs: LogArgs { log, mcap } }
-            if ros.ros2 =>
-        {
+        Cmd::Run {
+            file,
+            run: args,
+            json,
+            ros,
+            wait_robot,
+            fox,
+            logs: LogArgs { log, mcap },
+            ..
+        } if ros.ros2 => {
             check_wait(wait_robot)?;
             fox.check()?;
             let logfiles = logs::LogFiles { log, mcap };

@@ -92,6 +92,22 @@ impl Rules {
     }
 }
 
+impl RunSpec {
+    /// The actor's settings for this spec: its mode and seed, commands
+    /// booked by `acting_cost` (the reference's domains book their duration
+    /// tables: [`opmodel::ActingCost::Model`]), and the rules applied
+    /// ([`Rules::apply`]).
+    pub fn actor_settings(&self, acting_cost: opmodel::ActingCost) -> rae::ActorSettings {
+        let mut settings = rae::ActorSettings {
+            seed: self.seed,
+            acting_cost,
+            ..rae::ActorSettings::new(self.mode.clone())
+        };
+        self.rules.apply(&mut settings);
+        settings
+    }
+}
+
 impl Default for Rules {
     fn default() -> Self {
         Rules::ours()

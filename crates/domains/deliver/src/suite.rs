@@ -2,7 +2,7 @@
 //! for the CLI and the evaluations.
 
 use opmodel::{ActingCost, Seconds, Utility};
-use rae::{Actor, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use rae::{Actor, ActorSettings, RunReport, SimPlatform};
 use suite::{DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
 
 use crate::problem::Problem;
@@ -32,27 +32,10 @@ pub struct RunOptions {
 impl RunOptions {
     /// The options a spec gives: its mode and seed, and its rules.
     pub fn from_spec(spec: &RunSpec) -> RunOptions {
-        let rules = &spec.rules;
-        let mut mode = spec.mode.clone();
-        if let Mode::Plan(s) = &mut mode {
-            s.outcome_keys = rules.outcome_keys;
-            s.depth_cut = rules.depth_cut;
-            s.cost.failure = rules.failure_cost.map(Seconds);
-            s.cost.acting = ActingCost::Model;
+        RunOptions {
+            settings: spec.actor_settings(ActingCost::Model),
+            reference_world: spec.rules.reference_world,
         }
-        let mut settings = ActorSettings { seed: spec.seed, ..ActorSettings::new(mode) };
-        settings.acting_cost = ActingCost::Model;
-        settings.failure_cost = rules.failure_cost.map(Seconds);
-        if !rules.retry_budget {
-            // The reference has no budget: its loops are bounded by its methods.
-            settings.retry = RetryPolicy {
-                per_kind: u32::MAX,
-                per_root: u32::MAX,
-                free: u32::MAX,
-                ..RetryPolicy::default()
-            };
-        }
-        RunOptions { settings, reference_world: rules.reference_world }
     }
 }
 

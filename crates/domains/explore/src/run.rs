@@ -6,7 +6,7 @@ use crate::domain::Explore;
 use crate::problem::Problem;
 use crate::world::{Field, Pace};
 use opmodel::{ActingCost, Rng, Seconds, Utility};
-use rae::{Actor, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use rae::{Actor, ActorSettings, RunReport, SimPlatform};
 use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
 
 /// The world's generator is this stream of the run's seed (the actor draws
@@ -21,33 +21,7 @@ pub struct DomainSuite;
 /// rules' outcome keys and depth cut; without a retry budget, a policy that
 /// never gives up and never pauses.
 pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
-    let rules = &spec.rules;
-    let mode = match &spec.mode {
-        Mode::Plan(s) => {
-            let mut s = s.clone();
-            s.outcome_keys = rules.outcome_keys;
-            s.depth_cut = rules.depth_cut;
-            Mode::Plan(s)
-        }
-        m => m.clone(),
-    };
-    let retry = if rules.retry_budget {
-        RetryPolicy::default()
-    } else {
-        RetryPolicy {
-            per_kind: u32::MAX,
-            per_root: u32::MAX,
-            free: u32::MAX,
-            ..RetryPolicy::default()
-        }
-    };
-    ActorSettings {
-        seed: spec.seed,
-        acting_cost: ActingCost::Model,
-        failure_cost: rules.failure_cost.map(Seconds),
-        retry,
-        ..ActorSettings::new(mode)
-    }
+    spec.actor_settings(ActingCost::Model)
 }
 
 /// Run a checked problem: its tasks submitted at their times, its events

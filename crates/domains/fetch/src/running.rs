@@ -4,7 +4,7 @@ use crate::domain::{Clock, Fetch};
 use crate::problem::{parse, Problem};
 use crate::world::FetchWorld;
 use opmodel::{ActingCost, Seconds, Utility};
-use rae::{Actor, ActorSettings, Mode, RetryPolicy, SimPlatform};
+use rae::{Actor, ActorSettings, RetryPolicy, SimPlatform};
 use std::sync::Arc;
 use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
 
@@ -14,32 +14,13 @@ pub struct DomainSuite;
 /// A retry policy that never gives up and never pauses (the reference has
 /// no budget: it retries as its methods say).
 pub fn never_give_up() -> RetryPolicy {
-    RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() }
+    RetryPolicy::unlimited()
 }
 
 /// The actor's settings for a run: the spec's mode and seed, the reference's
 /// COUNTER costs (`ActingCost::Model`), and the spec's rules.
 pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
-    let failure = spec.rules.failure_cost.map(Seconds);
-    let mut mode = spec.mode.clone();
-    if let Mode::Plan(s) = &mut mode {
-        s.outcome_keys = spec.rules.outcome_keys;
-        s.depth_cut = spec.rules.depth_cut;
-        // The actor puts its cost rule into every planner call; set it here too
-        // so that the settings say what the rollouts book.
-        s.cost.acting = ActingCost::Model;
-        s.cost.failure = failure;
-    }
-    let mut settings = ActorSettings {
-        seed: spec.seed,
-        acting_cost: ActingCost::Model,
-        failure_cost: failure,
-        ..ActorSettings::new(mode)
-    };
-    if !spec.rules.retry_budget {
-        settings.retry = never_give_up();
-    }
-    settings
+    spec.actor_settings(ActingCost::Model)
 }
 
 /// Run a parsed problem: every task submitted at its arrival time, the
@@ -90,6 +71,7 @@ impl Suite for DomainSuite {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rae::Mode;
     use suite::Rules;
 
     #[test]
@@ -107,6 +89,6 @@ mod tests {
             (s.outcome_keys, s.depth_cut),
             (upom::OutcomeKeys::State, upom::DepthCut::TaskEntry)
         );
-        assert_eq!(s.cost.failure, Some(Seconds(20.0)));
+        assert_eq!(s.ties, upom::Ties::Last);
     }
 }

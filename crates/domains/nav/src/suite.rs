@@ -7,7 +7,7 @@ use crate::rounds::{arrival, run_in_rounds, RoundPlatform};
 use crate::world::NavWorld;
 use crate::Nav;
 use opmodel::{ActingCost, Seconds, Utility};
-use rae::{Actor, ActorError, ActorSettings, Mode, RetryPolicy, RunReport, SimPlatform};
+use rae::{Actor, ActorError, ActorSettings, RetryPolicy, RunReport, SimPlatform};
 use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite, SuiteError};
 
 /// The nav domain as the CLI and the evaluations use it.
@@ -16,24 +16,13 @@ pub struct DomainSuite;
 /// A retry policy that never gives up and never pauses (the reference
 /// retries as its methods say, without a budget).
 pub fn never_give_up() -> RetryPolicy {
-    RetryPolicy { per_kind: u32::MAX, per_root: u32::MAX, free: u32::MAX, ..RetryPolicy::default() }
+    RetryPolicy::unlimited()
 }
 
 /// The actor's settings for a run: the spec's mode and seed, the cost
 /// table booked (`ActingCost::Model`), and the rules applied.
 pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
-    let mut mode = spec.mode.clone();
-    if let Mode::Plan(s) = &mut mode {
-        s.outcome_keys = spec.rules.outcome_keys;
-        s.depth_cut = spec.rules.depth_cut;
-    }
-    ActorSettings {
-        seed: spec.seed,
-        acting_cost: ActingCost::Model,
-        failure_cost: spec.rules.failure_cost.map(Seconds),
-        retry: if spec.rules.retry_budget { RetryPolicy::default() } else { never_give_up() },
-        ..ActorSettings::new(mode)
-    }
+    spec.actor_settings(ActingCost::Model)
 }
 
 /// The clock a run keeps.

@@ -5,7 +5,7 @@ use crate::domain::Rescue;
 use crate::problem::Problem;
 use crate::world::RescueWorld;
 use opmodel::{ActingCost, Rng, Seconds, Utility};
-use rae::{Actor, ActorSettings, Mode, RetryPolicy, SimPlatform};
+use rae::{Actor, ActorSettings, SimPlatform};
 use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
 
 /// The stream of a run's seed the simulated world draws from (the actor and
@@ -19,32 +19,7 @@ pub struct DomainSuite;
 /// cost table, and the rules (failure cost; outcome keys and depth cut for
 /// the planner; no retry budget if the rules say so).
 pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
-    let rules = &spec.rules;
-    let mode = match &spec.mode {
-        Mode::Plan(s) => {
-            let mut s = s.clone();
-            s.outcome_keys = rules.outcome_keys;
-            s.depth_cut = rules.depth_cut;
-            Mode::Plan(s)
-        }
-        m => m.clone(),
-    };
-    let mut settings = ActorSettings {
-        seed: spec.seed,
-        acting_cost: ActingCost::Model,
-        failure_cost: rules.failure_cost.map(Seconds),
-        ..ActorSettings::new(mode)
-    };
-    if !rules.retry_budget {
-        // The reference retries as its methods say, without a budget or pauses.
-        settings.retry = RetryPolicy {
-            per_kind: u32::MAX,
-            per_root: u32::MAX,
-            free: u32::MAX,
-            ..RetryPolicy::default()
-        };
-    }
-    settings
+    spec.actor_settings(ActingCost::Model)
 }
 
 /// Run a problem as `spec` says and return the actor's report.

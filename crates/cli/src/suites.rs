@@ -1,0 +1,226 @@
+//! The benchmark domains from the CLI: `rae run FILE` and `rae check FILE`
+//! for a problem file that names its domain (`domain = "fetch"`), and `rae
+//! eval --domain NAME`, the acting modes over a domain's converted
+//! problems with the same summary as the Mobipick evaluation.
+
+use anyhow::{Context, Result};
+use rae_cli::exit::BadInput;
+use rae_cli::outln;
+use rae_eval::{Arm, Mode, Plan, Row, Rule, Summary};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite};
+
+/// The reference's UCB constant (raw Q, C = 2): the benchmark domains'
+/// utilities are efficiencies well below 1, so Mobipick's C = 15 would make
+/// every rollout explore.
+pub const REFERENCE_EXPLORATION: f64 = 2.0;
+
+/// The suite of a benchmark domain; `None` for Mobipick, which has its own
+/// commands.
+pub fn suite_of(name: DomainName) -> Option<&'static dyn Suite> {
+    match name {
+        DomainName::Mobipick => None,
+        DomainName::Fetch => Some(&domain_fetch::DomainSuite),
+        DomainName::Nav => Some(&domain_nav::DomainSuite),
+        DomainName::Explore => Some(&domain_explore::DomainSuite),
+        DomainName::Rescue => Some(&domain_rescue::DomainSuite),
+        DomainName::Deliver => Some(&domain_deliver::DomainSuite),
+    }
+}
+
+/// A TOML file's text and the domain it names, or `None` for a file that is
+/// not TOML by its extension (logs, decisions) or names Mobipick.
+pub fn benchmark_file(path: &Path) -> Result<Option<(&'static dyn Suite, String)>> {
+    if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+        return Ok(None);
+    }
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let name = suite::domain_of(&text).map_err(|e| BadInput(format!("{}: {e}", path.display())))?;
+    Ok(suite_of(name).map(|s| (s, text)))
+}
+
+/// How the planner plans for a benchmark domain at `rollouts`.
+pub fn planner(rollouts: u32) -> upom::Settings {
+    upom::Settings {
+        exploration: REFERENCE_EXPLORATION,
+        // One thread per run: evaluations run in parallel over runs.
+        workers: 1,
+        ..upom::Settings::default().with_rollouts(rollouts)
+    }
+}
+
+/// Check one benchmark problem file.
+pub fn check(s: &dyn Suite, text: &str, path: &Path) -> Result<ProblemSummary> {
+    // The suite's errors name the file (its `origin`) themselves.
+    s.check(text, &path.display().to_string()).map_err(|e| BadInput(e.to_string()).into())
+}
+
+/// Run one benchmark problem file and print what it gave.
+pub fn run(s: &dyn Suite, text: &str, path: &Path, spec: &RunSpec, json: bool) -> Result<()> {
+    let r = s.run(text, &path.display().to_string(), spec).map_err(|e| BadInput(e.to_string()))?;
+    if json {
+        outln!("{}", serde_json::to_string(&r)?)?;
+    } else {
+        outln!(
+            "{} ({}): {} of {} root tasks succeeded (success ratio {:.3}), efficiency {:.4}, \
+             {} retries, {} commands, {} decisions, {} rollouts, acting {:.1} s, planning {:.3} s",
+            path.display(),
+            s.name(),
+            r.succeeded,
+            r.roots,
+            r.success_ratio(),
+            r.efficiency,
+            r.retries,
+            r.commands,
+            r.decisions,
+            r.rollouts,
+            r.acting_s,
+            r.planning_s
+        )?;
+    }
+    Ok(())
+}
+
+/// The problem files of a folder, sorted by the reference's problem number
+/// (`problem2` before `problem10`), then by name.
+pub fn problem_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let entries =
+        std::fs::read_dir(dir).with_context(|| format!("cannot read folder {}", dir.display()))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("toml"))
+        .collect();
+    let number = |p: &PathBuf| -> (u64, String) {
+        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+        let digits: String = stem.chars().filter(|c| c.is_ascii_digit()).collect();
+        (digits.parse().unwrap_or(u64::MAX), stem)
+    };
+    files.sort_by_key(number);
+    if files.is_empty() {
+        return Err(BadInput(format!("{}: no problem files (*.toml)", dir.display())).into());
+    }
+    Ok(files)
+}
+
+/// What `rae eval --domain NAME` runs.
+pub struct DomainEval {
+    /// The domain.
+    pub suite: &'static dyn Suite,
+    /// The problem files, in order (problem index = position).
+    pub files: Vec<PathBuf>,
+    /// The plan: problems as its scenarios, seeds, arms.
+    pub plan: Plan,
+    /// Ours or the reference's rules.
+    pub rules: Rules,
+    /// Parallel runs.
+    pub jobs: usize,
+}
+
+/// The arm's run spec with `seed`.
+fn spec_of(arm: &Arm, seed: u64, rules: &Rules) -> RunSpec {
+    let mode = match arm.mode {
+        Mode::First => rae::Mode::First,
+        Mode::Random => rae::Mode::Random,
+        Mode::Upom => {
+            let mut p = planner(arm.rollouts.unwrap_or(upom::MAX_ROLLOUTS));
+            p.deadline_s = arm.deadline_s;
+            if let Some(rule) = arm.rule() {
+                p.ucb = rule.ucb;
+                p.exploration = rule.exploration;
+            }
+            rae::Mode::Plan(p)
+        }
+    };
+    RunSpec { mode, seed, rules: rules.clone() }
+}
+
+/// The arm of UPOM at `n` rollouts under the reference's UCB rule.
+pub fn upom_arm(n: u32) -> Arm {
+    Arm::upom(n).with_rule(Rule { ucb: upom::Ucb::Raw, exploration: REFERENCE_EXPLORATION })
+}
+
+/// An evaluation row of a benchmark run: the reference's efficiency as the
+/// utility, succeeded root tasks as "collected" of "total".
+fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
+    Row {
+        scenario: spec.scenario,
+        scenario_seed: spec.scenario_seed,
+        seed_index: spec.seed_index,
+        seed: spec.seed,
+        mode: spec.arm.mode,
+        rollouts: spec.arm.rollouts,
+        deadline_s: spec.arm.deadline_s,
+        ucb: spec.arm.ucb,
+        exploration: spec.arm.exploration,
+        utility: r.efficiency,
+        actor_utility: r.utility,
+        collected: r.succeeded,
+        total: r.roots,
+        success: r.roots > 0 && r.succeeded == r.roots,
+        roots: r.roots,
+        retries: r.retries as usize,
+        decisions: r.decisions,
+        acting_s: r.acting_s,
+        planning_s: r.planning_s,
+        wall_s,
+    }
+}
+
+impl DomainEval {
+    /// Run every (problem, seed, arm) of the plan on `jobs` threads, calling
+    /// `progress` with (done, all); the summary over the problems.
+    pub fn run(&self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<(Summary, Vec<Row>)> {
+        let texts: Vec<String> = self
+            .files
+            .iter()
+            .map(|f| {
+                std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))
+            })
+            .collect::<Result<_>>()?;
+        let specs = self.plan.runs();
+        let slots: Vec<Mutex<Option<Result<Row, String>>>> =
+            specs.iter().map(|_| Mutex::new(None)).collect();
+        let next = AtomicUsize::new(0);
+        let done = AtomicUsize::new(0);
+        let work = || loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(spec) = specs.get(i) else { break };
+            let file = &self.files[spec.scenario];
+            let started = std::time::Instant::now();
+            let out = self
+                .suite
+                .run(
+                    &texts[spec.scenario],
+                    &file.display().to_string(),
+                    &spec_of(&spec.arm, spec.seed, &self.rules),
+                )
+                .map(|r| row_of(spec, &r, started.elapsed().as_secs_f64()))
+                .map_err(|e| format!("{e} (seed {}, {})", spec.seed, spec.arm));
+            let failed = out.is_err();
+            *slots[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(out);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, specs.len());
+            if failed {
+                // Stop handing out runs: the first failure ends the evaluation.
+                next.store(specs.len(), Ordering::Relaxed);
+            }
+        };
+        std::thread::scope(|scope| {
+            for _ in 0..self.jobs.clamp(1, specs.len().max(1)) {
+                scope.spawn(work);
+            }
+        });
+        let mut rows = Vec::with_capacity(specs.len());
+        for slot in slots {
+            match slot.into_inner().unwrap_or_else(|p| p.into_inner()) {
+                Some(Ok(row)) => rows.push(row),
+                Some(Err(e)) => return Err(BadInput(e).into()),
+                None => {}
+            }
+        }
+        let summary = rae_eval::summarise(&self.plan, &rows, Vec::new())?;
+        Ok((summary, rows))
+    }
+}

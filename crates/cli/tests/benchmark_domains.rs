@@ -1,0 +1,157 @@
+//! The reference's five benchmark domains from the `rae` command, as a
+//! planning researcher uses them: every converted problem checked by the
+//! domain its file names, a problem run in each mode, an unknown domain
+//! refused naming the known ones, and `rae eval --domain NAME --quick
+//! --json` with the same summary as Mobipick's.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const DOMAINS: [&str; 5] = ["fetch", "nav", "explore", "rescue", "deliver"];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn rae(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rae"))
+        .current_dir(root())
+        .args(args)
+        .output()
+        .expect("the rae binary runs")
+}
+
+/// Every converted problem file of a domain, every set, relative to the root.
+fn problems(domain: &str) -> Vec<String> {
+    let base = root().join("problems/reference").join(domain);
+    let mut out = Vec::new();
+    for set in std::fs::read_dir(&base).unwrap_or_else(|e| panic!("{}: {e}", base.display())) {
+        let set = set.expect("a folder entry").path();
+        if !set.is_dir() {
+            continue;
+        }
+        for f in std::fs::read_dir(&set).expect("a problem set folder") {
+            let f = f.expect("a folder entry").path();
+            if f.extension().is_some_and(|e| e == "toml") {
+                let rel = f.strip_prefix(root()).expect("under the root");
+                out.push(rel.display().to_string());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn every_converted_problem_is_checked_by_the_domain_it_names() {
+    for d in DOMAINS {
+        let files = problems(d);
+        assert!(files.len() >= 8, "{d}: only {} problem files", files.len());
+        let mut args = vec!["check"];
+        args.extend(files.iter().map(String::as_str));
+        let out = rae(&args);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{d}: {}", String::from_utf8_lossy(&out.stderr));
+        let valid = stdout.lines().filter(|l| l.contains(&format!("valid ({d} problem"))).count();
+        assert_eq!(valid, files.len(), "{d}: {stdout}");
+    }
+}
+
+#[test]
+fn a_problem_runs_in_every_mode_and_gives_the_references_measures() {
+    for d in DOMAINS {
+        let file = format!("problems/reference/{d}/auto/problem{}.toml", first_number(d));
+        for mode in [&["--mode", "first"][..], &["--mode", "random"], &["--rollouts", "10"]] {
+            let mut args = vec!["run", file.as_str(), "--json", "--seed", "3"];
+            args.extend_from_slice(mode);
+            let out = rae(&args);
+            assert!(out.status.success(), "{d} {mode:?}: {}", String::from_utf8_lossy(&out.stderr));
+            let r: serde_json::Value =
+                serde_json::from_slice(&out.stdout).expect("one JSON object");
+            let roots = r["roots"].as_u64().expect("roots");
+            assert!(roots > 0, "{d}: {r}");
+            assert!(r["succeeded"].as_u64().expect("succeeded") <= roots);
+            let e = r["efficiency"].as_f64().expect("efficiency");
+            assert!((0.0..=1.0).contains(&e), "{d}: {r}");
+            // The same seed gives the same run.
+            let again = rae(&args);
+            assert_eq!(out.stdout_without_times(), again.stdout_without_times(), "{d} {mode:?}");
+        }
+    }
+}
+
+/// The smallest problem number of a domain's `auto` set.
+fn first_number(domain: &str) -> u64 {
+    problems(domain)
+        .iter()
+        .filter(|p| p.contains("/auto/"))
+        .filter_map(|p| {
+            let stem = p.rsplit('/').next()?.strip_suffix(".toml")?;
+            stem.strip_prefix("problem")?.parse().ok()
+        })
+        .min()
+        .unwrap_or_else(|| panic!("{domain} has auto problems"))
+}
+
+trait WithoutTimes {
+    fn stdout_without_times(&self) -> serde_json::Value;
+}
+
+impl WithoutTimes for std::process::Output {
+    /// The JSON result without its wall-clock field.
+    fn stdout_without_times(&self) -> serde_json::Value {
+        let mut v: serde_json::Value = serde_json::from_slice(&self.stdout).expect("JSON");
+        v.as_object_mut().expect("an object").remove("planning_s");
+        v
+    }
+}
+
+#[test]
+fn an_unknown_domain_is_refused_naming_the_known_ones() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("unknown-domain");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join("warehouse.toml");
+    std::fs::write(&file, "domain = \"warehouse\"\n").expect("written");
+    for args in [
+        vec!["check", file.to_str().expect("utf-8")],
+        vec!["run", file.to_str().expect("utf-8")],
+        vec!["eval", "--domain", "warehouse", "--quick"],
+    ] {
+        let out = rae(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("warehouse") && err.contains("fetch, nav, explore, rescue, deliver"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn eval_quick_json_over_a_domain_has_the_modes_summary() {
+    for d in DOMAINS {
+        let out = rae(&["eval", "--domain", d, "--quick", "--json", "--jobs", "2"]);
+        assert!(out.status.success(), "{d}: {}", String::from_utf8_lossy(&out.stderr));
+        let s: serde_json::Value = serde_json::from_slice(&out.stdout).expect("a summary");
+        let modes = s["modes"].as_array().expect("modes");
+        let names: Vec<(String, Option<u64>)> = modes
+            .iter()
+            .map(|m| (m["mode"].as_str().expect("mode").to_string(), m["rollouts"].as_u64()))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("first".to_string(), None),
+                ("random".to_string(), None),
+                ("upom".to_string(), Some(10)),
+                ("upom".to_string(), Some(100))
+            ],
+            "{d}"
+        );
+        for m in modes {
+            assert_eq!(m["runs"], 16, "{d}: 8 problems x 2 seeds");
+            let u = m["mean_utility"].as_f64().expect("mean utility");
+            assert!((0.0..=1.0).contains(&u), "{d}: {m}");
+        }
+    }
+}
