@@ -149,13 +149,16 @@ impl Bindings<Mobipick> for MobipickBindings {
 
     fn restarted(&self) -> Option<EventOf<Mobipick>> {
         // A restarted robot is a fresh world: its base at the start, its
-        // hands empty, its arm folded; the tables are looked at again.
+        // hands empty, its arm folded; what was believed of the objects is
+        // forgotten and the tables are looked at again, the collection
+        // held until then (`Observation::Restarted`).
         let r = self.robot;
         let start =
             self.config().places.iter().find(|(p, _)| *p == Place::Start).map(|(_, p)| *p)?;
         Some((
             Task::Explore(r),
             vec![
+                Observation::Restarted,
                 Observation::Base(start, Some(Place::Start)),
                 Observation::Holding(None),
                 Observation::Arm(0, 0, ArmPose::Transport),

@@ -130,6 +130,10 @@ fn observation_doc(o: &Observation) -> &'static str {
             "read_current_pose of an object at a table from (pan, lift) ended; the set lists the \
              other objects glimpsed (each also by a `Glimpsed`)."
         }
+        Observation::Restarted => {
+            "Made by the bridge when it finds the robot restarted (never sent by a robot): the \
+             belief about objects not delivered is forgotten until the tables are explored again."
+        }
     }
 }
 

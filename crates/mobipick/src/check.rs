@@ -512,7 +512,7 @@ pub(crate) fn observation(d: &Mobipick, o: &Observation) -> Result<(), Invalid> 
         Observation::Arm(pan, lift, _) => {
             variant(d, "Arm", &[A::Joints(pan, lift), A::Any, A::Any])
         }
-        Observation::EStop(_) => Ok(()),
+        Observation::EStop(_) | Observation::Restarted => Ok(()),
         Observation::Glimpsed(obj, pose) => variant(d, "Glimpsed", &[A::Obj(obj), A::Where(pose)]),
         Observation::NotDetected(obj, pan, lift) => {
             variant(d, "NotDetected", &[A::Obj(obj), A::View(pan, lift, false), A::Any])

@@ -146,6 +146,12 @@ pub enum Observation {
     /// these other objects were glimpsed in its view (each also by a
     /// `Glimpsed` observation), the others not.
     ReadEnded(ObjId, TableId, i16, i16, ObjSet),
+    /// The robot was restarted: where the objects not delivered stand may
+    /// be wrong now. It is forgotten (back to what was known before the
+    /// first look; what is held or in a box is kept), every table is to be
+    /// visited again, and the belief is stale until the lab is explored
+    /// again: roots other than the exploration are held until then.
+    Restarted,
 }
 
 /// The box the model's cell coverage checks stands for an object not
@@ -508,6 +514,28 @@ impl Mobipick {
         belief::add_look(s, tb, look.cover, look.side);
     }
 
+    /// A restarted robot: forget what may be wrong now (see
+    /// [`Observation::Restarted`]). Deliveries the robot saw stand, what it
+    /// holds it still knows, and what it stored in a box stays in it (a
+    /// restart empties no box; a bridge whose restart is a fresh world may
+    /// find the box empty, and its delivery then books what is not there).
+    fn forget(&self, s: &mut State) {
+        let fresh = self.initial_state();
+        let held = s.holding;
+        for o in s.object_ids() {
+            let b = s.obj(o);
+            let kept = b.delivered || held == Some(o) || b.inside.is_some();
+            if !kept {
+                s.objects[o.0 as usize] = fresh.objects[o.0 as usize];
+            }
+        }
+        s.not_visited = fresh.not_visited;
+        s.left = 0;
+        s.looked = fresh.looked;
+        s.scanned = 0;
+        s.stale = true;
+    }
+
     /// Book the effects of a place on the believed state.
     fn placed(&self, state: &mut State, o: ObjId, tb: TableId) {
         let spot = self.layout.table(tb).local(0.0, 0.0, 0.0);
@@ -815,7 +843,14 @@ impl Domain for Mobipick {
                 s.arm = pose;
             }
             Observation::EStop(on) => s.estop = on,
+            Observation::Restarted => self.forget(s),
         }
+    }
+
+    fn holds_root(&self, root: &Task, state: &State) -> bool {
+        // A restarted robot's collection waits for the exploration that
+        // replaces what its belief forgot (the restart's event root).
+        state.stale && !matches!(root, Task::Explore(_))
     }
 
     fn heuristic(&self, _root: &Task, _task: &Task, s: &State) -> f64 {

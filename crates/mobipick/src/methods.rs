@@ -77,10 +77,13 @@ fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 pub(super) fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Explore(r) = *t else { return Err(wrong_task()) };
     let (target, n) = (cx.domain().layout.target, cx.domain().layout.tables.len());
-    for tb in (0..n as u8).map(TableId).filter(|&tb| tb != target) {
-        scan(cx, r, tb)?;
-    }
-    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+    let scanned =
+        (0..n as u8).map(TableId).filter(|&tb| tb != target).try_for_each(|tb| scan(cx, r, tb));
+    let folded = scanned.and_then(|()| arm(cx, Command::MoveArmToPose(r, ArmPose::Transport)));
+    // Looked again, as far as it went: a collection held by a restart goes
+    // on with what this found, once the arm is its own again.
+    cx.state_mut().stale = false;
+    folded
 }
 
 /// Scan `tb` from its scan pose, the table counting as scanned even when
@@ -180,6 +183,11 @@ fn get_object_method(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::GetObject(r, o, tb) = *t else { return Err(wrong_task()) };
     if cx.state().holding.is_some() {
         return Err(Fail::because("the gripper is not free"));
+    }
+    // The listings get an object only beside its table; a robot brought
+    // elsewhere (restarted) would try every view from afar in vain.
+    if cx.state().at.and_then(Place::beside) != Some(tb) {
+        return Err(Fail::because("the robot is not beside the object's table"));
     }
     cx.task(Task::Perceive(r, o))?;
     arm(cx, Command::Grasp(r, o, Surface::Table(tb)))?;

@@ -139,6 +139,13 @@ pub struct State {
     pub looked: [u64; MAX_TABLES],
     /// Tables scanned (or tried) during exploration, one bit per table.
     pub scanned: u8,
+    /// The robot was restarted and has not explored the lab again since:
+    /// what it believed of the objects was forgotten, and the collection
+    /// is held until the look that replaces it. Absent from a file (and
+    /// left out when false, so logs of runs without a restart are as
+    /// before): false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stale: bool,
 }
 
 impl State {
@@ -172,6 +179,7 @@ impl State {
             left: 0,
             looked: [0; MAX_TABLES],
             scanned: 0,
+            stale: false,
         }
     }
 

@@ -92,6 +92,16 @@ pub trait Domain: Send + Sync + Sized + 'static {
         None
     }
 
+    /// Whether the open root task `root` is held now, in the belief
+    /// `state`, until another root changes that belief (a restarted robot:
+    /// its collection waits for the exploration that replaces what the
+    /// belief forgot). The actor does not advance a held root while another
+    /// open root can go on; a command it runs still ends. Rollouts run one
+    /// root and never ask. The default holds none.
+    fn holds_root(&self, _root: &Self::Task, _state: &Self::State) -> bool {
+        false
+    }
+
     /// How long the actor waits for a command before it counts as failed.
     fn timeout(&self, _command: &Self::Command) -> crate::Seconds {
         crate::Seconds(600.0)

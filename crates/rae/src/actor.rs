@@ -371,7 +371,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         while advanced && !self.paused {
             advanced = false;
             for i in 0..self.stacks.len() {
-                if !self.paused && matches!(self.stacks[i].state, StackState::Runnable) {
+                let runnable = matches!(self.stacks[i].state, StackState::Runnable);
+                if !self.paused && runnable && !self.held(i) {
                     self.advance(i)?;
                     self.end_waits();
                     advanced = true;

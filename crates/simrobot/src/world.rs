@@ -73,6 +73,12 @@ pub struct SimWorld {
     world_events: Vec<(mobipick::WorldEvent, bool)>,
     /// Tables that cannot be reached: (table, from, until), s.
     blocks: Vec<(TableId, f64, f64)>,
+    /// Where the held object was when it was grasped (a restart puts it back).
+    held_from: Option<Whereabouts>,
+    /// Restarts of the robot due, not yet told to the actor, in time order.
+    restarts: Vec<Seconds>,
+    /// When the robot was restarted (what ran across one fails), s.
+    restarted: Vec<f64>,
 }
 
 /// Where the robot sees an object truly at `truth`: seen from the true
@@ -152,6 +158,9 @@ impl SimWorld {
             handled: vec![false; sc.objects.len()],
             world_events: sc.events.iter().map(|&e| (e, false)).collect(),
             blocks: Vec::new(),
+            held_from: None,
+            restarts: SimWorld::timed_restarts(&sc.events),
+            restarted: Vec::new(),
             sc: sc.clone(),
         }
     }
@@ -430,6 +439,10 @@ impl SimWorld {
     /// How `command`, started at `started`, ends at `now`.
     fn outcome(&mut self, command: &Command, started: Seconds, now: Seconds) -> Report<Mobipick> {
         let fail = |obs: Vec<Observation>| Report { ok: false, observations: obs };
+        if self.restarted.iter().any(|&r| started.0 < r && r <= now.0) {
+            self.note(now, format!("{command:?} cut off by the restart"));
+            return fail(vec![]);
+        }
         if command.uses_arm() && self.estop_overlaps(started, now) {
             self.note(now, format!("{command:?} stopped by the e-stop"));
             return fail(vec![]);
@@ -524,6 +537,7 @@ impl SimWorld {
                     {
                         self.grasps.push((o, tb));
                     }
+                    self.held_from = Some(self.objects[o.0 as usize]);
                     self.objects[o.0 as usize] = Whereabouts::Held;
                     self.handled[o.0 as usize] = true;
                     self.holding = Some(o);
@@ -574,10 +588,20 @@ impl SimWorld {
     }
 
     fn next_own_event(&self) -> Option<Seconds> {
-        self.events.first().map(|e| e.0)
+        match (self.events.first().map(|e| e.0), self.restarts.first()) {
+            (Some(e), Some(&r)) => Some(if r.0 <= e.0 { r } else { e }),
+            (e, r) => e.or(r.copied()),
+        }
     }
 
     fn take_own_event(&mut self, now: Seconds) -> Option<(Task, Vec<Observation>)> {
+        let first = self.events.first().map(|e| e.0);
+        if let Some(&r) = self.restarts.first() {
+            if first.is_none_or(|e| r.0 <= e.0) {
+                self.restarts.remove(0);
+                return Some(self.restart(now));
+            }
+        }
         if self.events.is_empty() {
             return None;
         }

@@ -197,10 +197,14 @@ fn scan_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
 /// loop, which may still visit them on the belief's chance.
 fn end_exploration(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::Explore(r) = *t else { return Err(wrong_task()) };
-    if cx.state().arm == ArmPose::Transport {
-        return Ok(());
-    }
-    arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+    let folded = if cx.state().arm == ArmPose::Transport {
+        Ok(())
+    } else {
+        arm(cx, Command::MoveArmToPose(r, ArmPose::Transport))
+    };
+    // Looked again: a collection held by a restart goes on.
+    cx.state_mut().stale = false;
+    folded
 }
 
 /// The source tables not scanned yet where a tool not located may stand.

@@ -54,6 +54,11 @@ pub enum Change {
         /// How long, s.
         duration: f64,
     },
+    /// The robot is restarted (its software: a crash, a power cycle): the
+    /// command it runs fails, an operator brings it back to its start with
+    /// the gripper emptied (what it held put back where it was grasped),
+    /// and the robot tells the actor, whose belief is then stale.
+    Restart,
 }
 
 /// One change of the lab and when it happens.
@@ -87,6 +92,7 @@ enum EventKind {
     Appear,
     Disappear,
     Block,
+    Restart,
 }
 
 impl EventKind {
@@ -96,6 +102,7 @@ impl EventKind {
             EventKind::Appear => "appear",
             EventKind::Disappear => "disappear",
             EventKind::Block => "block",
+            EventKind::Restart => "restart",
         }
     }
     /// The fields this kind needs (besides its trigger).
@@ -104,6 +111,7 @@ impl EventKind {
             EventKind::Move => &["object", "table", "x", "y"],
             EventKind::Appear | EventKind::Disappear => &["object"],
             EventKind::Block => &["table", "duration"],
+            EventKind::Restart => &[],
         }
     }
 }
@@ -248,6 +256,7 @@ pub(super) fn resolve(
                 let duration = ck.range(&field("duration"), ev.duration.as_ref().expect(need))?;
                 Change::Block { table, duration }
             }
+            EventKind::Restart => Change::Restart,
         };
         out.push(WorldEvent { when, change });
     }

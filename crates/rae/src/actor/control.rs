@@ -1,11 +1,13 @@
 //! What an operator does to a running actor: cancel one root task, pause
 //! and resume, and (on a real robot) plan beside the loop so that the other
-//! root tasks' statuses are adopted while the planner thinks.
+//! root tasks' statuses are adopted while the planner thinks; and which
+//! roots the domain holds back for now.
 
 use super::{Actor, StackState};
 use crate::platform::{Platform, PlatformError};
 use crate::report::Problem;
 use opmodel::{Domain, Entry, Fail};
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Duration;
 
 impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
@@ -30,6 +32,23 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
         let now = self.platform.now();
         self.finish(root, Err(Fail::because(format!("cancelled: {why}"))), now);
         true
+    }
+
+    /// Whether stack `i` is held now ([`Domain::holds_root`]) while another
+    /// open root can go on: a hold never stops every root at once (a domain
+    /// whose hold outlived the root that should lift it would stall).
+    pub(super) fn held(&self, i: usize) -> bool {
+        let blocked = |j: usize| {
+            matches!(self.stacks[j].state, StackState::Finished)
+                || (matches!(self.stacks[j].state, StackState::Runnable) && self.root_held(j))
+        };
+        self.root_held(i) && (0..self.stacks.len()).any(|j| j != i && !blocked(j))
+    }
+
+    /// The domain's hold on stack `i`'s root (a panic in it: no hold).
+    fn root_held(&self, i: usize) -> bool {
+        let (domain, state, root) = (self.domain, &self.state, &self.stacks[i].record.root);
+        catch_unwind(AssertUnwindSafe(|| domain.holds_root(root, state))).unwrap_or(false)
     }
 
     /// Pause (no new command is dispatched, no body advances; statuses are

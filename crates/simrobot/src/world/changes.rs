@@ -3,7 +3,9 @@
 //! reached for a while), applied when they are due.
 
 use super::{SimWorld, Whereabouts};
-use mobipick::{Change, ObjId, Place, TableId, Trigger, WorldEvent};
+use mobipick::{
+    ArmPose, Change, ObjId, Observation, Place, Robot, TableId, Task, Trigger, WorldEvent,
+};
 use opmodel::Seconds;
 
 impl SimWorld {
@@ -18,11 +20,27 @@ impl SimWorld {
             .collect()
     }
 
+    /// The times of the time-triggered restarts, in order: they are the
+    /// world's own events (the robot tells the actor), not applied between
+    /// commands as the other changes are.
+    pub(super) fn timed_restarts(events: &[WorldEvent]) -> Vec<Seconds> {
+        let mut at: Vec<Seconds> = events
+            .iter()
+            .filter_map(|e| match (e.change, e.when) {
+                (Change::Restart, Trigger::At(t)) => Some(Seconds(t)),
+                _ => None,
+            })
+            .collect();
+        at.sort_by(|a, b| a.0.total_cmp(&b.0));
+        at
+    }
+
     /// Apply every time-triggered event due by `now`, in file order.
     pub(super) fn apply_due(&mut self, now: Seconds) {
         for k in 0..self.world_events.len() {
             let (e, done) = self.world_events[k];
-            if !done && matches!(e.when, Trigger::At(t) if t <= now.0) {
+            let timed_restart = matches!(e.change, Change::Restart);
+            if !done && !timed_restart && matches!(e.when, Trigger::At(t) if t <= now.0) {
                 self.world_events[k].1 = true;
                 self.apply(e.change, now);
             }
@@ -95,7 +113,36 @@ impl SimWorld {
                 );
                 self.note(now, what);
             }
+            // Told to the actor as the world's own event, now.
+            Change::Restart => {
+                let at = self.restarts.partition_point(|r| r.0 <= now.0);
+                self.restarts.insert(at, now);
+            }
         }
+    }
+
+    /// The robot restarts now: what runs fails (see `outcome`), it stands at
+    /// its start with the arm folded, what it held is back where it was
+    /// grasped; the actor is told with the observations of a fresh robot.
+    pub(super) fn restart(&mut self, now: Seconds) -> (Task, Vec<Observation>) {
+        self.restarted.push(now.0);
+        if let Some(o) = self.holding.take() {
+            let back = self.held_from.take().unwrap_or(Whereabouts::Gone);
+            self.objects[o.0 as usize] = back;
+        }
+        let start = self.sc.layout.start;
+        (self.base, self.believed, self.at) = (start, start, Some(Place::Start));
+        (self.pan, self.lift, self.arm) = (0, 0, ArmPose::Transport);
+        self.note(now, "the robot was restarted".into());
+        (
+            Task::Explore(Robot(1)),
+            vec![
+                Observation::Restarted,
+                Observation::Base(start, Some(Place::Start)),
+                Observation::Holding(None),
+                Observation::Arm(0, 0, ArmPose::Transport),
+            ],
+        )
     }
 
     /// A person takes `o` from wherever it is (the gripper included).
