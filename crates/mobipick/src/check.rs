@@ -418,6 +418,7 @@ pub(crate) fn task(d: &Mobipick, t: &Task) -> Result<(), Invalid> {
         Task::DeliverBox(r, b, tb) => {
             variant(d, "DeliverBox", &[A::Robot(r), A::Obj(b), A::Table(tb)])
         }
+        Task::Holding(r, o) => variant(d, "Holding", &[A::Robot(r), A::Obj(o)]),
         Task::MoveObject(r, o, from, to) => {
             variant(d, "MoveObject", &[A::Robot(r), A::Obj(o), A::Table(from), A::Table(to)])
         }
@@ -459,7 +460,7 @@ pub(crate) fn command(d: &Mobipick, c: &Command) -> Result<(), Invalid> {
 pub(crate) fn params(d: &Mobipick, t: &Task, m: MethodId, p: &Params) -> Result<(), Invalid> {
     let name = d.method(m).map_or("", |m| m.name());
     let wants = match name {
-        "collect_objs_from_table" | "scan_table" | "box_to_table" => "Table",
+        "collect_objs_from_table" | "scan_table" | "box_to_table" | "put_down" => "Table",
         "collect_obj" => "Obj",
         "collect_obj_with_box" | "fetch_box" => "Box",
         "perceive_method" => "View",

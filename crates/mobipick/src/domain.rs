@@ -40,6 +40,9 @@ pub enum Task {
     /// A loaded box on a table goes on: to the target, or to another source
     /// table to be filled further (the learning methods).
     DeliverBox(Robot, ObjId, TableId),
+    /// Whatever the gripper holds, when the step that was to use it could
+    /// not: deliver it or put it down on a table (the learning methods).
+    Holding(Robot, ObjId),
     /// Event: the emergency stop was engaged.
     EStopEngaged(Robot),
     /// Event: the operator released the emergency stop.
@@ -583,6 +586,7 @@ impl Domain for Mobipick {
             Task::EStopReleased(_) => 11,
             Task::AtTable(..) => 12,
             Task::DeliverBox(..) => 13,
+            Task::Holding(..) => 14,
         })
     }
 
@@ -699,7 +703,14 @@ impl Domain for Mobipick {
                 if s.holding != Some(o) || !box_here {
                     return Sampled::failure(2.0);
                 }
-                if rng.chance(e.place_success) {
+                // A box in doubt (failed stores into it, say) may not be
+                // there: the store finds it with the belief's chance. Only
+                // then, so that the rollouts of a box no evidence doubts
+                // stay those of before.
+                let there = belief::chance_on(s, bx, tb);
+                let doubted = self.learns() && there < e.stays as f32 - 1e-4;
+                let p = if doubted { e.place_success * f64::from(there) } else { e.place_success };
+                if rng.chance(p) {
                     s.holding = None;
                     let b = s.obj_mut(o);
                     b.inside = Some(bx);

@@ -8,7 +8,7 @@ use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::sight::Sight;
 use crate::state::State;
-use crate::types::{ArmPose, Place, Robot, Surface, TableId};
+use crate::types::{ArmPose, ObjId, Place, Robot, Surface, TableId};
 use opmodel::{Context, Fail, Method, Outcome};
 
 pub(super) type Cx<'a> = dyn Context<Mobipick> + 'a;
@@ -154,7 +154,31 @@ fn collect_obj_with_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
         return Err(Fail::because("nothing left to put in the box"));
     };
     cx.task(Task::GetObject(r, o, tb))?;
-    cx.task(Task::InsertObject(r, tb, o, b))
+    insert_or_doubt(cx, r, tb, o, b)
+}
+
+/// How often insert_object stores before it gives up (its retries and one).
+const INSERT_TRIES: i32 = 3;
+
+/// Store `o` in box `b` on `tb`; when every try failed (and not for an
+/// e-stop), the learning belief takes it as evidence that the box is not
+/// there: each try would have worked with `place_success` had it been.
+pub(super) fn insert_or_doubt(
+    cx: &mut Cx<'_>,
+    r: Robot,
+    tb: TableId,
+    o: ObjId,
+    b: ObjId,
+) -> Outcome {
+    let stored = cx.task(Task::InsertObject(r, tb, o, b));
+    if let Err(f) = &stored {
+        if !f.is_abort() && !cx.state().estop && cx.domain().learns() {
+            let missed = 1.0 - cx.domain().estimates.place_success;
+            let pd = 1.0 - missed.powi(INSERT_TRIES);
+            crate::belief::missed(cx.state_mut(), b, tb, pd as f32, true);
+        }
+    }
+    stored
 }
 
 fn perceive_method(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
@@ -248,8 +272,11 @@ pub(crate) fn all(
 /// or more, and once one on this table is being filled the rest goes in too.
 fn box_worth(t: &Task, p: &Params, s: &State) -> bool {
     match (at_table(t), *p) {
+        // A box more likely gone than there (the learning belief, after
+        // failed stores) is not filled; the paper's belief never doubts.
         (Some((_, tb)), Params::Box(b)) => {
-            s.contents(b).next().is_some() || s.collectable(tb).nth(1).is_some()
+            s.contents(b).next().is_some()
+                || (s.collectable(tb).nth(1).is_some() && crate::belief::chance_on(s, b, tb) >= 0.5)
         }
         _ => false,
     }

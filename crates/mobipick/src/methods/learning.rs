@@ -17,6 +17,7 @@ use opmodel::{Fail, Method, Outcome};
 use std::sync::Arc;
 
 mod boxes;
+mod hands;
 use boxes::{
     box_destinations, box_to_table, box_to_target, boxes_to_fetch, fetch_box, move_object,
 };
@@ -112,6 +113,9 @@ fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     cx.task(Task::Explore(r))?;
     let doubt = Doubt::new(&cx.domain().estimates);
     loop {
+        // A held object is never a reason to stop: it is delivered or put
+        // down first (a failure here leaves it to the next round).
+        let _ = hands::settle(cx, r);
         let s = cx.state();
         if !s.table_ids().any(|tb| worth_a_visit(s, tb, doubt)) {
             break;
@@ -149,6 +153,11 @@ fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
     cx.state_mut().left &= !(1 << tb.0);
     let doubt = Doubt::new(&cx.domain().estimates);
     while cx.time() <= cx.domain().limit {
+        // What the last step could not use (a store into a box not there)
+        // is delivered or put down before anything else here.
+        if hands::settle(cx, r).is_err() {
+            break;
+        }
         let s = cx.state();
         if !worth_a_visit(s, tb, doubt) || s.left & (1 << tb.0) != 0 {
             break;
@@ -421,6 +430,13 @@ pub(super) fn all(
                 }
             },
         ),
+        // What the gripper holds: delivered first (the no-planning actor's
+        // way), or put down at this table or where it came from.
+        Method::new("deliver_held", |t| matches!(t, Task::Holding(..)), hands::deliver_held)
+            .pre(|t, _p, s: &State| hands::held(t, s) && hands::worth_delivering(t, s)),
+        Method::new("put_down", |t| matches!(t, Task::Holding(..)), hands::put_down)
+            .params(|t, s: &State, out| hands::put_down_tables(t, s, out))
+            .pre(|t, _p, s: &State| hands::held(t, s)),
     ])
     .collect()
 }

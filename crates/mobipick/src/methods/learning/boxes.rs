@@ -63,7 +63,7 @@ pub(super) fn fetch_box(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
     loop {
         let Some(o) = cx.state().collectable(tb).next() else { break };
         cx.task(Task::GetObject(r, o, tb))?;
-        cx.task(Task::InsertObject(r, tb, o, b))?;
+        super::super::insert_or_doubt(cx, r, tb, o, b)?;
     }
     Ok(())
 }
