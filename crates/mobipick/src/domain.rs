@@ -703,13 +703,14 @@ impl Domain for Mobipick {
                 if s.holding != Some(o) || !box_here {
                     return Sampled::failure(2.0);
                 }
-                // A box in doubt (failed stores into it, say) may not be
-                // there: the store finds it with the belief's chance. Only
-                // then, so that the rollouts of a box no evidence doubts
-                // stay those of before.
-                let there = belief::chance_on(s, bx, tb);
-                let doubted = self.learns() && there < e.stays as f32 - 1e-4;
-                let p = if doubted { e.place_success * f64::from(there) } else { e.place_success };
+                // A box looked for in vain (failed stores into it: see
+                // `insert_or_doubt`) may not be there: the store finds it
+                // with the belief's chance. Only then: a box a glimpse
+                // missed is still filled as before (measured: doubting it
+                // then sent the tools of 3.2 turned singly).
+                let doubted = self.learns() && s.obj(bx).missed;
+                let there = f64::from(belief::chance_on(s, bx, tb));
+                let p = if doubted { e.place_success * there } else { e.place_success };
                 if rng.chance(p) {
                     s.holding = None;
                     let b = s.obj_mut(o);

@@ -272,11 +272,11 @@ pub(crate) fn all(
 /// or more, and once one on this table is being filled the rest goes in too.
 fn box_worth(t: &Task, p: &Params, s: &State) -> bool {
     match (at_table(t), *p) {
-        // A box more likely gone than there (the learning belief, after
-        // failed stores) is not filled; the paper's belief never doubts.
+        // A box more likely gone than there after failed stores into it
+        // (the learning belief) is not filled; the paper's never doubts.
         (Some((_, tb)), Params::Box(b)) => {
-            s.contents(b).next().is_some()
-                || (s.collectable(tb).nth(1).is_some() && crate::belief::chance_on(s, b, tb) >= 0.5)
+            let gone = s.obj(b).missed && crate::belief::chance_on(s, b, tb) < 0.5;
+            s.contents(b).next().is_some() || (s.collectable(tb).nth(1).is_some() && !gone)
         }
         _ => false,
     }

@@ -159,9 +159,7 @@ fn a_box_moved_away_costs_no_more_than_going_without_it() {
             (paired(&plan, &first, u) >= 0.0, "the planner earns less than RAE alone"),
             // Counted when they earn: after the time limit every choice is
             // worth nothing and the planner takes the first, stopping.
-            // Measured: paired 0.00, 0.00 and -0.05 (one seed in 20 where
-            // RAE alone got a third tool in time); the issue asks >= 0.
-            (paired(&plan, &first, timely) >= -0.05, "it delivers fewer tools in time"),
+            (paired(&plan, &first, timely) >= 0.0, "it delivers fewer tools in time"),
             (paired(&plan, &paper, u) >= 0.0, "it earns less than the paper's methods"),
             (streak <= 10, "more than 10 failed commands of one kind to one target"),
             (held <= 120.0, "an object held more than 120 s after its store failed"),
