@@ -555,7 +555,7 @@ fn walk_prefix(d: &Bench, levels: u32) -> Decision<Bench> {
         ));
     }
     record.entries.push(Entry::Task(Task::Walk(levels)));
-    Decision { record, state, time: Seconds(levels as f64) }
+    Decision { record, state, time: Seconds(levels as f64), others: Vec::new() }
 }
 
 #[test]

@@ -133,6 +133,15 @@ struct RunFlags {
     /// world quirks).
     #[arg(long, requires = "domain")]
     reference_rules: bool,
+    /// Benchmark domains: let the planner's rollouts see the other open
+    /// root tasks, advancing their stacks as the actor interleaves them and
+    /// scoring the utility over all of them (docs/shared-roots.md).
+    #[arg(long, requires = "domain")]
+    shared_roots: bool,
+    /// Benchmark domains: also write every run's row into FILE, one JSON
+    /// object a line (for pairing the runs of two invocations).
+    #[arg(long, value_name = "FILE", requires = "domain")]
+    rows: Option<PathBuf>,
 }
 
 /// A benchmark domain's quick preset: its first 8 problems x 2 seeds;
@@ -242,6 +251,7 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
     if let Some(cut) = &f.depth_cut {
         rules.depth_cut = named("--depth-cut", cut)?;
     }
+    rules.shared_roots = f.shared_roots;
     let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs };
     let bar = std::io::stderr().is_terminal();
     let started = Instant::now();
@@ -258,6 +268,14 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
         eprint!("\r{:<79}\r", "");
     }
     let wall_s = started.elapsed().as_secs_f64();
+    if let Some(path) = &f.rows {
+        let mut text = String::new();
+        for r in &rows {
+            text.push_str(&serde_json::to_string(r)?);
+            text.push('\n');
+        }
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+    }
     summary.timing.shards =
         vec![ShardTiming { shard: Shard::ALL.to_string(), runs: rows.len(), jobs, wall_s }];
     if !f.json {

@@ -255,6 +255,10 @@ enum Cmd {
         /// rules where ours differ (see `rae eval --reference-rules`).
         #[arg(long)]
         reference_rules: bool,
+        /// For a benchmark domain's problem file: let the planner's rollouts
+        /// see the other open root tasks (see docs/shared-roots.md).
+        #[arg(long)]
+        shared_roots: bool,
     },
     /// The simulated Mobipick as a ROS 2 node: serves every command of the
     /// scenario's domain (drives as nav2 NavigateToPose, the rest as
@@ -336,7 +340,11 @@ fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<Pa
 
 /// The run spec of a benchmark problem from `rae run`'s flags (seed 1
 /// unless given; the planner at the reference's C = 2).
-fn benchmark_spec(args: &RunArgs, reference_rules: bool) -> Result<suite::RunSpec> {
+fn benchmark_spec(
+    args: &RunArgs,
+    reference_rules: bool,
+    shared_roots: bool,
+) -> Result<suite::RunSpec> {
     let opts = args.planner.options()?;
     let mode = match args.mode {
         ModeArg::First => rae::Mode::First,
@@ -348,7 +356,8 @@ fn benchmark_spec(args: &RunArgs, reference_rules: bool) -> Result<suite::RunSpe
             rae::Mode::Plan(p)
         }
     };
-    let rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    let mut rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    rules.shared_roots = shared_roots;
     Ok(suite::RunSpec { mode, seed: args.seed.unwrap_or(1), rules })
 }
 
@@ -402,7 +411,9 @@ fn run(cli: Cli) -> Result<()> {
     // A problem file of a benchmark domain (`domain = "fetch"`) runs and is
     // checked by its domain's suite.
     match &cli.command {
-        Cmd::Run { file, run: args, json, ros, logs, fox, reference_rules, .. } => {
+        Cmd::Run {
+            file, run: args, json, ros, logs, fox, reference_rules, shared_roots, ..
+        } => {
             if let Some((s, text)) = suites::benchmark_file(file)? {
                 if ros.ros2 || logs.log.is_some() || logs.mcap.is_some() || fox.any() {
                     return Err(BadInput(format!(
@@ -412,8 +423,15 @@ fn run(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                let spec = benchmark_spec(args, *reference_rules)?;
+                let spec = benchmark_spec(args, *reference_rules, *shared_roots)?;
                 return suites::run(s, &text, file, &spec, *json);
+            }
+            if *shared_roots {
+                return Err(BadInput(format!(
+                    "{}: --shared-roots is for benchmark domains' problem files only (a Mobipick scenario plans each root alone)",
+                    file.display()
+                ))
+                .into());
             }
         }
         Cmd::Check { files, .. } => {

@@ -18,6 +18,7 @@ use thiserror::Error;
 
 mod control;
 mod faults;
+mod others;
 mod queue;
 mod retry;
 
@@ -768,11 +769,13 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     /// Ask the planner for the choice at stack `i`'s frontier and record it.
     fn decide(&mut self, i: usize, task: D::Task, candidates: Vec<Instance<D>>, now: Seconds) {
         let Mode::Plan(settings) = &self.settings.mode else { return };
+        let others = if settings.shared_roots { self.others_of(i, now) } else { Vec::new() };
         let stack = &self.stacks[i];
         let decision = upom::Decision {
             record: stack.record.clone(),
             state: self.state.clone(),
             time: now - stack.started,
+            others,
         };
         let mut settings = settings.clone();
         // The rollouts book what the actor will book.

@@ -46,6 +46,11 @@ pub struct Rules {
     /// reference makes (for example reseeding the world after every move);
     /// each domain documents which.
     pub reference_world: bool,
+    /// Let rollouts see the other open root tasks (the planner's
+    /// [`upom::Settings::shared_roots`]); not a rule of the reference's,
+    /// off in both rule sets.
+    #[serde(default)]
+    pub shared_roots: bool,
 }
 
 impl Rules {
@@ -58,6 +63,7 @@ impl Rules {
             ties: Ties::First,
             retry_budget: true,
             reference_world: false,
+            shared_roots: false,
         }
     }
 
@@ -70,6 +76,7 @@ impl Rules {
             ties: Ties::Last,
             retry_budget: false,
             reference_world: true,
+            shared_roots: false,
         }
     }
 }
@@ -77,7 +84,7 @@ impl Rules {
 impl Rules {
     /// Apply the rules the engine has to an actor's settings: the failure
     /// cost, and in a planning mode the outcome keys, the depth cut and the
-    /// tie rule; without a retry budget, a retry policy that never gives up.
+    /// tie rule (and whether rollouts see the other roots); without a retry budget, a retry policy that never gives up.
     /// A domain applies [`Rules::reference_world`] to its own world.
     pub fn apply(&self, settings: &mut rae::ActorSettings) {
         settings.failure_cost = self.failure_cost.map(opmodel::Seconds);
@@ -85,6 +92,7 @@ impl Rules {
             p.outcome_keys = self.outcome_keys;
             p.depth_cut = self.depth_cut;
             p.ties = self.ties;
+            p.shared_roots = self.shared_roots;
         }
         if !self.retry_budget {
             settings.retry = rae::RetryPolicy::unlimited();

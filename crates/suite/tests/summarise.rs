@@ -84,7 +84,7 @@ fn run(rules: &Rules, tasks: usize) -> suite::RunResult {
     for _ in 0..tasks {
         actor.submit(Task::Deliver);
     }
-    summarise(&actor.run_until_idle().expect("a simulated platform does not fail"))
+    summarise(actor.run_until_idle().expect("a simulated platform does not fail"))
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! real decision without an actor; read back with [`Decision::load_for`],
 //! which checks it against the domain it will be planned with.
 
+use crate::shared::OtherRoot;
 use crate::PlanError;
 use opmodel::check::{within_range, MAX_SECONDS};
 use opmodel::{Domain, Frontier, Invalid, Record, Runner, Seconds, Utility};
@@ -26,12 +27,21 @@ pub struct Decision<D: Domain> {
     pub state: D::State,
     /// Time since the root task started.
     pub time: Seconds,
+    /// The other open root tasks the actor interleaves with this one, in
+    /// the actor's order (read only with [`crate::Settings::shared_roots`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub others: Vec<OtherRoot<D>>,
 }
 
 impl<D: Domain> Decision<D> {
     /// The first decision of a fresh root task in `state`.
     pub fn fresh(root: D::Task, state: D::State) -> Decision<D> {
-        Decision { record: Record::new(root, state.clone()), state, time: Seconds::ZERO }
+        Decision {
+            record: Record::new(root, state.clone()),
+            state,
+            time: Seconds::ZERO,
+            others: Vec::new(),
+        }
     }
 
     /// Write the decision as JSON.
@@ -124,6 +134,9 @@ impl<D: Domain> Decision<D> {
             }
         };
         opmodel::check_record(domain, &self.record).map_err(|e| invalid(e, "record"))?;
+        for (k, other) in self.others.iter().enumerate() {
+            other.check(domain).map_err(|e| invalid(e, &format!("others[{k}]")))?;
+        }
         domain.check_state(&self.state).map_err(|e| invalid(e, "state"))?;
         let time =
             within_range("time", self.time.0, 0.0, MAX_SECONDS).map_err(|e| invalid(e, ""))?;
@@ -186,7 +199,12 @@ fn read(path: &Path) -> Result<(String, String), PlanError> {
 
 impl<D: Domain> Clone for Decision<D> {
     fn clone(&self) -> Self {
-        Decision { record: self.record.clone(), state: self.state.clone(), time: self.time }
+        Decision {
+            record: self.record.clone(),
+            state: self.state.clone(),
+            time: self.time,
+            others: self.others.clone(),
+        }
     }
 }
 
@@ -196,6 +214,7 @@ impl<D: Domain> std::fmt::Debug for Decision<D> {
             .field("record", &self.record)
             .field("state", &self.state)
             .field("time", &self.time)
+            .field("others", &self.others)
             .finish()
     }
 }

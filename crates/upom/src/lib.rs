@@ -38,6 +38,7 @@ mod plan;
 mod pool;
 mod profile;
 mod settings;
+mod shared;
 mod sim;
 mod statehash;
 mod tree;
@@ -52,6 +53,7 @@ pub use settings::{
     DepthCut, Expansion, OutcomeKeys, Settings, Ties, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS,
     MAX_WORKERS, NORMALISED_EXPLORATION,
 };
+pub use shared::{Doing, OtherRoot};
 pub use sim::{ucb, ucb_normalised};
 
 use thiserror::Error;

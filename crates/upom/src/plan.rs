@@ -128,7 +128,7 @@ struct WorkerOut<P> {
 }
 
 /// Keep at most this many caught panics in an answer.
-const MAX_PANICS: usize = 8;
+pub(crate) const MAX_PANICS: usize = 8;
 
 /// Plan one decision: which instance for the task at the record's frontier?
 ///
@@ -270,6 +270,18 @@ pub(crate) struct Searched<P> {
     panics: Vec<DomainPanic>,
 }
 
+impl<P> Searched<P> {
+    /// What a worker's search left.
+    pub(crate) fn new(
+        sim: Sim<P>,
+        done: u32,
+        records: Vec<RolloutRecord>,
+        panics: Vec<DomainPanic>,
+    ) -> Self {
+        Searched { sim, done, records, panics }
+    }
+}
+
 /// One worker's search, with the settings' rollouts on one worker, for
 /// [`crate::profile`]; `after` sees the search after each rollout.
 pub(crate) fn search<D: Domain>(
@@ -310,6 +322,11 @@ fn rollouts<D: Domain>(
     .with_ucb(settings.ucb)
     .with_ties(settings.ties)
     .with_cost_rule(settings.cost);
+    if settings.shared_roots && !decision.others.is_empty() {
+        return crate::shared::rollouts(
+            domain, utility, decision, settings, sim, worker, quota, deadline,
+        );
+    }
     let mut runner =
         Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
             .step_budget(settings.step_budget);
@@ -354,13 +371,13 @@ fn rollouts<D: Domain>(
 }
 
 /// When a call must stop, on its clock.
-struct Deadline<'c> {
+pub(crate) struct Deadline<'c> {
     clock: &'c dyn Clock,
     at: f64,
 }
 
 impl Deadline<'_> {
-    fn passed(&self) -> bool {
+    pub(crate) fn passed(&self) -> bool {
         self.clock.now_s() >= self.at
     }
 }
@@ -385,7 +402,7 @@ fn all_tie(stats: &[(f64, u32)]) -> bool {
     stats.iter().all(|&(x, visits)| visits > 0 && (x - q).abs() <= TIE * q.abs().max(1.0))
 }
 
-fn classify(ended: &Ended) -> RolloutEnd {
+pub(crate) fn classify(ended: &Ended) -> RolloutEnd {
     match ended {
         Ended::Done(Ok(())) => RolloutEnd::Success,
         Ended::Done(Err(_)) => RolloutEnd::Failure,

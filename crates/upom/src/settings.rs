@@ -65,6 +65,18 @@ pub struct Settings {
     /// Which of equally scored children a rollout's UCB1 pick descends to.
     #[serde(default)]
     pub ties: Ties,
+    /// Let rollouts see the decision's other open root tasks
+    /// ([`crate::Decision::others`]): their stacks advance beside the
+    /// decision's as the actor interleaves them, and a rollout scores the
+    /// utility summed over all of them. Off (the default): each root task
+    /// is planned as if it were alone.
+    #[serde(skip_serializing_if = "is_false")]
+    pub shared_roots: bool,
+}
+
+/// Whether a flag is off (so that settings without it serialise as before).
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 /// The exploration constant [`Ucb::Normalised`] is meant to be used with:
@@ -188,6 +200,7 @@ impl Default for Settings {
             ucb: Ucb::Raw,
             cost: opmodel::CostRule::default(),
             ties: Ties::First,
+            shared_roots: false,
         }
     }
 }

@@ -407,9 +407,32 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         self.first.get_or_insert(First::Command);
         self.deeper(false)?;
         let s = domain.model(command, state, &mut self.rng);
+        self.descend(s.label, state);
+        Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
+    }
+}
+
+impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
+    /// A command of the decision's root that ended without its model
+    /// (a wait that the other root tasks ended): counted and keyed in the
+    /// tree as a sampled outcome labelled `label` would be.
+    pub(crate) fn note_outcome<S: serde::Serialize>(
+        &mut self,
+        label: Label,
+        state: &S,
+    ) -> Result<(), AbortKind> {
+        self.first.get_or_insert(First::Command);
+        self.deeper(false)?;
+        self.descend(label, state);
+        Ok(())
+    }
+
+    /// Go down to the child of an outcome labelled `label` that left
+    /// `state` (adding it if this rollout may), and sign the path with it.
+    fn descend<S: serde::Serialize>(&mut self, label: Label, state: &S) {
         let key = match self.outcome_keys {
-            OutcomeKeys::Label => s.label,
-            OutcomeKeys::State => state_key(s.label, state),
+            OutcomeKeys::Label => label,
+            OutcomeKeys::State => state_key(label, state),
         };
         let node = self.cursor;
         if node != NONE {
@@ -423,7 +446,6 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
             };
         }
         self.signature = mix(self.signature, 0x8000_0000 | key.0 as u64);
-        Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
     }
 }
 

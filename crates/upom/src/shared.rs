@@ -1,0 +1,666 @@
+//! Rollouts that see the other open root tasks ([`Settings::shared_roots`]).
+//!
+//! The actor interleaves its root tasks: each stack runs to its next
+//! command, sends it, and goes on when it ends; the one state is what every
+//! body reads and writes. A rollout of the decision's root alone ignores
+//! that the others move the same robot meanwhile. Here the decision's root
+//! runs as in any rollout (its choices on the tree, its commands sampled),
+//! and around each of its commands the other roots' stacks advance as the
+//! actor would advance them over the time the command takes: in time order
+//! of their commands' ends (ties in the order they were sent), each stack
+//! re-run from its record to its next command (as the actor re-runs it),
+//! that command sampled from its model at once on the one state (as the
+//! simulated world runs a command when it is sent) and its end booked
+//! after the time it took. A command that waits on the belief
+//! ([`opmodel::Domain::wait_condition`]) ends when another stack makes its
+//! condition hold; if none can, it takes its model as in a rollout alone.
+//! Once the decision's root ends, the others run on to their own end.
+//!
+//! The other roots choose uniformly among their candidates (as the tree
+//! chooses at a fresh node) and are cut by the same depth limit, counted
+//! from the decision for each; their events stay off the tree, so a
+//! candidate's Q averages over what they do. A rollout is scored by the
+//! utility summed over every root task: the decision's as in a rollout
+//! alone, each other's over its whole record.
+
+use crate::plan::{classify, Deadline, Searched, MAX_PANICS};
+use crate::sim::{depth_check, First, Sim};
+use crate::{Decision, DepthCut, PlanError, RolloutRecord, Settings};
+use opmodel::{
+    AbortKind, CommandRecord, CostRule, Domain, DomainPanic, Earned, Ended, Entry, Executed,
+    Instance, Invalid, Label, Live, Record, Rng, Runner, Seconds, Utility,
+};
+use serde::{Deserialize, Serialize};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Arc;
+
+/// Another open root task, as the actor holds it at a decision.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "", deny_unknown_fields)]
+pub struct OtherRoot<D: Domain> {
+    /// Its record so far.
+    pub record: Record<D>,
+    /// Time since it started, now.
+    pub time: Seconds,
+    /// What its stack is doing now.
+    pub doing: Doing<D>,
+}
+
+/// What another root's stack is doing at the decision.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "", rename_all = "snake_case")]
+pub enum Doing<D: Domain> {
+    /// It goes on at once (it is re-run to its next command).
+    Runnable,
+    /// Its command runs on the robot, sent `elapsed` ago.
+    Running {
+        /// The command.
+        command: D::Command,
+        /// How long ago it was sent.
+        elapsed: Seconds,
+    },
+    /// Its command waits on the belief (a wait condition), since `elapsed` ago.
+    Waiting {
+        /// The command.
+        command: D::Command,
+        /// How long it has waited.
+        elapsed: Seconds,
+    },
+    /// It pauses before its next try; then it sends `command` (if any) or
+    /// goes on.
+    Resting {
+        /// The command it sends again.
+        command: Option<D::Command>,
+        /// Time left of the pause.
+        left: Seconds,
+    },
+}
+
+impl<D: Domain> OtherRoot<D> {
+    /// Check it against `domain`: the record, a finite time, the command.
+    pub(crate) fn check(&self, domain: &D) -> Result<(), Invalid> {
+        opmodel::check_record(domain, &self.record).map_err(|e| e.within("record"))?;
+        let finite = |field: &str, s: Seconds| {
+            opmodel::check::within_range(field, s.0, 0.0, opmodel::check::MAX_SECONDS).map(|_| ())
+        };
+        finite("time", self.time)?;
+        match &self.doing {
+            Doing::Runnable => Ok(()),
+            Doing::Running { command, elapsed } | Doing::Waiting { command, elapsed } => {
+                domain.check_command(command).map_err(|e| e.within("doing.command"))?;
+                finite("doing.elapsed", *elapsed)
+            }
+            Doing::Resting { command, left } => {
+                if let Some(c) = command {
+                    domain.check_command(c).map_err(|e| e.within("doing.command"))?;
+                }
+                finite("doing.left", *left)
+            }
+        }
+    }
+}
+
+impl<D: Domain> Clone for OtherRoot<D> {
+    fn clone(&self) -> Self {
+        OtherRoot { record: self.record.clone(), time: self.time, doing: self.doing.clone() }
+    }
+}
+
+impl<D: Domain> Clone for Doing<D> {
+    fn clone(&self) -> Self {
+        match self {
+            Doing::Runnable => Doing::Runnable,
+            Doing::Running { command, elapsed } => {
+                Doing::Running { command: command.clone(), elapsed: *elapsed }
+            }
+            Doing::Waiting { command, elapsed } => {
+                Doing::Waiting { command: command.clone(), elapsed: *elapsed }
+            }
+            Doing::Resting { command, left } => {
+                Doing::Resting { command: command.clone(), left: *left }
+            }
+        }
+    }
+}
+
+impl<D: Domain> std::fmt::Debug for OtherRoot<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let doing = match &self.doing {
+            Doing::Runnable => "runnable".to_string(),
+            Doing::Running { command, elapsed } => format!("running {command:?} for {elapsed:?}"),
+            Doing::Waiting { command, elapsed } => format!("waiting {command:?} for {elapsed:?}"),
+            Doing::Resting { command, left } => format!("resting before {command:?}, {left:?}"),
+        };
+        f.debug_struct("OtherRoot")
+            .field("record", &self.record)
+            .field("time", &self.time)
+            .field("doing", &doing)
+            .finish()
+    }
+}
+
+/// What happens when a stack's busy time ends.
+enum Then<D: Domain> {
+    /// Its command ends: book it, the stack goes on.
+    Resume(CommandRecord<D>),
+    /// Its pause ends: send the command (or, without one, go on).
+    Send(Option<D::Command>),
+}
+
+/// Where one other root's stack is in a rollout.
+enum At<D: Domain> {
+    /// To be re-run to its next command now.
+    Ready,
+    /// Busy until `until` (seconds since the decision); `seq` orders ends at one time.
+    Busy { until: f64, seq: u64, then: Then<D> },
+    /// Its command waits on the belief, since `since`.
+    Waiting { command: D::Command, since: f64 },
+    /// Ended, worth this much.
+    Ended(f64),
+}
+
+/// One other root's stack in a rollout.
+struct Stack<D: Domain> {
+    record: Record<D>,
+    /// Its time since it started, at the decision.
+    offset: f64,
+    /// Choices and commands since the decision (for the depth limit).
+    steps: u32,
+    at: At<D>,
+}
+
+/// How the other stacks run: the planner's settings they follow.
+struct Rules {
+    depth: u32,
+    depth_cut: DepthCut,
+    retries: bool,
+    cost: CostRule,
+    limit: Option<Seconds>,
+    step_budget: u64,
+}
+
+/// The live driver of a rollout with the other roots: the tree's sampler
+/// for the decision's root, and the other stacks around its commands.
+pub(crate) struct Joint<'d, D: Domain> {
+    pub sim: Sim<D::Params>,
+    utility: &'d Utility,
+    start: &'d [OtherRoot<D>],
+    rules: Rules,
+    stacks: Vec<Stack<D>>,
+    begun: bool,
+    /// The decision root's time, seconds since the decision.
+    clock: f64,
+    seq: u64,
+    /// The latest end of a busy time so far, seconds since the decision.
+    latest: f64,
+    panics: Vec<DomainPanic>,
+}
+
+/// The live driver of another root's re-run: it chooses uniformly and
+/// stops at the first command past the record, which the caller sends.
+struct Other<'r, C> {
+    rng: &'r mut Rng,
+    steps: u32,
+    depth: u32,
+    cut: DepthCut,
+    retries: bool,
+    sent: Option<C>,
+}
+
+impl<D: Domain> Live<D> for Other<'_, D::Command> {
+    fn retries_failures(&self) -> bool {
+        self.retries
+    }
+
+    fn choose(
+        &mut self,
+        _task: &D::Task,
+        candidates: &[Instance<D>],
+        _state: &D::State,
+    ) -> Result<usize, AbortKind> {
+        self.steps += 1;
+        depth_check(self.steps, self.depth, self.cut, true)?;
+        Ok(self.rng.below(candidates.len()))
+    }
+
+    fn command(
+        &mut self,
+        _domain: &D,
+        command: &D::Command,
+        _state: &mut D::State,
+    ) -> Result<Executed, AbortKind> {
+        self.steps += 1;
+        depth_check(self.steps, self.depth, self.cut, false)?;
+        self.sent = Some(command.clone());
+        Err(AbortKind::Stop)
+    }
+}
+
+impl<'d, D: Domain> Joint<'d, D> {
+    fn new(
+        sim: Sim<D::Params>,
+        utility: &'d Utility,
+        start: &'d [OtherRoot<D>],
+        s: &Settings,
+    ) -> Self {
+        Joint {
+            sim,
+            utility,
+            start,
+            rules: Rules {
+                depth: s.depth,
+                depth_cut: s.depth_cut,
+                retries: s.simulate_retries,
+                cost: s.cost,
+                limit: utility.time_limit(),
+                step_budget: s.step_budget,
+            },
+            stacks: Vec::new(),
+            begun: false,
+            clock: 0.0,
+            seq: 0,
+            latest: 0.0,
+            panics: Vec::new(),
+        }
+    }
+
+    /// Set the other stacks up as the decision found them (at the decision
+    /// root's first command, or its end): a running command is sampled now
+    /// and ends after what is left of its sampled time.
+    fn begin(&mut self, domain: &D, state: &mut D::State) {
+        if std::mem::replace(&mut self.begun, true) {
+            return;
+        }
+        self.stacks.clear();
+        for o in self.start {
+            let at = match &o.doing {
+                Doing::Runnable => At::Ready,
+                Doing::Waiting { command, elapsed } => {
+                    At::Waiting { command: command.clone(), since: -elapsed.0 }
+                }
+                Doing::Resting { command, left } => {
+                    self.seq += 1;
+                    At::Busy {
+                        until: left.0.max(0.0),
+                        seq: self.seq,
+                        then: Then::Send(command.clone()),
+                    }
+                }
+                Doing::Running { command, elapsed } => {
+                    // Sent `elapsed` ago: it ends after what is left of its
+                    // sampled time (at once if that has passed).
+                    let (took, mut rec) = self.sample(domain, command, state, o.time.0);
+                    let until = (took - elapsed.0).max(0.0);
+                    rec.time_after = Seconds(o.time.0 + until);
+                    self.seq += 1;
+                    At::Busy { until, seq: self.seq, then: Then::Resume(rec) }
+                }
+            };
+            self.stacks.push(Stack { record: o.record.clone(), offset: o.time.0, steps: 0, at });
+        }
+        self.end_waits(domain, state, 0.0);
+    }
+
+    /// Forget the last rollout's stacks.
+    fn reset(&mut self) {
+        self.begun = false;
+        self.stacks.clear();
+        self.clock = 0.0;
+        self.seq = 0;
+        self.latest = 0.0;
+    }
+
+    /// Sample `command` sent at root time `sent` on `state`: the time it
+    /// took and its record (ending at `sent` plus that time).
+    fn sample(
+        &mut self,
+        domain: &D,
+        command: &D::Command,
+        state: &mut D::State,
+        sent: f64,
+    ) -> (f64, CommandRecord<D>) {
+        let s = domain.model(command, state, &mut self.sim.rng);
+        let took = s.cost.0.max(0.0);
+        let cost = self.rules.cost.book(domain, command, s.ok, s.cost);
+        let reward = domain.reward(command, s.ok, state);
+        let rec = CommandRecord {
+            command: command.clone(),
+            ok: s.ok,
+            cost,
+            reward,
+            time_after: Seconds(sent + took),
+            ended_at: None,
+            state_after: Arc::new(state.clone()),
+        };
+        (took, rec)
+    }
+
+    /// Book stack `k`'s wait on the belief as ended at `now`, after `waited`.
+    fn end_wait(
+        &mut self,
+        domain: &D,
+        state: &D::State,
+        k: usize,
+        command: D::Command,
+        now: f64,
+        waited: f64,
+    ) {
+        let cost = self.rules.cost.book(domain, &command, true, Seconds(waited.max(0.0)));
+        let reward = domain.reward(&command, true, state);
+        let stack = &mut self.stacks[k];
+        let time_after = Seconds(stack.offset + now.max(0.0));
+        stack.record.entries.push(Entry::Command(CommandRecord {
+            command,
+            ok: true,
+            cost,
+            reward,
+            time_after,
+            ended_at: None,
+            state_after: Arc::new(state.clone()),
+        }));
+        stack.at = At::Ready;
+    }
+
+    /// End every wait on the belief whose condition holds at `now`.
+    fn end_waits(&mut self, domain: &D, state: &D::State, now: f64) {
+        for k in 0..self.stacks.len() {
+            let At::Waiting { command, since } = &self.stacks[k].at else { continue };
+            if domain.wait_condition(command, state) == Some(true) {
+                let (command, waited) = (command.clone(), now - since);
+                self.end_wait(domain, state, k, command, now, waited);
+            }
+        }
+    }
+
+    /// Stack `k` sends `command` at `now`: it waits on the belief, or its
+    /// command runs on the state at once and ends after the time it took.
+    fn send(&mut self, domain: &D, state: &mut D::State, k: usize, command: D::Command, now: f64) {
+        let offset = self.stacks[k].offset;
+        match domain.wait_condition(&command, state) {
+            Some(true) => self.end_wait(domain, state, k, command, now, 0.0),
+            Some(false) => self.stacks[k].at = At::Waiting { command, since: now },
+            None => {
+                let (took, rec) = self.sample(domain, &command, state, offset + now);
+                if self.rules.limit.is_some_and(|l| rec.time_after.0 > l.0) {
+                    // Past the utility's time limit: it ends with what it earned.
+                    let v = value_of(self.utility, &self.stacks[k].record, true);
+                    self.stacks[k].at = At::Ended(v);
+                    return;
+                }
+                self.seq += 1;
+                self.stacks[k].at =
+                    At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec) };
+            }
+        }
+    }
+
+    /// Re-run stack `k` at `now` to its next command and send it, or to its end.
+    fn advance(&mut self, domain: &D, state: &mut D::State, k: usize, now: f64) {
+        let stack = &self.stacks[k];
+        let live = Other {
+            rng: &mut self.sim.rng,
+            steps: stack.steps,
+            depth: self.rules.depth,
+            cut: self.rules.depth_cut,
+            retries: self.rules.retries,
+            sent: None,
+        };
+        let at = Seconds(stack.offset + now);
+        let mut runner = Runner::new(domain, self.utility, &stack.record, &*state, at, live)
+            .recording(true)
+            .step_budget(self.rules.step_budget);
+        let ended = runner.run();
+        let value = runner.value(&ended);
+        let tail = runner.take_tail();
+        let after = runner.state().clone();
+        if self.panics.len() < MAX_PANICS {
+            self.panics
+                .extend(runner.panics().iter().take(MAX_PANICS - self.panics.len()).cloned());
+        }
+        let (steps, sent) = (runner.live.steps, runner.live.sent.take());
+        drop(runner);
+        *state = after;
+        let stack = &mut self.stacks[k];
+        stack.record.entries.extend(tail);
+        stack.steps = steps;
+        match (ended, sent) {
+            (Ended::Aborted(AbortKind::Stop), Some(command)) => {
+                self.send(domain, state, k, command, now)
+            }
+            // Done, cut at the depth limit, out of steps, or diverged (a
+            // domain bug, worth nothing as in a rollout alone).
+            _ => stack.at = At::Ended(value),
+        }
+    }
+
+    /// Re-run every ready stack at `now`, in the actor's order, until none is.
+    fn settle(&mut self, domain: &D, state: &mut D::State, now: f64) {
+        while let Some(k) = self.stacks.iter().position(|s| matches!(s.at, At::Ready)) {
+            self.advance(domain, state, k, now);
+            self.end_waits(domain, state, now);
+        }
+    }
+
+    /// The stack whose busy time ends first, if before `limit` (or at it
+    /// and sent before `seq`).
+    fn next_end(&self, limit: f64, seq: u64) -> Option<usize> {
+        let mut best: Option<(usize, f64, u64)> = None;
+        for (k, s) in self.stacks.iter().enumerate() {
+            let At::Busy { until, seq: q, .. } = s.at else { continue };
+            let due = until < limit || (until == limit && q < seq);
+            let earlier = best.is_none_or(|(_, u, bq)| until < u || (until == u && q < bq));
+            if due && earlier {
+                best = Some((k, until, q));
+            }
+        }
+        best.map(|(k, _, _)| k)
+    }
+
+    /// End stack `k`'s busy time; the time it ended.
+    fn end(&mut self, domain: &D, state: &mut D::State, k: usize) -> f64 {
+        let At::Busy { until, then, .. } = std::mem::replace(&mut self.stacks[k].at, At::Ready)
+        else {
+            return self.clock;
+        };
+        match then {
+            Then::Resume(mut rec) => {
+                // The body goes on with the state of now, as the actor's does.
+                rec.state_after = Arc::new(state.clone());
+                self.stacks[k].record.entries.push(Entry::Command(rec));
+            }
+            Then::Send(Some(command)) => self.send(domain, state, k, command, until),
+            Then::Send(None) => {}
+        }
+        self.end_waits(domain, state, until);
+        self.latest = self.latest.max(until);
+        until
+    }
+
+    /// Run the other stacks from `now` through every end before `limit`
+    /// (or at it and sent before `seq`).
+    fn run_until(&mut self, domain: &D, state: &mut D::State, now: f64, limit: f64, seq: u64) {
+        let mut now = now;
+        loop {
+            self.settle(domain, state, now);
+            let Some(k) = self.next_end(limit, seq) else { break };
+            now = self.end(domain, state, k);
+        }
+    }
+
+    /// Run the other stacks until `command`'s wait condition holds; the
+    /// time it does, or `None` if nothing left to run makes it hold.
+    fn run_until_holds(
+        &mut self,
+        domain: &D,
+        command: &D::Command,
+        state: &mut D::State,
+    ) -> Option<f64> {
+        let mut now = self.clock;
+        loop {
+            self.settle(domain, state, now);
+            if domain.wait_condition(command, state) == Some(true) {
+                return Some(now);
+            }
+            let k = self.next_end(f64::INFINITY, u64::MAX)?;
+            now = self.end(domain, state, k);
+            if domain.wait_condition(command, state) == Some(true) {
+                return Some(now);
+            }
+        }
+    }
+
+    /// After the decision's root ended in `state`: run the others to their
+    /// end; what they are worth, summed. A wait nothing can end any more
+    /// takes its model, as in a rollout alone.
+    fn finish(&mut self, domain: &D, state: &mut D::State) -> f64 {
+        self.begin(domain, state);
+        loop {
+            let now = self.clock.max(self.latest);
+            self.run_until(domain, state, now, f64::INFINITY, u64::MAX);
+            let Some(k) = self.stacks.iter().position(|s| matches!(s.at, At::Waiting { .. }))
+            else {
+                break;
+            };
+            let At::Waiting { command, since } =
+                std::mem::replace(&mut self.stacks[k].at, At::Ready)
+            else {
+                break;
+            };
+            let offset = self.stacks[k].offset;
+            let now = since.max(self.clock).max(self.latest);
+            let (took, rec) = self.sample(domain, &command, state, offset + now);
+            self.seq += 1;
+            self.stacks[k].at =
+                At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec) };
+        }
+        self.stacks.iter().map(|s| if let At::Ended(v) = s.at { v } else { 0.0 }).sum()
+    }
+}
+
+/// What `record`'s commands earned, valued as a run that ended with `ok`.
+fn value_of<D: Domain>(utility: &Utility, record: &Record<D>, ok: bool) -> f64 {
+    let mut earned = Earned::default();
+    for c in record.commands() {
+        utility.book(&mut earned, c.cost, c.reward, c.ended());
+    }
+    utility.value(&earned, ok)
+}
+
+impl<D: Domain> Live<D> for Joint<'_, D> {
+    fn retries_failures(&self) -> bool {
+        Live::<D>::retries_failures(&self.sim)
+    }
+
+    fn time_limit(&self) -> Option<Seconds> {
+        Live::<D>::time_limit(&self.sim)
+    }
+
+    fn booked_cost(
+        &self,
+        domain: &D,
+        command: &D::Command,
+        ok: bool,
+        took: opmodel::Cost,
+    ) -> opmodel::Cost {
+        self.sim.booked_cost(domain, command, ok, took)
+    }
+
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        candidates: &[Instance<D>],
+        state: &D::State,
+    ) -> Result<usize, AbortKind> {
+        Live::<D>::choose(&mut self.sim, task, candidates, state)
+    }
+
+    fn command(
+        &mut self,
+        domain: &D,
+        command: &D::Command,
+        state: &mut D::State,
+    ) -> Result<Executed, AbortKind> {
+        self.begin(domain, state);
+        let t = self.clock;
+        if domain.wait_condition(command, state) == Some(false) {
+            if let Some(at) = self.run_until_holds(domain, command, state) {
+                self.sim.note_outcome(Label::OK, state)?;
+                self.clock = at;
+                return Ok(Executed { ok: true, cost: Seconds(at - t), label: Label::OK });
+            }
+            // Nothing left can end it: its model, as in a rollout alone.
+        }
+        let e = self.sim.command(domain, command, state)?;
+        self.seq += 1;
+        let end = t + e.cost.0.max(0.0);
+        self.run_until(domain, state, t, end, self.seq);
+        self.clock = end;
+        Ok(e)
+    }
+}
+
+/// One worker's rollouts with the other roots (see the module's docs).
+#[allow(clippy::too_many_arguments)] // as `plan::rollouts`, which hands over
+pub(crate) fn rollouts<D: Domain>(
+    domain: &D,
+    utility: &Utility,
+    decision: &Decision<D>,
+    settings: &Settings,
+    sim: Sim<D::Params>,
+    worker: usize,
+    quota: Option<u32>,
+    deadline: Option<&Deadline<'_>>,
+) -> Result<Searched<D::Params>, PlanError> {
+    let joint = Joint::new(sim, utility, &decision.others, settings);
+    let mut runner =
+        Runner::new(domain, utility, &decision.record, &decision.state, decision.time, joint)
+            .step_budget(settings.step_budget);
+    let mut done = 0u32;
+    let mut records = Vec::new();
+    let mut panics = Vec::new();
+    loop {
+        if quota.is_some_and(|q| done >= q) {
+            break;
+        }
+        if done > 0 && deadline.is_some_and(Deadline::passed) {
+            break;
+        }
+        let ended = runner.run();
+        if let Some(d) = runner.divergence() {
+            return Err(PlanError::Diverged(d.clone()));
+        }
+        match runner.live.sim.first {
+            Some(First::Choice) => {}
+            Some(First::Command) => return Err(PlanError::NotADecision),
+            None => return Err(PlanError::NoCandidates),
+        }
+        let own = runner.value(&ended);
+        let mut state = runner.state().clone();
+        let live = &mut runner.live;
+        // A panic in the others' domain code here is caught like one in a
+        // body: what they would have earned counts as nothing.
+        let others = catch_unwind(AssertUnwindSafe(|| live.finish(domain, &mut state)));
+        let others = others.unwrap_or(0.0);
+        let value = own + others;
+        if panics.len() < MAX_PANICS {
+            panics.extend(runner.panics().iter().take(MAX_PANICS - panics.len()).cloned());
+            let joint = &mut runner.live.panics;
+            panics.extend(joint.drain(..).take(MAX_PANICS.saturating_sub(panics.len())));
+        }
+        runner.clear_panics();
+        runner.live.panics.clear();
+        if settings.record_rollouts {
+            records.push(RolloutRecord {
+                worker: worker as u32,
+                choice: runner.live.sim.root_pick.unwrap_or(0) as u32,
+                signature: runner.live.sim.signature,
+                utility: value,
+                end: classify(&ended),
+            });
+        }
+        runner.live.reset();
+        runner.live.sim.finish(value);
+        done += 1;
+    }
+    Ok(Searched::new(runner.live.sim, done, records, panics))
+}
