@@ -141,8 +141,9 @@ impl<D: Domain> std::fmt::Debug for OtherRoot<D> {
 
 /// What happens when a stack's busy time ends.
 enum Then<D: Domain> {
-    /// Its command ends: book it, the stack goes on.
-    Resume(CommandRecord<D>),
+    /// Its command ends: its effect lands on the state (drawn with this
+    /// seed, as when it was sent), it is booked, the stack goes on.
+    Resume(CommandRecord<D>, u64),
     /// Its pause ends: send the command (or, without one, go on).
     Send(Option<D::Command>),
 }
@@ -289,11 +290,11 @@ impl<'d, D: Domain> Joint<'d, D> {
                 Doing::Running { command, elapsed } => {
                     // Sent `elapsed` ago: it ends after what is left of its
                     // sampled time (at once if that has passed).
-                    let (took, mut rec) = self.sample(domain, command, state, o.time.0);
+                    let (took, mut rec, seed) = self.sample(domain, command, state, o.time.0);
                     let until = (took - elapsed.0).max(0.0);
                     rec.time_after = Seconds(o.time.0 + until);
                     self.seq += 1;
-                    At::Busy { until, seq: self.seq, then: Then::Resume(rec) }
+                    At::Busy { until, seq: self.seq, then: Then::Resume(rec, seed) }
                 }
             };
             self.stacks.push(Stack { record: o.record.clone(), offset: o.time.0, steps: 0, at });
@@ -310,19 +311,22 @@ impl<'d, D: Domain> Joint<'d, D> {
         self.latest = 0.0;
     }
 
-    /// Sample `command` sent at root time `sent` on `state`: the time it
-    /// took and its record (ending at `sent` plus that time).
+    /// Sample `command` sent at root time `sent` in `state`, on a copy:
+    /// the time it took, its record (ending at `sent` plus that time) and
+    /// the seed its effect is drawn with when it ends (see [`Joint::land`]).
     fn sample(
         &mut self,
         domain: &D,
         command: &D::Command,
-        state: &mut D::State,
+        state: &D::State,
         sent: f64,
-    ) -> (f64, CommandRecord<D>) {
-        let s = domain.model(command, state, &mut self.sim.rng);
+    ) -> (f64, CommandRecord<D>, u64) {
+        let seed = self.sim.rng.next_u64();
+        let mut after = state.clone();
+        let s = domain.model(command, &mut after, &mut Rng::seed(seed));
         let took = s.cost.0.max(0.0);
         let cost = self.rules.cost.book(domain, command, s.ok, s.cost);
-        let reward = domain.reward(command, s.ok, state);
+        let reward = domain.reward(command, s.ok, &after);
         let rec = CommandRecord {
             command: command.clone(),
             ok: s.ok,
@@ -330,9 +334,9 @@ impl<'d, D: Domain> Joint<'d, D> {
             reward,
             time_after: Seconds(sent + took),
             ended_at: None,
-            state_after: Arc::new(state.clone()),
+            state_after: Arc::new(after),
         };
-        (took, rec)
+        (took, rec, seed)
     }
 
     /// Book stack `k`'s wait on the belief as ended at `now`, after `waited`.
@@ -380,7 +384,7 @@ impl<'d, D: Domain> Joint<'d, D> {
             Some(true) => self.end_wait(domain, state, k, command, now, 0.0),
             Some(false) => self.stacks[k].at = At::Waiting { command, since: now },
             None => {
-                let (took, rec) = self.sample(domain, &command, state, offset + now);
+                let (took, rec, seed) = self.sample(domain, &command, state, offset + now);
                 if self.rules.limit.is_some_and(|l| rec.time_after.0 > l.0) {
                     // Past the utility's time limit: it ends with what it earned.
                     let v = value_of(self.utility, &self.stacks[k].record, true);
@@ -389,7 +393,7 @@ impl<'d, D: Domain> Joint<'d, D> {
                 }
                 self.seq += 1;
                 self.stacks[k].at =
-                    At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec) };
+                    At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec, seed) };
             }
         }
     }
@@ -463,7 +467,8 @@ impl<'d, D: Domain> Joint<'d, D> {
             return self.clock;
         };
         match then {
-            Then::Resume(mut rec) => {
+            Then::Resume(mut rec, seed) => {
+                land(domain, &rec.command, state, seed);
                 // The body goes on with the state of now, as the actor's does.
                 rec.state_after = Arc::new(state.clone());
                 self.stacks[k].record.entries.push(Entry::Command(rec));
@@ -528,13 +533,22 @@ impl<'d, D: Domain> Joint<'d, D> {
             };
             let offset = self.stacks[k].offset;
             let now = since.max(self.clock).max(self.latest);
-            let (took, rec) = self.sample(domain, &command, state, offset + now);
+            let (took, rec, seed) = self.sample(domain, &command, state, offset + now);
             self.seq += 1;
             self.stacks[k].at =
-                At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec) };
+                At::Busy { until: now + took, seq: self.seq, then: Then::Resume(rec, seed) };
         }
         self.stacks.iter().map(|s| if let At::Ended(v) = s.at { v } else { 0.0 }).sum()
     }
+}
+
+/// A command's effect lands on `state` when it ends: its model drawn with
+/// the seed it was sampled with when it was sent. (The actor's belief
+/// changes when the robot reports a command's end; so do the states the
+/// other bodies read in a rollout. Drawn again on the state of now, it may
+/// end otherwise than sampled if the state changed meanwhile.)
+fn land<D: Domain>(domain: &D, command: &D::Command, state: &mut D::State, seed: u64) {
+    let _ = domain.model(command, state, &mut Rng::seed(seed));
 }
 
 /// What `record`'s commands earned, valued as a run that ended with `ok`.
@@ -582,20 +596,34 @@ impl<D: Domain> Live<D> for Joint<'_, D> {
     ) -> Result<Executed, AbortKind> {
         self.begin(domain, state);
         let t = self.clock;
-        if domain.wait_condition(command, state) == Some(false) {
-            if let Some(at) = self.run_until_holds(domain, command, state) {
+        match domain.wait_condition(command, state) {
+            // A wait on the belief ends when it holds, as the actor ends it.
+            Some(true) => {
                 self.sim.note_outcome(Label::OK, state)?;
-                self.clock = at;
-                return Ok(Executed { ok: true, cost: Seconds(at - t), label: Label::OK });
+                return Ok(Executed { ok: true, cost: Seconds::ZERO, label: Label::OK });
             }
-            // Nothing left can end it: its model, as in a rollout alone.
+            Some(false) => {
+                if let Some(at) = self.run_until_holds(domain, command, state) {
+                    self.sim.note_outcome(Label::OK, state)?;
+                    self.clock = at;
+                    return Ok(Executed { ok: true, cost: Seconds(at - t), label: Label::OK });
+                }
+                // Nothing left can end it: its model, as in a rollout alone.
+            }
+            None => {}
         }
-        let e = self.sim.command(domain, command, state)?;
+        // Sampled now on a copy (its outcome keys the tree); the others run
+        // meanwhile on the state without its effect, which lands at its end.
+        let seed = self.sim.rng.next_u64();
+        let mut after = state.clone();
+        let s = domain.model(command, &mut after, &mut Rng::seed(seed));
+        self.sim.note_outcome(s.label, &after)?;
         self.seq += 1;
-        let end = t + e.cost.0.max(0.0);
+        let end = t + s.cost.0.max(0.0);
         self.run_until(domain, state, t, end, self.seq);
+        land(domain, command, state, seed);
         self.clock = end;
-        Ok(e)
+        Ok(Executed { ok: s.ok, cost: s.cost, label: s.label })
     }
 }
 
