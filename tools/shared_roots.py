@@ -5,7 +5,8 @@ without `--shared-roots`, paired over problems x seeds (the same problems,
 seeds and run seeds in both), on the problems with several root tasks.
 
     python3 tools/shared_roots.py --rae target/debug/rae --out target/shared-roots \
-        [--domains fetch nav explore deliver] [--rollouts 10 100 1000] [--seeds 5]
+        [--domains fetch nav explore deliver] [--rollouts 10 100 1000] [--seeds 5] \
+        [--which open scheduled]
 
 Prints one markdown table per domain: success ratio and efficiency (the
 reference's: mean over root tasks of 1 / cost of a root that succeeded) of
@@ -43,13 +44,13 @@ def mean_ci(xs):
 
 
 def run(rae, domain, rollouts, seeds, shared, out):
-    tag = "shared" if shared else "alone"
+    tag = shared or "alone"
     rows = os.path.join(out, f"{domain}-{rollouts}-{tag}.jsonl")
     summary = os.path.join(out, f"{domain}-{rollouts}-{tag}.json")
     cmd = [rae, "eval", "--domain", domain, "--modes", "upom", "--rollouts", str(rollouts),
            "--seeds", str(seeds), "--json", "--rows", rows]
     if shared:
-        cmd.append("--shared-roots")
+        cmd += ["--shared-roots", shared]
     with open(summary, "w") as f:
         subprocess.run(cmd, stdout=f, check=True)
     with open(rows) as f:
@@ -60,15 +61,15 @@ def by_run(rows):
     return {(r["scenario"], r["seed_index"]): r for r in rows}
 
 
-def table(domain, rae, rollouts_list, seeds, out):
-    lines = [f"### {domain}", ""]
+def table(domain, rae, rollouts_list, seeds, out, which):
+    lines = [f"### {domain}, --shared-roots {which}", ""]
     lines.append("| rollouts | problems | success alone | success shared | Δ success (paired) "
                  "| efficiency alone | efficiency shared | Δ efficiency (paired) "
                  "| planner CPU s/run alone | shared | × |")
     lines.append("|---:|---:|---|---|---|---|---|---|---:|---:|---:|")
     for n in rollouts_list:
         alone = by_run(run(rae, domain, n, seeds, False, out))
-        shared = by_run(run(rae, domain, n, seeds, True, out))
+        shared = by_run(run(rae, domain, n, seeds, which, out))
         if alone.keys() != shared.keys():
             sys.exit(f"{domain} at {n}: the two evaluations ran different runs")
         problems = sorted({p for (p, _), r in alone.items() if r["total"] > 1})
@@ -111,11 +112,14 @@ def main():
     ap.add_argument("--domains", nargs="+", default=["fetch", "nav", "explore", "deliver"])
     ap.add_argument("--rollouts", nargs="+", type=int, default=[10, 100, 1000])
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--which", nargs="+", default=["open", "scheduled"],
+                    help="the --shared-roots values to compare with planning alone")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     for d in a.domains:
-        print(table(d, a.rae, a.rollouts, a.seeds, a.out))
-        print()
+        for w in a.which:
+            print(table(d, a.rae, a.rollouts, a.seeds, a.out, w), flush=True)
+            print(flush=True)
 
 
 if __name__ == "__main__":

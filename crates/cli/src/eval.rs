@@ -133,11 +133,13 @@ struct RunFlags {
     /// world quirks).
     #[arg(long, requires = "domain")]
     reference_rules: bool,
-    /// Benchmark domains: let the planner's rollouts see the other open
-    /// root tasks, advancing their stacks as the actor interleaves them and
-    /// scoring the utility over all of them (docs/shared-roots.md).
-    #[arg(long, requires = "domain")]
-    shared_roots: bool,
+    /// Benchmark domains: let the planner's rollouts see the other root
+    /// tasks, advancing their stacks as the actor interleaves them and
+    /// scoring the utility over all of them: `open` (the default of the
+    /// bare flag) the started ones, `scheduled` also those to arrive later
+    /// (docs/shared-roots.md).
+    #[arg(long, value_name = "WHICH", requires = "domain", num_args = 0..=1, default_missing_value = "open")]
+    shared_roots: Option<String>,
     /// Benchmark domains: also write every run's row into FILE, one JSON
     /// object a line (for pairing the runs of two invocations).
     #[arg(long, value_name = "FILE", requires = "domain")]
@@ -251,7 +253,9 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
     if let Some(cut) = &f.depth_cut {
         rules.depth_cut = named("--depth-cut", cut)?;
     }
-    rules.shared_roots = f.shared_roots;
+    if let Some(which) = &f.shared_roots {
+        rules.shared_roots = named("--shared-roots", which)?;
+    }
     let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs };
     let bar = std::io::stderr().is_terminal();
     let started = Instant::now();

@@ -256,9 +256,10 @@ enum Cmd {
         #[arg(long)]
         reference_rules: bool,
         /// For a benchmark domain's problem file: let the planner's rollouts
-        /// see the other open root tasks (see docs/shared-roots.md).
-        #[arg(long)]
-        shared_roots: bool,
+        /// see the other root tasks, `open` (the bare flag) or `scheduled`
+        /// (also those to arrive later); see docs/shared-roots.md.
+        #[arg(long, value_name = "WHICH", num_args = 0..=1, default_missing_value = "open")]
+        shared_roots: Option<String>,
     },
     /// The simulated Mobipick as a ROS 2 node: serves every command of the
     /// scenario's domain (drives as nav2 NavigateToPose, the rest as
@@ -343,7 +344,7 @@ fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<Pa
 fn benchmark_spec(
     args: &RunArgs,
     reference_rules: bool,
-    shared_roots: bool,
+    shared_roots: Option<&str>,
 ) -> Result<suite::RunSpec> {
     let opts = args.planner.options()?;
     let mode = match args.mode {
@@ -357,7 +358,12 @@ fn benchmark_spec(
         }
     };
     let mut rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
-    rules.shared_roots = shared_roots;
+    if let Some(which) = shared_roots {
+        rules.shared_roots = serde_json::from_value(serde_json::Value::String(which.into()))
+            .map_err(|_| {
+                BadInput(format!("--shared-roots: `{which}` is none of off, open, scheduled"))
+            })?;
+    }
     Ok(suite::RunSpec { mode, seed: args.seed.unwrap_or(1), rules })
 }
 
@@ -423,10 +429,10 @@ fn run(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                let spec = benchmark_spec(args, *reference_rules, *shared_roots)?;
+                let spec = benchmark_spec(args, *reference_rules, shared_roots.as_deref())?;
                 return suites::run(s, &text, file, &spec, *json);
             }
-            if *shared_roots {
+            if shared_roots.is_some() {
                 return Err(BadInput(format!(
                     "{}: --shared-roots is for benchmark domains' problem files only (a Mobipick scenario plans each root alone)",
                     file.display()

@@ -769,7 +769,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     /// Ask the planner for the choice at stack `i`'s frontier and record it.
     fn decide(&mut self, i: usize, task: D::Task, candidates: Vec<Instance<D>>, now: Seconds) {
         let Mode::Plan(settings) = &self.settings.mode else { return };
-        let others = if settings.shared_roots { self.others_of(i, now) } else { Vec::new() };
+        let others = match settings.shared_roots {
+            upom::SharedRoots::Off => Vec::new(),
+            upom::SharedRoots::Open => self.others_of(i, now, false),
+            upom::SharedRoots::Scheduled => self.others_of(i, now, true),
+        };
         let stack = &self.stacks[i];
         let decision = upom::Decision {
             record: stack.record.clone(),

@@ -124,7 +124,8 @@ impl World<Shop> for Truth {
     }
 }
 
-fn planner(shared_roots: bool) -> upom::Settings {
+fn planner(shared: bool) -> upom::Settings {
+    let shared_roots = if shared { upom::SharedRoots::Open } else { upom::SharedRoots::Off };
     upom::Settings { shared_roots, seed: 3, ..upom::Settings::default().with_rollouts(50) }
 }
 

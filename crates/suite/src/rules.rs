@@ -50,7 +50,7 @@ pub struct Rules {
     /// [`upom::Settings::shared_roots`]); not a rule of the reference's,
     /// off in both rule sets.
     #[serde(default)]
-    pub shared_roots: bool,
+    pub shared_roots: upom::SharedRoots,
 }
 
 impl Rules {
@@ -63,7 +63,7 @@ impl Rules {
             ties: Ties::First,
             retry_budget: true,
             reference_world: false,
-            shared_roots: false,
+            shared_roots: upom::SharedRoots::Off,
         }
     }
 
@@ -76,7 +76,7 @@ impl Rules {
             ties: Ties::Last,
             retry_budget: false,
             reference_world: true,
-            shared_roots: false,
+            shared_roots: upom::SharedRoots::Off,
         }
     }
 }

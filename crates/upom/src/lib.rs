@@ -50,8 +50,8 @@ pub use plan::{
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
 pub use profile::{profile, TreeProfile};
 pub use settings::{
-    DepthCut, Expansion, OutcomeKeys, Settings, Ties, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS,
-    MAX_WORKERS, NORMALISED_EXPLORATION,
+    DepthCut, Expansion, OutcomeKeys, Settings, SharedRoots, Ties, Ucb, MAX_DEADLINE_S,
+    MAX_ROLLOUTS, MAX_WORKERS, NORMALISED_EXPLORATION,
 };
 pub use shared::{Doing, OtherRoot};
 pub use sim::{ucb, ucb_normalised};

@@ -322,7 +322,7 @@ fn rollouts<D: Domain>(
     .with_ucb(settings.ucb)
     .with_ties(settings.ties)
     .with_cost_rule(settings.cost);
-    if settings.shared_roots && !decision.others.is_empty() {
+    if !settings.shared_roots.is_off() && !decision.others.is_empty() {
         return crate::shared::rollouts(
             domain, utility, decision, settings, sim, worker, quota, deadline,
         );

@@ -65,18 +65,35 @@ pub struct Settings {
     /// Which of equally scored children a rollout's UCB1 pick descends to.
     #[serde(default)]
     pub ties: Ties,
-    /// Let rollouts see the decision's other open root tasks
+    /// Whether rollouts see the decision's other root tasks
     /// ([`crate::Decision::others`]): their stacks advance beside the
     /// decision's as the actor interleaves them, and a rollout scores the
     /// utility summed over all of them. Off (the default): each root task
     /// is planned as if it were alone.
-    #[serde(skip_serializing_if = "is_false")]
-    pub shared_roots: bool,
+    #[serde(skip_serializing_if = "SharedRoots::is_off")]
+    pub shared_roots: SharedRoots,
 }
 
-/// Whether a flag is off (so that settings without it serialise as before).
-fn is_false(b: &bool) -> bool {
-    !*b
+/// Which other root tasks a planner call's rollouts see.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SharedRoots {
+    /// None: each root task is planned as if it were alone.
+    #[default]
+    Off,
+    /// The open ones (started and not ended).
+    Open,
+    /// The open ones and those submitted to arrive later
+    /// (`Actor::submit_at`), from their arrival times.
+    Scheduled,
+}
+
+impl SharedRoots {
+    /// Whether rollouts plan each root alone (so that settings without the
+    /// setting serialise as before).
+    pub fn is_off(&self) -> bool {
+        *self == SharedRoots::Off
+    }
 }
 
 /// The exploration constant [`Ucb::Normalised`] is meant to be used with:
@@ -200,7 +217,7 @@ impl Default for Settings {
             ucb: Ucb::Raw,
             cost: opmodel::CostRule::default(),
             ties: Ties::First,
-            shared_roots: false,
+            shared_roots: SharedRoots::Off,
         }
     }
 }

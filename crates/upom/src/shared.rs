@@ -66,6 +66,12 @@ pub enum Doing<D: Domain> {
         /// How long it has waited.
         elapsed: Seconds,
     },
+    /// It has not arrived yet: it starts in `left` (its record is empty
+    /// and its time 0).
+    Arriving {
+        /// Time until it arrives.
+        left: Seconds,
+    },
     /// It pauses before its next try; then it sends `command` (if any) or
     /// goes on.
     Resting {
@@ -90,6 +96,7 @@ impl<D: Domain> OtherRoot<D> {
                 domain.check_command(command).map_err(|e| e.within("doing.command"))?;
                 finite("doing.elapsed", *elapsed)
             }
+            Doing::Arriving { left } => finite("doing.left", *left),
             Doing::Resting { command, left } => {
                 if let Some(c) = command {
                     domain.check_command(c).map_err(|e| e.within("doing.command"))?;
@@ -119,6 +126,7 @@ impl<D: Domain> Clone for Doing<D> {
             Doing::Resting { command, left } => {
                 Doing::Resting { command: command.clone(), left: *left }
             }
+            Doing::Arriving { left } => Doing::Arriving { left: *left },
         }
     }
 }
@@ -130,6 +138,7 @@ impl<D: Domain> std::fmt::Debug for OtherRoot<D> {
             Doing::Running { command, elapsed } => format!("running {command:?} for {elapsed:?}"),
             Doing::Waiting { command, elapsed } => format!("waiting {command:?} for {elapsed:?}"),
             Doing::Resting { command, left } => format!("resting before {command:?}, {left:?}"),
+            Doing::Arriving { left } => format!("arriving in {left:?}"),
         };
         f.debug_struct("OtherRoot")
             .field("record", &self.record)
@@ -274,7 +283,14 @@ impl<'d, D: Domain> Joint<'d, D> {
         }
         self.stacks.clear();
         for o in self.start {
+            let mut offset = o.time.0;
             let at = match &o.doing {
+                Doing::Arriving { left } => {
+                    // It starts at `left`: its time is 0 then.
+                    offset = -left.0.max(0.0);
+                    self.seq += 1;
+                    At::Busy { until: left.0.max(0.0), seq: self.seq, then: Then::Send(None) }
+                }
                 Doing::Runnable => At::Ready,
                 Doing::Waiting { command, elapsed } => {
                     At::Waiting { command: command.clone(), since: -elapsed.0 }
@@ -297,7 +313,7 @@ impl<'d, D: Domain> Joint<'d, D> {
                     At::Busy { until, seq: self.seq, then: Then::Resume(rec, seed) }
                 }
             };
-            self.stacks.push(Stack { record: o.record.clone(), offset: o.time.0, steps: 0, at });
+            self.stacks.push(Stack { record: o.record.clone(), offset, steps: 0, at });
         }
         self.end_waits(domain, state, 0.0);
     }

@@ -3,13 +3,15 @@
 
 use super::{Actor, StackState};
 use crate::platform::Platform;
-use opmodel::{Domain, Seconds};
+use opmodel::{Domain, Record, Seconds};
 use upom::{Doing, OtherRoot};
 
 impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     /// Every open root task but `i`, in the actor's order: its record, its
-    /// time since it started and what its stack is doing at `now`.
-    pub(super) fn others_of(&self, i: usize, now: Seconds) -> Vec<OtherRoot<D>> {
+    /// time since it started and what its stack is doing at `now`; with
+    /// `scheduled`, then every root task submitted to arrive later, in
+    /// arrival order (as the actor will start them).
+    pub(super) fn others_of(&self, i: usize, now: Seconds, scheduled: bool) -> Vec<OtherRoot<D>> {
         let mut others = Vec::new();
         for (j, s) in self.stacks.iter().enumerate() {
             if j == i {
@@ -32,6 +34,15 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
                 }
             };
             others.push(OtherRoot { record: s.record.clone(), time: now - s.started, doing });
+        }
+        if scheduled {
+            for (at, task) in &self.arrivals {
+                others.push(OtherRoot {
+                    record: Record::new(task.clone(), self.state.clone()),
+                    time: Seconds::ZERO,
+                    doing: Doing::Arriving { left: *at - now },
+                });
+            }
         }
         others
     }
