@@ -155,3 +155,36 @@ fn eval_quick_json_over_a_domain_has_the_modes_summary() {
         }
     }
 }
+
+#[test]
+fn shared_roots_runs_a_benchmark_problem_and_eval_and_is_refused_where_it_does_not_apply() {
+    let p = "problems/reference/fetch/auto/problem25.toml";
+    for which in [&["--shared-roots"][..], &["--shared-roots", "scheduled"]] {
+        let out = rae(&[&["run", p, "--rollouts", "20", "--json"][..], which].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("a JSON result");
+        assert_eq!(r["roots"], 2);
+    }
+    let rows = std::env::temp_dir().join(format!("shared-roots-rows-{}.jsonl", std::process::id()));
+    let rows_arg = rows.display().to_string();
+    let out = rae(&[
+        "eval",
+        "--domain",
+        "fetch",
+        "--quick",
+        "--json",
+        "--shared-roots",
+        "--rows",
+        &rows_arg,
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&rows).expect("the rows were written");
+    let _ = std::fs::remove_file(&rows);
+    // The quick preset: 8 problems x 2 seeds x (first, random, upom at 10 and 100).
+    assert_eq!(text.lines().count(), 64);
+    let bad = rae(&["run", p, "--shared-roots", "sideways"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("off, open, scheduled"));
+    let mobipick = rae(&["run", "scenarios/1.1-box-used.toml", "--shared-roots"]);
+    assert_eq!(mobipick.status.code(), Some(2));
+}
