@@ -255,6 +255,11 @@ enum Cmd {
         /// rules where ours differ (see `rae eval --reference-rules`).
         #[arg(long)]
         reference_rules: bool,
+        /// For a benchmark domain's problem file: let the planner's rollouts
+        /// see the other root tasks, `open` (the bare flag) or `scheduled`
+        /// (also those to arrive later); see docs/shared-roots.md.
+        #[arg(long, value_name = "WHICH", num_args = 0..=1, default_missing_value = "open")]
+        shared_roots: Option<String>,
     },
     /// The simulated Mobipick as a ROS 2 node: serves every command of the
     /// scenario's domain (drives as nav2 NavigateToPose, the rest as
@@ -336,7 +341,11 @@ fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<Pa
 
 /// The run spec of a benchmark problem from `rae run`'s flags (seed 1
 /// unless given; the planner at the reference's C = 2).
-fn benchmark_spec(args: &RunArgs, reference_rules: bool) -> Result<suite::RunSpec> {
+fn benchmark_spec(
+    args: &RunArgs,
+    reference_rules: bool,
+    shared_roots: Option<&str>,
+) -> Result<suite::RunSpec> {
     let opts = args.planner.options()?;
     let mode = match args.mode {
         ModeArg::First => rae::Mode::First,
@@ -348,7 +357,13 @@ fn benchmark_spec(args: &RunArgs, reference_rules: bool) -> Result<suite::RunSpe
             rae::Mode::Plan(p)
         }
     };
-    let rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    let mut rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
+    if let Some(which) = shared_roots {
+        rules.shared_roots = serde_json::from_value(serde_json::Value::String(which.into()))
+            .map_err(|_| {
+                BadInput(format!("--shared-roots: `{which}` is none of off, open, scheduled"))
+            })?;
+    }
     Ok(suite::RunSpec { mode, seed: args.seed.unwrap_or(1), rules })
 }
 
@@ -402,7 +417,9 @@ fn run(cli: Cli) -> Result<()> {
     // A problem file of a benchmark domain (`domain = "fetch"`) runs and is
     // checked by its domain's suite.
     match &cli.command {
-        Cmd::Run { file, run: args, json, ros, logs, fox, reference_rules, .. } => {
+        Cmd::Run {
+            file, run: args, json, ros, logs, fox, reference_rules, shared_roots, ..
+        } => {
             if let Some((s, text)) = suites::benchmark_file(file)? {
                 if ros.ros2 || logs.log.is_some() || logs.mcap.is_some() || fox.any() {
                     return Err(BadInput(format!(
@@ -412,8 +429,15 @@ fn run(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                let spec = benchmark_spec(args, *reference_rules)?;
+                let spec = benchmark_spec(args, *reference_rules, shared_roots.as_deref())?;
                 return suites::run(s, &text, file, &spec, *json);
+            }
+            if shared_roots.is_some() {
+                return Err(BadInput(format!(
+                    "{}: --shared-roots is for benchmark domains' problem files only (a Mobipick scenario plans each root alone)",
+                    file.display()
+                ))
+                .into());
             }
         }
         Cmd::Check { files, .. } => {

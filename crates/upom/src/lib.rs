@@ -38,6 +38,7 @@ mod plan;
 mod pool;
 mod profile;
 mod settings;
+mod shared;
 mod sim;
 mod statehash;
 mod tree;
@@ -49,9 +50,10 @@ pub use plan::{
 pub use pool::{effective_workers, MIN_ROLLOUTS_PER_WORKER};
 pub use profile::{profile, TreeProfile};
 pub use settings::{
-    DepthCut, Expansion, OutcomeKeys, Settings, Ties, Ucb, MAX_DEADLINE_S, MAX_ROLLOUTS,
-    MAX_WORKERS, NORMALISED_EXPLORATION,
+    DepthCut, Expansion, OutcomeKeys, Settings, SharedRoots, Ties, Ucb, MAX_DEADLINE_S,
+    MAX_ROLLOUTS, MAX_WORKERS, NORMALISED_EXPLORATION,
 };
+pub use shared::{Doing, OtherRoot};
 pub use sim::{ucb, ucb_normalised};
 
 use thiserror::Error;
