@@ -327,7 +327,7 @@ def write_doc(path, runs, args, budgets):
              % (args.repeats, args.timeout),
              "- `ours-reference`: ours with `--reference-rules`; `ours-ours`: ours with its",
              "  defaults; every problem of `auto/` x seeds 1..%d." % args.seeds,
-             "- Intervals: 95 %% t over problems (problem means over their runs). Efficiency: 0 for",
+             "- Intervals: 95 % t over problems (problem means over their runs). Efficiency: 0 for",
              "  a failed task, 1 for one that succeeded without a command (the reference prints",
              "  inf), else 1 / cost. Rollouts per CPU s: all CPU of the run (acting included).",
              "- Same machine, both implementations interleaved problem by problem, 2 cores shared",

@@ -137,7 +137,8 @@ impl Message for RunTaskGoal {}
 /// `rae_interfaces/action/RunTask` result.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunTaskResult {
-    /// "succeeded", "failed", "cancelled" or "rejected".
+    /// "succeeded", "failed", "cancelled", "aborted" (the actor shut down
+    /// while it ran) or "rejected".
     pub outcome: String,
     /// The root task's utility.
     pub utility: f64,
