@@ -36,8 +36,9 @@ pub fn benchmark_file(path: &Path) -> Result<Option<(&'static dyn Suite, String)
     if path.extension().and_then(|e| e.to_str()) != Some("toml") {
         return Ok(None);
     }
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    // A file that cannot be read is left to the scenario loader, whose
+    // error names the path and its cause once and counts as bad input.
+    let Ok(text) = std::fs::read_to_string(path) else { return Ok(None) };
     let name = suite::domain_of(&text).map_err(|e| BadInput(format!("{}: {e}", path.display())))?;
     Ok(suite_of(name).map(|s| (s, text)))
 }
