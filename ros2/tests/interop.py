@@ -809,7 +809,9 @@ def case_pause_clock(ctx):
 
 def case_robot_restarted(ctx):
     """robot-sim killed and started again mid-goal (a fresh world, its /clock back near 0): serve
-    says on stderr that the robot was restarted, and the domain's re-perceiving event root runs."""
+    says on stderr that the robot was restarted, once (its clock's jump and its new identity are
+    one restart), the domain's re-perceiving event root runs once, the collection dispatches nothing
+    until it has ended, and goes on after."""
     robot = ctx.robot()
     serve = ctx.serve(ctx.config(use_sim_time=True), True)
     client = ctx.ros.run_task_client()
@@ -831,6 +833,28 @@ def case_robot_restarted(ctx):
                                  if m.goal_id == "" and "Explore" in m.task), None),
                    20, "no Explore event root on /rae/progress after the restart")
     log(f"event root {m.root} {m.task!r} {m.state}")
+    # The collection is held until that exploration has looked at the lab
+    # again: none of its commands is dispatched meanwhile, and it goes on after.
+    # Arrival times (the robot's clock jumped back: its times do not order these).
+    ended_at = wait_until(lambda: next((a for (a, e) in list(ctx.ros.progress) if a >= t and
+                                        e.root == m.root and e.state in ("succeeded", "failed")), None),
+                          60, "the restart's exploration did not end within 60 s")
+    log(f"event root ended {ended_at - t:.1f} s after the restart")
+    mine = lambda: [(a, e) for (a, e) in list(ctx.ros.progress) if a >= t and e.goal_id == g.hex()]
+    during = [e for (a, e) in mine() if a < ended_at]
+    started = {e.last_command for e in during if e.last_outcome == "running"}
+    check(len(started) <= 1 and (not started or started <= {during[0].last_command}),
+          f"the collection dispatched {sorted(started)} while the lab was explored again")
+    after = wait_until(lambda: next((e for (a, e) in mine()
+                                     if a >= ended_at and e.last_outcome == "running"), None),
+                       40, "the collection did not go on after the restart's exploration")
+    log(f"the collection went on with {after.last_command}")
+    # One restart, told once: one warning and one exploration, whatever signs it showed.
+    said = stderr_lines(ctx, serve, "the robot was restarted")
+    check(len(said) == 1, f"one restart was told {len(said)} times: {said}")
+    explores = {e.root for (a, e) in list(ctx.ros.progress)
+                if a >= t and e.goal_id == "" and "Explore" in e.task}
+    check(explores == {m.root}, f"one restart started {len(explores)} explorations: {sorted(explores)}")
 
 
 def case_doubled(ctx):

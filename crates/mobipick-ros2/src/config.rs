@@ -149,6 +149,9 @@ pub struct RobotConfig {
     /// service that pauses its `/clock` (relative: under `namespace`),
     /// called when the actor is paused and resumed.
     pub clock_pause_service: String,
+    /// Signs of a restart (a clock that jumped back, a new identity) within
+    /// this many wall seconds of the first are one restart, s.
+    pub restart_window_s: f64,
     /// The frame of every pose sent and read.
     pub frame: String,
     /// Per-command server settings, by command name (only those written).
@@ -197,6 +200,7 @@ impl RobotConfig {
             use_sim_time: false,
             clock_watchdog_s: 10.0,
             clock_pause_service: "pause_clock".into(),
+            restart_window_s: 10.0,
             frame: "map".into(),
             servers: BTreeMap::new(),
             places: Vec::new(),
@@ -364,6 +368,7 @@ impl ResolvedConfig {
             events_namespace: self.config.actor_namespace.clone(),
             clock_watchdog_s: self.config.clock_watchdog_s,
             clock_pause_service: Some(self.config.clock_pause_name()),
+            restart_window_s: self.config.restart_window_s,
         }
     }
 }
@@ -378,6 +383,16 @@ mod tests {
             "namespace = \"/lab\"\nclock_watchdog_s = 2.5\nclock_pause_service = \"sim/pause\"\n";
         let cfg = RobotConfig::parse(text, "robot.toml").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(cfg.clock_watchdog_s, 2.5);
+        assert_eq!(cfg.restart_window_s, 10.0, "the default when not written");
+        let window = RobotConfig::parse("restart_window_s = 3\n", "r.toml");
+        assert_eq!(window.map(|c| c.restart_window_s).ok(), Some(3.0));
+        let err =
+            RobotConfig::parse("restart_window_s = -1\n", "r.toml").err().map(|e| e.to_string());
+        assert!(
+            err.as_deref()
+                .is_some_and(|e| e.contains(":1: restart_window_s") && e.contains("out of range")),
+            "{err:?}"
+        );
         assert_eq!(cfg.clock_pause_name(), "/lab/sim/pause", "relative: under the namespace");
         let absolute = RobotConfig::parse("clock_pause_service = \"/clock_ctl/pause\"\n", "r.toml");
         assert_eq!(

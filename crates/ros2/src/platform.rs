@@ -47,6 +47,10 @@ pub struct PlatformSettings {
     /// service that pauses its `/clock`, called by
     /// [`Ros2Platform::pause_robot_clock`] (`None`: the robot has none).
     pub clock_pause_service: Option<String>,
+    /// Signs of a restart (a `/clock` that jumped back, servers answered by
+    /// a new participant) within this many wall seconds of the first are
+    /// the same restart, told and acted on once.
+    pub restart_window_s: f64,
 }
 
 impl Default for PlatformSettings {
@@ -57,6 +61,7 @@ impl Default for PlatformSettings {
             events_namespace: "/rae".into(),
             clock_watchdog_s: 10.0,
             clock_pause_service: None,
+            restart_window_s: 10.0,
         }
     }
 }
@@ -109,6 +114,8 @@ pub struct Ros2Platform<D: Domain, B: Bindings<D>> {
     /// Who else is on the domain (restarted robots, doubled servers and actors).
     graph: GraphWatch,
     graph_looked: Instant,
+    /// When the last restart was told (wall): its other signs are not a second one.
+    restart_told: Option<Instant>,
     settings: PlatformSettings,
     stop_topics: Arc<AtomicBool>,
     logger: Logger,
@@ -199,6 +206,7 @@ impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
             robot_paused: false,
             graph,
             graph_looked: Instant::now(),
+            restart_told: None,
             settings,
             stop_topics,
             logger,

@@ -15,7 +15,7 @@ const NEVER: &str = "(or \"never\")";
 
 type Entry<'a, 'i> = (&'a Spanned<toml::de::DeString<'i>>, &'a Spanned<DeValue<'i>>);
 
-const TOP: [&str; 11] = [
+const TOP: [&str; 12] = [
     "domain_id",
     "namespace",
     "actor_namespace",
@@ -24,6 +24,7 @@ const TOP: [&str; 11] = [
     "use_sim_time",
     "clock_watchdog_s",
     "clock_pause_service",
+    "restart_window_s",
     "frame",
     "servers",
     "places",
@@ -224,6 +225,7 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<RobotConfig, ConfigError
             }
             "clock_pause_service" => cfg.clock_pause_service = doc.ros_name(key, v, false)?,
             "clock_watchdog_s" => cfg.clock_watchdog_s = doc.ranged(key, v, (0.1, 3600.0), "s")?,
+            "restart_window_s" => cfg.restart_window_s = doc.ranged(key, v, (0.0, 3600.0), "s")?,
             "use_sim_time" => {
                 cfg.use_sim_time = v.get_ref().as_bool().ok_or_else(|| {
                     doc.err(

@@ -15,8 +15,23 @@ const GRAPH_LOOK: Duration = Duration::from_secs(1);
 
 impl<D: Domain, B: Bindings<D>> Ros2Platform<D, B> {
     /// A robot found restarted: said on stderr, and the domain's event for
-    /// it (see [`Bindings::restarted`]), if it has one.
+    /// it (see [`Bindings::restarted`]), if it has one. A sign that comes
+    /// within `restart_window_s` of the last restart told is that restart
+    /// seen again (one restart shows both a clock that jumps back and a new
+    /// identity, a second or so apart): said, but no second event.
     pub(super) fn restarted(&mut self, why: &str) -> Option<Status<D>> {
+        let now = Instant::now();
+        let window = Duration::from_secs_f64(self.settings.restart_window_s.max(0.0));
+        if let Some(told) = self.restart_told.filter(|t| now.duration_since(*t) < window) {
+            let ago = now.duration_since(told).as_secs_f64();
+            self.logger.warn(&format!(
+                "{why}: the same restart as the one told {ago:.1} s ago (restart_window_s is {}), \
+                 not a second one",
+                self.settings.restart_window_s
+            ));
+            return None;
+        }
+        self.restart_told = Some(now);
         let event = self.bindings.restarted();
         let then = match &event {
             Some((task, _)) => format!("its belief is stale: the actor starts {task:?}"),
