@@ -833,18 +833,27 @@ def case_robot_restarted(ctx):
                                  if m.goal_id == "" and "Explore" in m.task), None),
                    20, "no Explore event root on /rae/progress after the restart")
     log(f"event root {m.root} {m.task!r} {m.state}")
-    # The collection is held until that exploration has looked at the lab
+    # The collection is held from the moment the actor knew of the restart (the
+    # exploration's first message) until that exploration has looked at the lab
     # again: none of its commands is dispatched meanwhile, and it goes on after.
-    # Arrival times (the robot's clock jumped back: its times do not order these).
-    ended_at = wait_until(lambda: next((a for (a, e) in list(ctx.ros.progress) if a >= t and
-                                        e.root == m.root and e.state in ("succeeded", "failed")), None),
-                          60, "the restart's exploration did not end within 60 s")
+    # Arrival times order the messages (the robot's clock jumped back), except
+    # within one actor step: the collection's are published before the event
+    # root's, so one with the exploration's end time is after it.
+    begun_at = next(a for (a, e) in list(ctx.ros.progress) if e.root == m.root)
+    ended_at, end = wait_until(lambda: next(((a, e) for (a, e) in list(ctx.ros.progress) if a >= t and
+                                             e.root == m.root and e.state in ("succeeded", "failed")), None),
+                               60, "the restart's exploration did not end within 60 s")
     log(f"event root ended {ended_at - t:.1f} s after the restart")
-    mine = lambda: [(a, e) for (a, e) in list(ctx.ros.progress) if a >= t and e.goal_id == g.hex()]
-    during = [e for (a, e) in mine() if a < ended_at]
-    started = {e.last_command for e in during if e.last_outcome == "running"}
-    check(len(started) <= 1 and (not started or started <= {during[0].last_command}),
-          f"the collection dispatched {sorted(started)} while the lab was explored again")
+    mine = lambda: [(a, e) for (a, e) in list(ctx.ros.progress) if e.goal_id == g.hex]
+    before = [e for (a, e) in mine() if a < begun_at]
+    during = [e for (a, e) in mine() if begun_at <= a < ended_at and e.time < end.time]
+    # The command in flight when the restart was known may end (or fail) meanwhile.
+    in_flight = {before[-1].last_command} if before else set()
+    started = {e.last_command for e in during if e.last_outcome == "running"} - in_flight
+    seen = [(round(a - ended_at, 3), round(e.time, 2), e.root, e.state, e.last_command, e.last_outcome)
+            for (a, e) in list(ctx.ros.progress) if a >= t and a <= ended_at + 0.5]
+    check(not started,
+          f"the collection dispatched {sorted(started)} while the lab was explored again: {seen}")
     after = wait_until(lambda: next((e for (a, e) in mine()
                                      if a >= ended_at and e.last_outcome == "running"), None),
                        40, "the collection did not go on after the restart's exploration")
