@@ -9,6 +9,7 @@ mod logs;
 mod paper;
 mod report;
 mod ros2cmd;
+mod suite_runs;
 mod suites;
 mod sweep;
 
@@ -168,6 +169,9 @@ enum Cmd {
         seed: Option<u64>,
         #[command(flatten)]
         planner: PlannerArgs,
+        /// For benchmark domains' problem files: follow the reference's rules.
+        #[arg(long)]
+        reference_rules: bool,
     },
     /// Run every scenario over many seeds and print the rates of what the tests check.
     Sweep {
@@ -185,6 +189,10 @@ enum Cmd {
         /// Parallel runs (each run is deterministic on its own).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
+        /// For a folder of a benchmark domain's problem files: follow the
+        /// reference's rules where ours differ.
+        #[arg(long)]
+        reference_rules: bool,
     },
     /// Measure the planner on a real decision (a short version of `cargo bench`).
     Bench {
@@ -346,8 +354,19 @@ fn benchmark_spec(
     reference_rules: bool,
     shared_roots: Option<&str>,
 ) -> Result<suite::RunSpec> {
-    let opts = args.planner.options()?;
-    let mode = match args.mode {
+    benchmark_spec_of(&args.planner, args.mode, args.seed, reference_rules, shared_roots)
+}
+
+/// [`benchmark_spec`] from its parts (for the commands without a `RunArgs`).
+fn benchmark_spec_of(
+    planner: &PlannerArgs,
+    mode: ModeArg,
+    seed: Option<u64>,
+    reference_rules: bool,
+    shared_roots: Option<&str>,
+) -> Result<suite::RunSpec> {
+    let opts = planner.options()?;
+    let mode = match mode {
         ModeArg::First => rae::Mode::First,
         ModeArg::Random => rae::Mode::Random,
         ModeArg::Planner => {
@@ -364,7 +383,7 @@ fn benchmark_spec(
                 BadInput(format!("--shared-roots: `{which}` is none of off, open, scheduled"))
             })?;
     }
-    Ok(suite::RunSpec { mode, seed: args.seed.unwrap_or(1), rules })
+    Ok(suite::RunSpec { mode, seed: seed.unwrap_or(1), rules })
 }
 
 /// What kind of input file a path names, by its extension.
@@ -521,7 +540,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
         }
-        Cmd::Plot { figure, files, out, object, seed, planner } => {
+        Cmd::Plot { figure, files, out, object, seed, planner, reference_rules } => {
             // The file name says the format: a bad one is bad input, found
             // before anything runs (a tree may also be written as .dot).
             let dot =
@@ -540,6 +559,41 @@ fn run(cli: Cli) -> Result<()> {
                 eval::plot(f, &files, &out)?;
                 outln!("wrote {}", out.display())?;
                 return Ok(());
+            }
+            let mixed = matches!(figure, FigureArg::Heatmap);
+            if let Some(found) = suite_runs::domain_of_files(&files, mixed)? {
+                if matches!(figure, FigureArg::Frustum) {
+                    return Err(BadInput(format!(
+                        "{}: the frustum figure is Mobipick's (a camera over its tables); this \
+                         file's domain is {}",
+                        files[0].display(),
+                        found[0].0.name()
+                    ))
+                    .into());
+                }
+                let spec =
+                    benchmark_spec_of(&planner, ModeArg::Planner, seed, reference_rules, None)?;
+                // A heatmap has a row per file; the tree is the first file's.
+                let n = if matches!(figure, FigureArg::Heatmap) { files.len() } else { 1 };
+                let runs = suite_runs::traces(&files[..n], &found[..n], &spec)?;
+                if matches!(figure, FigureArg::Heatmap) {
+                    suite_runs::heatmap(&runs)?.write(&out)?;
+                } else {
+                    let t = suite_runs::tree(&runs[0].0, &runs[0].1)?;
+                    if dot {
+                        std::fs::write(&out, t.dot())?;
+                    } else {
+                        t.write(&out)?;
+                    }
+                }
+                outln!("wrote {}", out.display())?;
+                return Ok(());
+            } else if reference_rules {
+                return Err(BadInput(
+                    "--reference-rules is for the figures of benchmark domains' problem files"
+                        .into(),
+                )
+                .into());
             }
             let opts = RunOptions { seed, record_rollouts: true, ..planner.options()? };
             let kinds: Vec<FileKind> = files.iter().map(|f| file_kind(f)).collect::<Result<_>>()?;
@@ -602,11 +656,30 @@ fn run(cli: Cli) -> Result<()> {
             }
             outln!("wrote {}", out.display())?;
         }
-        Cmd::Sweep { dir, seeds, planner, mode, jobs } => {
+        Cmd::Sweep { dir, seeds, planner, mode, jobs, reference_rules } => {
             flags::check("--seeds", seeds as f64)?;
             flags::check("--jobs", jobs as f64)?;
-            let base = RunOptions { chooser: chooser(mode), ..planner.options()? };
             let files = scenario_files(&dir)?;
+            if let Some(found) = suite_runs::domain_of_files(&files, false)? {
+                // Problems in the reference's order (problem2 before problem10).
+                let files = suites::problem_files(&dir)?;
+                let found = suite_runs::domain_of_files(&files, false)?.unwrap_or(found);
+                let spec = benchmark_spec_of(&planner, mode, None, reference_rules, None)?;
+                outln!("{}", suite_runs::header())?;
+                for (f, (s, text)) in files.iter().zip(&found) {
+                    let rows = suite_runs::sweep(*s, text, f, &spec, seeds, jobs)?;
+                    outln!("{}", suite_runs::line(f, &rows))?;
+                }
+                return Ok(());
+            }
+            if reference_rules {
+                return Err(BadInput(format!(
+                    "{}: --reference-rules is for benchmark domains' problem files (these are Mobipick scenarios)",
+                    dir.display()
+                ))
+                .into());
+            }
+            let base = RunOptions { chooser: chooser(mode), ..planner.options()? };
             let scenarios: Vec<Scenario> =
                 files.iter().map(|f| load_scenario(f, &base)).collect::<Result<_>>()?;
             outln!("{}", sweep::header())?;

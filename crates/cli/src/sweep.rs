@@ -6,24 +6,25 @@ use simrobot::{RunOptions, TrialResult};
 
 /// Run seeds `1..=seeds` of `sc` on `jobs` threads; results in seed order.
 pub fn run(sc: &Scenario, base: &RunOptions, seeds: u64, jobs: usize) -> Result<Vec<TrialResult>> {
+    over_seeds(seeds, jobs, |seed| {
+        let opts = RunOptions { seed: Some(seed), ..base.clone() };
+        simrobot::run(sc, &opts).map(|r| r.result).map_err(|e| anyhow!("seed {seed}: {e}"))
+    })
+}
+
+/// `run(seed)` for seeds `1..=seeds` on `jobs` threads; results in seed order.
+pub fn over_seeds<T: Send>(
+    seeds: u64,
+    jobs: usize,
+    run: impl Fn(u64) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
     let all: Vec<u64> = (1..=seeds).collect();
     let chunks: Vec<&[u64]> = all.chunks(all.len().div_ceil(jobs).max(1)).collect();
-    let parts: Vec<Result<Vec<TrialResult>>> = std::thread::scope(|scope| {
+    let run = &run;
+    let parts: Vec<Result<Vec<T>>> = std::thread::scope(|scope| {
         let handles: Vec<_> = chunks
             .iter()
-            .map(|chunk| {
-                scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|&seed| {
-                            let opts = RunOptions { seed: Some(seed), ..base.clone() };
-                            simrobot::run(sc, &opts)
-                                .map(|r| r.result)
-                                .map_err(|e| anyhow!("seed {seed}: {e}"))
-                        })
-                        .collect()
-                })
-            })
+            .map(|chunk| scope.spawn(move || chunk.iter().map(|&seed| run(seed)).collect()))
             .collect();
         handles
             .into_iter()
@@ -55,7 +56,7 @@ pub fn header() -> String {
 }
 
 /// The standard error of the mean of `xs` (0 for fewer than two).
-fn standard_error(xs: impl Iterator<Item = f64> + Clone) -> f64 {
+pub fn standard_error(xs: impl Iterator<Item = f64> + Clone) -> f64 {
     let n = xs.clone().count() as f64;
     if n < 2.0 {
         return 0.0;

@@ -1,10 +1,13 @@
 //! The reference's five benchmark domains from the `rae` command, as a
 //! planning researcher uses them: every converted problem checked by the
 //! domain its file names, a problem run in each mode, an unknown domain
-//! refused naming the known ones, and `rae eval --domain NAME --quick
-//! --json` with the same summary as Mobipick's.
+//! refused naming the known ones, `rae eval --domain NAME --quick
+//! --json` with the same summary as Mobipick's, and `rae sweep` and `rae
+//! plot heatmap|tree` on any domain's problems (a folder swept over seeds
+//! gives what `rae run` gives seed by seed; what does not apply to a
+//! benchmark domain is refused naming why).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const DOMAINS: [&str; 5] = ["fetch", "nav", "explore", "rescue", "deliver"];
@@ -187,4 +190,137 @@ fn shared_roots_runs_a_benchmark_problem_and_eval_and_is_refused_where_it_does_n
     assert!(String::from_utf8_lossy(&bad.stderr).contains("off, open, scheduled"));
     let mobipick = rae(&["run", "scenarios/1.1-box-used.toml", "--shared-roots"]);
     assert_eq!(mobipick.status.code(), Some(2));
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// The first `n` problems of a domain's `auto/` set, in the reference's
+/// number order, by path relative to the root.
+fn first_problems(domain: &str, n: usize) -> Vec<PathBuf> {
+    let dir = root().join("problems/reference").join(domain).join("auto");
+    let mut numbered: Vec<(u64, PathBuf)> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            let k = p.file_stem()?.to_str()?.strip_prefix("problem")?.parse().ok()?;
+            Some((k, p))
+        })
+        .collect();
+    numbered.sort();
+    numbered.into_iter().take(n).map(|(_, p)| p).collect()
+}
+
+/// A fresh folder holding copies of `files`.
+fn folder_of(name: &str, files: &[PathBuf]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for f in files {
+        std::fs::copy(f, dir.join(f.file_name().expect("a file name"))).expect("copied");
+    }
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+#[test]
+fn a_sweep_of_a_benchmark_folder_gives_what_rae_run_gives_seed_by_seed() {
+    let files = first_problems("rescue", 2);
+    let dir = folder_of("sweep-rescue", &files);
+    let out = rae(&["sweep", "--dir", s(&dir), "--seeds", "3", "--mode", "first", "--jobs", "2"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(lines[0].starts_with("problem") && lines[0].contains("efficiency"), "{stdout}");
+    assert_eq!(lines.len(), 1 + files.len(), "{stdout}");
+    for (f, line) in files.iter().zip(&lines[1..]) {
+        let stem = f.file_stem().and_then(|x| x.to_str()).expect("a stem");
+        let cols: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(cols[0], stem, "problems in the reference's order: {stdout}");
+        assert_eq!(cols[1], "3", "{line}");
+        let (mut success, mut efficiency) = (0.0, 0.0);
+        for seed in ["1", "2", "3"] {
+            let run = rae(&["run", s(f), "--json", "--mode", "first", "--seed", seed]);
+            assert!(run.status.success(), "{}", text(&run.stderr));
+            let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("JSON");
+            let roots = r["roots"].as_f64().expect("roots");
+            success += r["succeeded"].as_f64().expect("succeeded") / roots / 3.0;
+            efficiency += r["efficiency"].as_f64().expect("efficiency") / 3.0;
+        }
+        assert_eq!(cols[2], format!("{success:.3}"), "success ratio of {stem}: {line}");
+        assert_eq!(cols[4], format!("{efficiency:.4}"), "efficiency of {stem}: {line}");
+    }
+}
+
+#[test]
+fn every_domain_sweeps_with_the_planner_and_draws_its_tree_and_heatmap() {
+    for d in DOMAINS {
+        let files = first_problems(d, 1);
+        let dir = folder_of(&format!("figures-{d}"), &files);
+        let out = rae(&["sweep", "--dir", s(&dir), "--seeds", "2", "--rollouts", "10"]);
+        assert!(out.status.success(), "{d}: {}", text(&out.stderr));
+        assert_eq!(text(&out.stdout).lines().count(), 2, "{d}: {}", text(&out.stdout));
+
+        let dot = dir.join("tree.dot");
+        let out = rae(&["plot", "tree", s(&files[0]), "--out", s(&dot), "--rollouts", "10"]);
+        assert!(out.status.success(), "{d}: {}", text(&out.stderr));
+        let graph = std::fs::read_to_string(&dot).expect("the tree's DOT text");
+        assert!(graph.starts_with("digraph") && graph.matches("->").count() >= 2, "{d}: {graph}");
+
+        let svg = dir.join("heatmap.svg");
+        let out = rae(&["plot", "heatmap", s(&files[0]), "--out", s(&svg), "--rollouts", "20"]);
+        assert!(out.status.success(), "{d}: {}", text(&out.stderr));
+        let drawn = std::fs::read_to_string(&svg).expect("the heatmap's SVG");
+        assert!(drawn.contains("<svg") && drawn.contains(d), "{d}: the row is labelled");
+    }
+}
+
+#[test]
+fn the_tree_of_a_benchmark_run_is_drawn_as_svg_and_png() {
+    let file = first_problems("fetch", 1).remove(0);
+    let dir = folder_of("tree-fetch", &[]);
+    for ext in ["svg", "png"] {
+        let out_file = dir.join(format!("tree.{ext}"));
+        let out = rae(&["plot", "tree", s(&file), "--out", s(&out_file), "--seed", "4"]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let bytes = std::fs::read(&out_file).expect("the figure");
+        assert!(bytes.len() > 1000, "{ext}: {} bytes", bytes.len());
+    }
+    // An efficiency is 0 for a failed task: rollouts above 0 succeeded
+    // (Mobipick's threshold of 1 would draw every one as a failure).
+    let svg = dir.join("heatmap.svg");
+    let out = rae(&["plot", "heatmap", s(&file), "--out", s(&svg), "--rollouts", "50"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let drawn = std::fs::read_to_string(&svg).expect("the heatmap's SVG");
+    assert!(drawn.contains("darker = higher"), "no rollout drawn as a success");
+}
+
+#[test]
+fn what_does_not_apply_to_a_benchmark_domain_is_refused_naming_why() {
+    let rescue = first_problems("rescue", 1).remove(0);
+    let dir = folder_of("refused", &[]);
+    let out = rae(&["plot", "frustum", s(&rescue), "--out", s(&dir.join("f.svg"))]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("frustum figure is Mobipick's") && err.contains("rescue"), "{err}");
+
+    // One domain at a time: a Mobipick scenario among rescue problems.
+    let mixed = folder_of("mixed", &[rescue.clone(), root().join("scenarios/1.1-box-used.toml")]);
+    let out = rae(&["sweep", "--dir", s(&mixed), "--seeds", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("one domain at a time") && err.contains("mobipick"), "{err}");
+
+    // The reference's rules are the benchmark domains'.
+    let out = rae(&["sweep", "--dir", "scenarios", "--seeds", "1", "--reference-rules"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--reference-rules is for benchmark"),
+        "{}",
+        text(&out.stderr)
+    );
 }

@@ -33,18 +33,9 @@ impl HeatmapRow {
         HeatmapRow { label: label.into(), calls }
     }
 
-    /// The planner calls of a run: every decision the planner was asked
-    /// about (it ran rollouts), with the rollouts it recorded (none unless
-    /// the run recorded rollouts and kept them in the report, not in a
-    /// rollout sink).
+    /// The planner calls of a run ([`RunReport::rollout_calls`]).
     pub fn from_report<D: Domain>(label: impl Into<String>, report: &RunReport<D>) -> HeatmapRow {
-        let calls = report
-            .decisions
-            .iter()
-            .filter(|d| d.rollouts > 0 || !d.rollout_records.is_empty())
-            .map(|d| d.rollout_records.clone())
-            .collect();
-        HeatmapRow { label: label.into(), calls }
+        HeatmapRow { label: label.into(), calls: report.rollout_calls() }
     }
 }
 

@@ -263,7 +263,10 @@ pub use input::{read_capped, ReadError};
 pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
 pub use outcomes::{Branch, OutcomesError};
 pub use record::{CommandRecord, Entry, Record};
-pub use refinement::{open_tasks, refinement_tree, render_text, AttemptNode, Step, TaskNode};
+pub use refinement::{
+    labelled, open_tasks, refinement_tree, render_text, AttemptNode, LabelAttempt, LabelStep,
+    LabelTree, Step, TaskNode,
+};
 pub use rng::Rng;
 pub use runner::Runner;
 pub use time::{Cost, Seconds};

@@ -164,10 +164,76 @@ pub fn open_tasks<D: Domain>(record: &Record<D>) -> Vec<D::Task> {
     stack
 }
 
+/// A refinement tree with its tasks, instances and commands as text: the
+/// same tree for every domain, for what draws or prints trees without
+/// knowing the domain's types (figures of any benchmark domain).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelTree {
+    /// The task (`Debug`).
+    pub task: String,
+    /// Its attempts, in order.
+    pub attempts: Vec<LabelAttempt>,
+    /// `Some(true)` done, `Some(false)` failed, `None` still running.
+    pub ok: Option<bool>,
+}
+
+/// One attempt of a [`LabelTree`]'s task.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelAttempt {
+    /// The instance ([`describe`]).
+    pub instance: String,
+    /// Its sub-tasks and commands, in order.
+    pub steps: Vec<LabelStep>,
+    /// `Some(true)` done, `Some(false)` failed, `None` still running.
+    pub ok: Option<bool>,
+}
+
+/// A step of a [`LabelAttempt`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum LabelStep {
+    /// A sub-task.
+    Task(LabelTree),
+    /// A command (`Debug`), whether it succeeded and when it ended.
+    Command {
+        /// The command.
+        command: String,
+        /// Whether it succeeded.
+        ok: bool,
+        /// Time since the root started, when it ended.
+        at: Seconds,
+    },
+}
+
+/// `tree` with its domain's values written as text.
+pub fn labelled<D: Domain>(domain: &D, tree: &TaskNode<D>) -> LabelTree {
+    LabelTree {
+        task: format!("{:?}", tree.task),
+        ok: tree.ok,
+        attempts: tree
+            .attempts
+            .iter()
+            .map(|a| LabelAttempt {
+                instance: describe(domain, &a.instance),
+                ok: a.ok,
+                steps: a
+                    .steps
+                    .iter()
+                    .map(|s| match s {
+                        Step::Task(t) => LabelStep::Task(labelled(domain, t)),
+                        Step::Command { command, ok, at } => {
+                            LabelStep::Command { command: format!("{command:?}"), ok: *ok, at: *at }
+                        }
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
 /// The tree as indented text, one line per task, attempt and command.
 pub fn render_text<D: Domain>(domain: &D, tree: &TaskNode<D>) -> String {
     let mut out = String::new();
-    render_task(domain, tree, 0, &mut out);
+    render_task(&labelled(domain, tree), 0, &mut out);
     out
 }
 
@@ -179,17 +245,17 @@ fn mark(ok: Option<bool>) -> &'static str {
     }
 }
 
-fn render_task<D: Domain>(domain: &D, t: &TaskNode<D>, depth: usize, out: &mut String) {
+fn render_task(t: &LabelTree, depth: usize, out: &mut String) {
     let pad = "  ".repeat(depth);
-    let _ = writeln!(out, "{pad}{:?} [{}]", t.task, mark(t.ok));
+    let _ = writeln!(out, "{pad}{} [{}]", t.task, mark(t.ok));
     for (n, a) in t.attempts.iter().enumerate() {
         let retry = if n > 0 { format!(" (attempt {})", n + 1) } else { String::new() };
-        let _ = writeln!(out, "{pad}  > {}{retry} [{}]", describe(domain, &a.instance), mark(a.ok));
+        let _ = writeln!(out, "{pad}  > {}{retry} [{}]", a.instance, mark(a.ok));
         for s in &a.steps {
             match s {
-                Step::Task(sub) => render_task(domain, sub, depth + 2, out),
-                Step::Command { command, ok, at } => {
-                    let _ = writeln!(out, "{pad}      {command:?} [{}] at {at}", mark(Some(*ok)));
+                LabelStep::Task(sub) => render_task(sub, depth + 2, out),
+                LabelStep::Command { command, ok, at } => {
+                    let _ = writeln!(out, "{pad}      {command} [{}] at {at}", mark(Some(*ok)));
                 }
             }
         }

@@ -305,4 +305,15 @@ impl<D: Domain> RunReport<D> {
     pub fn finished_at(&self) -> Seconds {
         self.roots.iter().filter_map(|r| r.ended).fold(Seconds::ZERO, Seconds::max)
     }
+
+    /// Every planner call that ran rollouts, with the rollouts it recorded
+    /// (none unless the run recorded rollouts and kept them in the report,
+    /// not in a rollout sink): what the rollout heatmap draws.
+    pub fn rollout_calls(&self) -> Vec<Vec<upom::RolloutRecord>> {
+        self.decisions
+            .iter()
+            .filter(|d| d.rollouts > 0 || !d.rollout_records.is_empty())
+            .map(|d| d.rollout_records.clone())
+            .collect()
+    }
 }

@@ -13,7 +13,9 @@
 //!   where ours differ, each a named setting;
 //! - [`RunResult`] and [`summarise`]: the reference's measures of one run
 //!   (success ratio, efficiency, retries), computed from a
-//!   [`rae::RunReport`] the same way for every domain.
+//!   [`rae::RunReport`] the same way for every domain;
+//! - [`RunTrace`]: a run's rollouts and refinement tree as text, what the
+//!   heatmap and the tree figure of any domain are drawn from.
 //!
 //! It must not know about any particular domain: no domain crate is a
 //! dependency of this one (they depend on it).
@@ -21,10 +23,12 @@
 mod name;
 mod result;
 mod rules;
+mod trace;
 
 pub use name::{domain_of, DomainName, NameError};
 pub use result::{retries_of, summarise, RunResult};
 pub use rules::{Rules, RunSpec, Ties};
+pub use trace::RunTrace;
 
 use thiserror::Error;
 
@@ -56,4 +60,7 @@ pub trait Suite: Sync {
     fn check(&self, text: &str, origin: &str) -> Result<ProblemSummary, SuiteError>;
     /// Run the problem on its simulated world in the spec's mode and seed.
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError>;
+    /// Run it as [`Suite::run`] does and keep what its figures are drawn
+    /// from (the same run: the same measures).
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError>;
 }

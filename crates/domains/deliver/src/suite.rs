@@ -3,7 +3,7 @@
 
 use opmodel::{ActingCost, Seconds, Utility};
 use rae::{Actor, ActorSettings, RunReport, SimPlatform};
-use suite::{DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+use suite::{DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError};
 
 use crate::problem::Problem;
 use crate::world::Factory;
@@ -71,13 +71,28 @@ impl Suite for DomainSuite {
     }
 
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
-        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
-        let domain = if spec.rules.reference_world {
-            Deliver::new(p).reference_planner()
-        } else {
-            Deliver::new(p)
-        };
-        let report = run(&domain, &RunOptions::from_spec(spec))?;
+        let (_, report) = parse_and_run(text, origin, spec)?;
         Ok(suite::summarise(&report))
     }
+
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError> {
+        let (domain, report) = parse_and_run(text, origin, spec)?;
+        Ok(RunTrace::new(&domain, &report, suite::summarise(&report)))
+    }
+}
+
+/// The problem in `text`, run as `spec` says, with the domain it ran in.
+fn parse_and_run(
+    text: &str,
+    origin: &str,
+    spec: &RunSpec,
+) -> Result<(Deliver, RunReport<Deliver>), SuiteError> {
+    let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+    let domain = if spec.rules.reference_world {
+        Deliver::new(p).reference_planner()
+    } else {
+        Deliver::new(p)
+    };
+    let report = run(&domain, &RunOptions::from_spec(spec))?;
+    Ok((domain, report))
 }

@@ -7,7 +7,9 @@ use crate::problem::Problem;
 use crate::world::{Field, Pace};
 use opmodel::{ActingCost, Rng, Seconds, Utility};
 use rae::{Actor, ActorSettings, RunReport, SimPlatform};
-use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+use suite::{
+    summarise, DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+};
 
 /// The world's generator is this stream of the run's seed (the actor draws
 /// its choices and planner seeds from the seed itself).
@@ -57,9 +59,14 @@ pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, Su
 /// The reference's measures of a run: over its root tasks, without the
 /// alien sightings (events the reference's environment only prints; its
 /// results list tasks alone).
-pub fn measures(mut report: RunReport<Explore>) -> RunResult {
+pub fn measures(report: RunReport<Explore>) -> RunResult {
+    summarise(&tasks_only(report))
+}
+
+/// The report without its event roots (what the reference's measures count).
+fn tasks_only(mut report: RunReport<Explore>) -> RunReport<Explore> {
     report.roots.retain(|r| !r.event);
-    summarise(&report)
+    report
 }
 
 impl Suite for DomainSuite {
@@ -75,5 +82,11 @@ impl Suite for DomainSuite {
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         Ok(measures(run_problem(&p, spec)?))
+    }
+
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let report = tasks_only(run_problem(&p, spec)?);
+        Ok(RunTrace::new(&Explore::new(p.terrain.clone()), &report, summarise(&report)))
     }
 }

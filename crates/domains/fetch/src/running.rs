@@ -6,7 +6,9 @@ use crate::world::FetchWorld;
 use opmodel::{ActingCost, Seconds, Utility};
 use rae::{Actor, ActorSettings, RetryPolicy, SimPlatform};
 use std::sync::Arc;
-use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+use suite::{
+    summarise, DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+};
 
 /// The fetch domain as the CLI and the evaluations use it.
 pub struct DomainSuite;
@@ -65,6 +67,14 @@ impl Suite for DomainSuite {
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
         let p = Arc::new(parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?);
         Ok(summarise(&run_problem(&p, spec)?))
+    }
+
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError> {
+        let p = Arc::new(parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?);
+        let report = run_problem(&p, spec)?;
+        // Only the names are read: the clock does not change them.
+        let domain = Fetch::with_clock(p, Clock::Seconds);
+        Ok(RunTrace::new(&domain, &report, summarise(&report)))
     }
 }
 

@@ -8,7 +8,7 @@ use crate::world::NavWorld;
 use crate::Nav;
 use opmodel::{ActingCost, Seconds, Utility};
 use rae::{Actor, ActorError, ActorSettings, RetryPolicy, RunReport, SimPlatform};
-use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite, SuiteError};
+use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, RunTrace, Suite, SuiteError};
 
 /// The nav domain as the CLI and the evaluations use it.
 pub struct DomainSuite;
@@ -98,5 +98,11 @@ impl Suite for DomainSuite {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         let (report, _) = run_problem(&p, spec)?;
         Ok(suite::summarise(&report))
+    }
+
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let (report, _) = run_problem(&p, spec)?;
+        Ok(RunTrace::new(&Nav::new(p.map.clone()), &report, suite::summarise(&report)))
     }
 }

@@ -6,7 +6,9 @@ use crate::problem::Problem;
 use crate::world::RescueWorld;
 use opmodel::{ActingCost, Rng, Seconds, Utility};
 use rae::{Actor, ActorSettings, SimPlatform};
-use suite::{summarise, DomainName, ProblemSummary, RunResult, RunSpec, Suite, SuiteError};
+use suite::{
+    summarise, DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+};
 
 /// The stream of a run's seed the simulated world draws from (the actor and
 /// its planner calls draw from others).
@@ -62,5 +64,11 @@ impl Suite for DomainSuite {
     fn run(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunResult, SuiteError> {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         Ok(summarise(&run_problem(&p, spec)?))
+    }
+
+    fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let report = run_problem(&p, spec)?;
+        Ok(RunTrace::new(&Rescue::new(p.map.clone()), &report, summarise(&report)))
     }
 }

@@ -3,7 +3,7 @@
 //! graphs built by hand.
 
 use crate::error::FigureError;
-use opmodel::{describe, Domain, Step, TaskNode};
+use opmodel::{labelled, Domain, LabelStep, LabelTree, TaskNode};
 
 /// What a node of the tree is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,8 +75,13 @@ pub struct RefinementGraph {
 impl RefinementGraph {
     /// Flatten `tree`, naming instances with `domain`.
     pub fn new<D: Domain>(domain: &D, tree: &TaskNode<D>) -> RefinementGraph {
+        RefinementGraph::from_labels(&labelled(domain, tree))
+    }
+
+    /// Flatten a tree already written as text (any domain's).
+    pub fn from_labels(tree: &LabelTree) -> RefinementGraph {
         let mut g = RefinementGraph { nodes: Vec::new() };
-        g.task(domain, tree, None, 0);
+        g.task(tree, None, 0);
         g
     }
 
@@ -90,17 +95,11 @@ impl RefinementGraph {
         id
     }
 
-    fn task<D: Domain>(
-        &mut self,
-        domain: &D,
-        t: &TaskNode<D>,
-        parent: Option<usize>,
-        depth: usize,
-    ) {
+    fn task(&mut self, t: &LabelTree, parent: Option<usize>, depth: usize) {
         let id = self.push(TreeNode {
             kind: NodeKind::Task,
             status: Status::of(t.ok),
-            label: format!("{:?}", t.task),
+            label: t.task.clone(),
             note: None,
             parent,
             children: Vec::new(),
@@ -110,7 +109,7 @@ impl RefinementGraph {
             let aid = self.push(TreeNode {
                 kind: NodeKind::Attempt,
                 status: Status::of(a.ok),
-                label: describe(domain, &a.instance),
+                label: a.instance.clone(),
                 note: (k > 0).then(|| format!("attempt {}", k + 1)),
                 parent: Some(id),
                 children: Vec::new(),
@@ -118,13 +117,13 @@ impl RefinementGraph {
             });
             for s in &a.steps {
                 match s {
-                    Step::Task(sub) => self.task(domain, sub, Some(aid), depth + 2),
-                    Step::Command { command, ok, at } => {
+                    LabelStep::Task(sub) => self.task(sub, Some(aid), depth + 2),
+                    LabelStep::Command { command, ok, at } => {
                         let status = Status::of(Some(*ok));
                         self.push(TreeNode {
                             kind: NodeKind::Command,
                             status,
-                            label: format!("{command:?}"),
+                            label: command.clone(),
                             note: Some(format!("{} at {at}", status.word())),
                             parent: Some(aid),
                             children: Vec::new(),
