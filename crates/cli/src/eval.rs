@@ -189,13 +189,13 @@ pub fn run(args: EvalArgs) -> Result<()> {
 /// converted problems (the problems take the generated scenarios' place in
 /// the plan and the summary: every interval is over problems).
 fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
-    if f.shard.is_some() || f.out.is_some() || !f.deadline.is_empty() || !f.ucb.is_empty() {
+    if !f.deadline.is_empty() || !f.ucb.is_empty() {
         return Err(BadInput(
-            "--shard, --out, --deadline and --ucb are not available with a benchmark --domain yet"
-                .into(),
+            "--deadline and --ucb are not available with a benchmark --domain yet".into(),
         )
         .into());
     }
+    let shard = shard_of(f)?;
     let dir = match &f.problems {
         Some(d) => d.clone(),
         None => PathBuf::from(format!("problems/reference/{}/auto", s.name())),
@@ -256,10 +256,10 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
     if let Some(which) = &f.shared_roots {
         rules.shared_roots = named("--shared-roots", which)?;
     }
-    let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs };
+    let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs, shard };
     let bar = std::io::stderr().is_terminal();
     let started = Instant::now();
-    let (mut summary, rows) = eval.run(&|done, total| {
+    let rows = eval.run(&|done, total| {
         if bar {
             eprint!(
                 "\rrae eval --domain {} {done}/{total} runs, {:.0} s",
@@ -280,8 +280,9 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
         }
         std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
     }
-    summary.timing.shards =
-        vec![ShardTiming { shard: Shard::ALL.to_string(), runs: rows.len(), jobs, wall_s }];
+    let Some(summary) = share_written(f, &eval.plan, shard, &rows, jobs, wall_s)? else {
+        return Ok(());
+    };
     if !f.json {
         outln!(
             "{} problems of {} from {} x {} seeds; utility: the reference's efficiency (1 / cost of a root task that succeeded, 0 otherwise), mean over root tasks",
@@ -292,6 +293,63 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
         )?;
     }
     print(&summary, f.json)
+}
+
+/// The share `--shard` names (all of the plan without it); a share of
+/// several needs `--out`.
+fn shard_of(f: &RunFlags) -> Result<Shard> {
+    let shard = match &f.shard {
+        Some(s) => s.parse::<Shard>().map_err(classify)?,
+        None => Shard::ALL,
+    };
+    if shard.count > 1 && f.out.is_none() {
+        return Err(BadInput(format!(
+            "--shard {shard} needs --out DIR: the shares' files are what `rae eval merge` reads"
+        ))
+        .into());
+    }
+    Ok(shard)
+}
+
+/// The rows of a share written into `--out` (if given). A share of several
+/// is said and ends there (`rae eval merge` makes the summary of all of
+/// them): `None`. Otherwise the summary, also written as summary.json.
+fn share_written(
+    f: &RunFlags,
+    plan: &Plan,
+    shard: Shard,
+    rows: &[rae_eval::Row],
+    jobs: usize,
+    wall_s: f64,
+) -> Result<Option<Summary>> {
+    let mut written = Vec::new();
+    if let Some(dir) = &f.out {
+        written = rae_eval::write_share(dir, plan, shard, rows, jobs, wall_s)
+            .map_err(classify)
+            .with_context(|| format!("writing into {}", dir.display()))?;
+    }
+    if shard.count > 1 {
+        let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+        if f.json {
+            let v = serde_json::json!({ "shard": shard.to_string(), "runs": rows.len(), "files": files });
+            outln!("{v}")?;
+        } else {
+            outln!(
+                "shard {shard}: {} runs in {wall_s:.1} s; wrote {}",
+                rows.len(),
+                files.join(", ")
+            )?;
+        }
+        return Ok(None);
+    }
+    let timing = ShardTiming { shard: shard.to_string(), runs: rows.len(), jobs, wall_s };
+    let summary = rae_eval::summarise(plan, rows, vec![timing]).map_err(classify)?;
+    if let Some(dir) = &f.out {
+        let path = dir.join("summary.json");
+        std::fs::write(&path, format!("{}\n", serde_json::to_string_pretty(&summary)?))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(Some(summary))
 }
 
 /// `rae eval report`: the tables of a summary, printed or written into
@@ -397,16 +455,7 @@ fn named<T: serde::de::DeserializeOwned>(flag: &str, name: &str) -> Result<T> {
 }
 
 fn evaluate(f: &RunFlags) -> Result<()> {
-    let shard = match &f.shard {
-        Some(s) => s.parse::<Shard>().map_err(classify)?,
-        None => Shard::ALL,
-    };
-    if shard.count > 1 && f.out.is_none() {
-        return Err(BadInput(format!(
-            "--shard {shard} needs --out DIR: the shares' files are what `rae eval merge` reads"
-        ))
-        .into());
-    }
+    let shard = shard_of(f)?;
     let jobs =
         f.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     flags::check("--jobs", jobs as f64)?;
@@ -431,35 +480,10 @@ fn evaluate(f: &RunFlags) -> Result<()> {
         eprint!("\r{:<79}\r", "");
     }
     let wall_s = started.elapsed().as_secs_f64();
-    let mut written = Vec::new();
-    if let Some(dir) = &f.out {
-        written = rae_eval::write_share(dir, &plan, shard, &rows, jobs, wall_s)
-            .map_err(classify)
-            .with_context(|| format!("writing into {}", dir.display()))?;
+    match share_written(f, &plan, shard, &rows, jobs, wall_s)? {
+        Some(summary) => print(&summary, f.json),
+        None => Ok(()),
     }
-    if shard.count > 1 {
-        // A share alone is no summary: `rae eval merge` makes it from all of them.
-        let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-        if f.json {
-            let v = serde_json::json!({ "shard": shard.to_string(), "runs": rows.len(), "files": files });
-            outln!("{v}")?;
-        } else {
-            outln!(
-                "shard {shard}: {} runs in {wall_s:.1} s; wrote {}",
-                rows.len(),
-                files.join(", ")
-            )?;
-        }
-        return Ok(());
-    }
-    let timing = ShardTiming { shard: shard.to_string(), runs: rows.len(), jobs, wall_s };
-    let summary = rae_eval::summarise(&plan, &rows, vec![timing]).map_err(classify)?;
-    if let Some(dir) = &f.out {
-        let path = dir.join("summary.json");
-        std::fs::write(&path, format!("{}\n", serde_json::to_string_pretty(&summary)?))
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
-    print(&summary, f.json)
 }
 
 fn print(s: &Summary, json: bool) -> Result<()> {

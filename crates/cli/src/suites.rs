@@ -6,7 +6,7 @@
 use anyhow::{Context, Result};
 use rae_cli::exit::BadInput;
 use rae_cli::outln;
-use rae_eval::{Arm, Mode, Plan, Row, Rule, Summary};
+use rae_eval::{Arm, Mode, Plan, Row, Rule};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -118,6 +118,8 @@ pub struct DomainEval {
     pub rules: Rules,
     /// Parallel runs.
     pub jobs: usize,
+    /// The share of the plan this process runs.
+    pub shard: rae_eval::Shard,
 }
 
 /// The arm's run spec with `seed`.
@@ -171,9 +173,9 @@ fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
 }
 
 impl DomainEval {
-    /// Run every (problem, seed, arm) of the plan on `jobs` threads, calling
-    /// `progress` with (done, all); the summary over the problems.
-    pub fn run(&self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<(Summary, Vec<Row>)> {
+    /// Run every (problem, seed, arm) of the plan's share on `jobs` threads,
+    /// calling `progress` with (done, all); the rows in plan order.
+    pub fn run(&self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Row>> {
         let texts: Vec<String> = self
             .files
             .iter()
@@ -181,7 +183,7 @@ impl DomainEval {
                 std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))
             })
             .collect::<Result<_>>()?;
-        let specs = self.plan.runs();
+        let specs = self.plan.share(self.shard);
         let slots: Vec<Mutex<Option<Result<Row, String>>>> =
             specs.iter().map(|_| Mutex::new(None)).collect();
         let next = AtomicUsize::new(0);
@@ -221,7 +223,6 @@ impl DomainEval {
                 None => {}
             }
         }
-        let summary = rae_eval::summarise(&self.plan, &rows, Vec::new())?;
-        Ok((summary, rows))
+        Ok(rows)
     }
 }

@@ -324,3 +324,39 @@ fn what_does_not_apply_to_a_benchmark_domain_is_refused_naming_why() {
         text(&out.stderr)
     );
 }
+
+/// A summary without its wall-clock section.
+fn without_timing(v: &serde_json::Value) -> String {
+    let mut v = v.clone();
+    let timing = v.as_object_mut().expect("an object").remove("timing");
+    assert!(timing.is_some(), "a summary has a timing section");
+    serde_json::to_string_pretty(&v).expect("text")
+}
+
+#[test]
+fn a_domain_evaluation_in_shares_merges_into_the_unsharded_summary() {
+    let dir = folder_of("domain-shards", &[]);
+    let d = s(&dir);
+    let quick = ["eval", "--domain", "nav", "--quick", "--json", "--jobs", "1"];
+    let whole = rae(&quick);
+    assert!(whole.status.success(), "{}", text(&whole.stderr));
+    let whole: serde_json::Value = serde_json::from_slice(&whole.stdout).expect("a summary");
+    for k in 1..=3 {
+        let shard = format!("--shard={k}/3");
+        let mut args = quick.to_vec();
+        args.extend(["--out", d, shard.as_str()]);
+        let out = rae(&args);
+        assert!(out.status.success(), "shard {k}: {}", text(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("a share's JSON");
+        assert_eq!(v["shard"], format!("{k}/3"));
+    }
+    let merged = rae(&["eval", "merge", d, "--json"]);
+    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let merged: serde_json::Value = serde_json::from_slice(&merged.stdout).expect("a summary");
+    assert_eq!(without_timing(&merged), without_timing(&whole));
+
+    // A share of several needs a folder to write into.
+    let out = rae(&["eval", "--domain", "nav", "--quick", "--shard", "1/2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("needs --out"), "{}", text(&out.stderr));
+}
