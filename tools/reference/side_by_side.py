@@ -46,6 +46,10 @@ process and its children (acting included). Reference rollouts = planner
 calls (numbers on the planning line / 3) x n_RO: every call runs its n_RO
 rollouts (a call cut by its time limit would not be listed, but that limit,
 0.7 x 300 s, is beyond the run timeout). Ours: the `rollouts` of its result.
+The CPU of one more rollout (the document's speed section): per problem, the
+mean CPU and rollouts of its runs at UPOM 100 and 1000; the extra CPU over the
+extra rollouts, pooled over the problems every implementation ran at both, so
+that the fixed costs of a run (process start, loading, acting) cancel.
 
 Resumable: every run is appended to the first `--runs` file as a JSON line
 the moment it ends; a run already in any `--runs` file (same implementation,
@@ -282,6 +286,49 @@ def table(runs, domain, budgets):
     return "\n".join(out)
 
 
+def marginal(runs, domain, impl, problems, low, high):
+    """CPU seconds per extra rollout from budget `low` to `high`, pooled over
+    `problems` (per problem: mean CPU and mean rollouts of its finished runs
+    at each budget): what one more rollout costs, without the run's fixed
+    costs (process start, problem loading, acting)."""
+    d_cpu = d_ro = 0.0
+    for p in problems:
+        means = []
+        for b in (low, high):
+            rs = [r for r in runs if r["domain"] == domain and r["impl"] == impl
+                  and r["problem"] == p and r["budget"] == b and r["status"] == "ok"]
+            if not rs:
+                return None
+            means.append((sum(r["cpu_s"] for r in rs) / len(rs),
+                          sum(r["rollouts"] for r in rs) / len(rs)))
+        d_cpu += means[1][0] - means[0][0]
+        d_ro += means[1][1] - means[0][1]
+    return d_cpu / d_ro if d_ro > 0 else None
+
+
+def speed_table(runs, domains, low=100, high=1000):
+    """Per domain: the CPU of one more rollout (UPOM `low` to `high`), on the
+    problems the reference ran at both budgets, for each implementation."""
+    out = ["| domain | problems | reference µs per rollout | ours-reference | ours-ours "
+           "| reference / ours-ours |", "|---|---:|---:|---:|---:|---:|"]
+    for d in domains:
+        def done(impl, b):
+            return {r["problem"] for r in runs if r["domain"] == d and r["impl"] == impl
+                    and r["budget"] == b and r["status"] == "ok"}
+        both = done("reference", low) & done("reference", high)
+        both &= done("ours-ours", low) & done("ours-ours", high)
+        both &= done("ours-reference", low) & done("ours-reference", high)
+        if not both:
+            out.append("| %s | 0 | - | - | - | - |" % d)
+            continue
+        slopes = [marginal(runs, d, impl, sorted(both), low, high) for impl in IMPLS]
+        us = ["-" if x is None else "{:,.2f}".format(x * 1e6) for x in slopes]
+        ratio = ("-" if None in (slopes[0], slopes[2]) or slopes[2] <= 0
+                 else "{:,.0f}".format(slopes[0] / slopes[2]))
+        out.append("| %s | %d | %s | %s | %s | %s |" % (d, len(both), us[0], us[1], us[2], ratio))
+    return "\n".join(out)
+
+
 def expected(domain, args):
     """Runs per mode when complete: (reference, each of ours)."""
     _, names = problems_of(domain)
@@ -331,7 +378,14 @@ def write_doc(path, runs, args, budgets):
              "  a failed task, 1 for one that succeeded without a command (the reference prints",
              "  inf), else 1 / cost. Rollouts per CPU s: all CPU of the run (acting included).",
              "- Same machine, both implementations interleaved problem by problem, 2 cores shared",
-             "  with other work: rates are comparable within a table, not absolute.", ""]
+             "  with other work: rates are comparable within a table, not absolute.", "",
+             "## Speed: the CPU of one more rollout", "",
+             "Rollouts per CPU second in the tables below count all of a run's CPU: the",
+             "reference's Python start, problem loading and acting weigh on it most at small",
+             "budgets. Here the fixed costs cancel: per problem, the mean CPU and rollouts of",
+             "its runs at UPOM 100 and at UPOM 1000; the extra CPU over the extra rollouts,",
+             "pooled over the problems every implementation ran at both budgets.", "",
+             speed_table(runs, args.domains), ""]
     for d in args.domains:
         lines += ["## %s" % d, "", "Status: " + completeness(runs, d, budgets, args), "",
                   table(runs, d, budgets), ""]
