@@ -239,7 +239,8 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
         files.len(),
         seeds as usize,
         &arms,
-        mobipick::generate::GeneratorSettings::default(),
+        // The problems are files: nothing is generated.
+        serde_json::Value::Null,
     )
     .map_err(classify)?;
     let jobs =
@@ -445,6 +446,7 @@ fn plan(f: &RunFlags) -> Result<Plan> {
     if let Some(cut) = &f.depth_cut {
         generator.planner.depth_cut = named("--depth-cut", cut)?;
     }
+    let generator = crate::mobipick_eval::generator_value(&generator).map_err(classify)?;
     Plan::new(f.seed, scenarios, seeds as usize, &arms, generator).map_err(classify)
 }
 
@@ -463,7 +465,8 @@ fn evaluate(f: &RunFlags) -> Result<()> {
     let bar = std::io::stderr().is_terminal();
     let label = if shard.count > 1 { format!("rae eval {shard}") } else { "rae eval".into() };
     let started = Instant::now();
-    let rows = rae_eval::run_share(&plan, shard, jobs, &|done, total| {
+    let runner = crate::mobipick_eval::GeneratedRuns::new(&plan, shard).map_err(classify)?;
+    let rows = rae_eval::run_share(&plan, shard, jobs, &runner, &|done, total| {
         if bar {
             let width = 30;
             let filled = done * width / total.max(1);

@@ -6,6 +6,7 @@ mod faults;
 mod foxglove;
 mod live;
 mod logs;
+mod mobipick_eval;
 mod paper;
 mod report;
 mod ros2cmd;

@@ -6,11 +6,9 @@
 use anyhow::{Context, Result};
 use rae_cli::exit::BadInput;
 use rae_cli::outln;
-use rae_eval::{Arm, Mode, Plan, Row, Rule};
+use rae_eval::{Arm, EvalError, Mode, Plan, Row, Rule};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite};
+use suite::{DomainName, ProblemSummary, Rules, RunResult, RunSpec, Suite, SuiteError};
 
 /// The reference's UCB constant (raw Q, C = 2): the benchmark domains'
 /// utilities are efficiencies well below 1, so Mobipick's C = 15 would make
@@ -149,15 +147,6 @@ pub fn upom_arm(n: u32) -> Arm {
 /// utility, succeeded root tasks as "collected" of "total".
 fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
     Row {
-        scenario: spec.scenario,
-        scenario_seed: spec.scenario_seed,
-        seed_index: spec.seed_index,
-        seed: spec.seed,
-        mode: spec.arm.mode,
-        rollouts: spec.arm.rollouts,
-        deadline_s: spec.arm.deadline_s,
-        ucb: spec.arm.ucb,
-        exploration: spec.arm.exploration,
         utility: r.efficiency,
         actor_utility: r.utility,
         collected: r.succeeded,
@@ -169,6 +158,7 @@ fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
         acting_s: r.acting_s,
         planning_s: r.planning_s,
         wall_s,
+        ..Row::of_spec(spec)
     }
 }
 
@@ -183,46 +173,38 @@ impl DomainEval {
                 std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))
             })
             .collect::<Result<_>>()?;
-        let specs = self.plan.share(self.shard);
-        let slots: Vec<Mutex<Option<Result<Row, String>>>> =
-            specs.iter().map(|_| Mutex::new(None)).collect();
-        let next = AtomicUsize::new(0);
-        let done = AtomicUsize::new(0);
-        let work = || loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(spec) = specs.get(i) else { break };
-            let file = &self.files[spec.scenario];
-            let started = std::time::Instant::now();
-            let out = self
-                .suite
-                .run(
-                    &texts[spec.scenario],
-                    &file.display().to_string(),
-                    &spec_of(&spec.arm, spec.seed, &self.rules),
-                )
-                .map(|r| row_of(spec, &r, started.elapsed().as_secs_f64()))
-                .map_err(|e| format!("{e} (seed {}, {})", spec.seed, spec.arm));
-            let failed = out.is_err();
-            *slots[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(out);
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, specs.len());
-            if failed {
-                // Stop handing out runs: the first failure ends the evaluation.
-                next.store(specs.len(), Ordering::Relaxed);
+        let runner = ProblemRuns { eval: self, texts };
+        rae_eval::run_share(&self.plan, self.shard, self.jobs, &runner, progress).map_err(|e| {
+            if e.is_bad_input() {
+                BadInput(e.to_string()).into()
+            } else {
+                e.into()
             }
-        };
-        std::thread::scope(|scope| {
-            for _ in 0..self.jobs.clamp(1, specs.len().max(1)) {
-                scope.spawn(work);
-            }
-        });
-        let mut rows = Vec::with_capacity(specs.len());
-        for slot in slots {
-            match slot.into_inner().unwrap_or_else(|p| p.into_inner()) {
-                Some(Ok(row)) => rows.push(row),
-                Some(Err(e)) => return Err(BadInput(e).into()),
-                None => {}
-            }
+        })
+    }
+}
+
+/// The runs of a benchmark domain's evaluation: problem `i` of the plan is
+/// its `i`-th file.
+struct ProblemRuns<'a> {
+    eval: &'a DomainEval,
+    texts: Vec<String>,
+}
+
+impl rae_eval::Runner for ProblemRuns<'_> {
+    fn run(&self, spec: &rae_eval::RunSpec) -> Result<Row, EvalError> {
+        let e = &self.eval;
+        let file = e.files[spec.scenario].display().to_string();
+        let started = std::time::Instant::now();
+        let run_spec = spec_of(&spec.arm, spec.seed, &e.rules);
+        match e.suite.run(&self.texts[spec.scenario], &file, &run_spec) {
+            Ok(r) => Ok(row_of(spec, &r, started.elapsed().as_secs_f64())),
+            // A problem file the domain refuses is bad input.
+            Err(SuiteError::Problem(m)) => Err(EvalError::Plan(m)),
+            Err(SuiteError::Run(m)) => Err(EvalError::Run {
+                what: format!("{file} (seed {}, {})", spec.seed, spec.arm),
+                message: m,
+            }),
         }
-        Ok(rows)
     }
 }

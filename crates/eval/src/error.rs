@@ -8,16 +8,15 @@ pub enum EvalError {
     /// The plan or a shard makes no sense (no scenarios, shard 5 of 4, ...).
     #[error("{0}")]
     Plan(String),
-    /// A scenario could not be generated (a generator bug).
-    #[error("scenario {index} (generator seed {seed}): {source}")]
+    /// A scenario could not be made (a generator bug).
+    #[error("scenario {index} (generator seed {seed}): {message}")]
     Generate {
         /// Its index in the plan.
         index: usize,
         /// The generator seed.
         seed: u64,
         /// The generator's error.
-        #[source]
-        source: mobipick::generate::GenerateError,
+        message: String,
     },
     /// A run ended in an actor error, or its thread panicked.
     #[error("run {what}: {message}")]

@@ -1,9 +1,9 @@
-//! # rae-eval: how the acting modes compare over generated scenarios
+//! # rae-eval: how the acting modes compare over many scenarios
 //!
 //! This room is for evaluations: a [`Plan`] (modes and their planning
-//! budgets, times generated object-collection scenarios, times seeds, all
-//! drawn from one master seed), running one deterministic share of it
-//! ([`Shard`], in parallel over threads, results in plan order), the
+//! budgets, times scenarios, times seeds, all drawn from one master seed),
+//! running one deterministic share of it ([`Shard`], in parallel over
+//! threads with a domain's [`Runner`], results in plan order), the
 //! [`Row`] of every run (CSV and JSON lines), and the [`Summary`]: paired
 //! differences against RAE alone, mean utility, collection, success and
 //! retry ratios, every interval over the scenarios ([`cluster`]), and its
@@ -12,8 +12,10 @@
 //! wall-clock figures stand apart in [`Timing`].
 //!
 //! It must not know about terminals, command lines, exit codes or batch
-//! schedulers: the `rae` binary turns flags into a plan, draws progress
-//! and prints; Slurm (or anything else) only starts the shares.
+//! schedulers, nor about any domain: the `rae` binary turns flags into a
+//! plan, runs its runs (Mobipick's generated scenarios, a benchmark
+//! domain's problem files), draws progress and prints; Slurm (or anything
+//! else) only starts the shares.
 
 pub mod cluster;
 mod error;
@@ -33,7 +35,7 @@ pub use plan::{
     MAX_SHARDS, RAW_EXPLORATION,
 };
 pub use row::{read_csv, read_jsonl, write_csv, write_jsonl, Row, CSV_HEADER};
-pub use run::run_share;
+pub use run::{run_share, Runner};
 pub use summarise::summarise;
 pub use summary::{
     IntervalOver, ModeSummary, ModeTiming, Paired, PlanInfo, ShardTiming, Summary, Timing,

@@ -215,9 +215,7 @@ mod tests {
         let upom = t.lines().find(|l| l.starts_with("| upom | 100 | raw C=15 |")).expect("upom");
         assert!(upom.contains("| +1.50 [+0.58, +2.42] |"), "{upom}");
         // `first`'s row is the same whatever else ran.
-        let alone =
-            Plan::new(9, 4, 3, &[Arm::FIRST], mobipick::generate::GeneratorSettings::default())
-                .expect("plan");
+        let alone = Plan::new(9, 4, 3, &[Arm::FIRST], serde_json::Value::Null).expect("plan");
         let only = summarise(&alone, &rows(&alone), Vec::new()).expect("first only");
         assert_eq!(first_row(&tables(&only)), first_row(&t));
         assert!(first_row(&t).is_some_and(|r| r.starts_with("| first (RAE alone) |  |  |  |")));

@@ -2,10 +2,7 @@
 //! seeds, and which of them a shard runs.
 
 use crate::error::EvalError;
-use mobipick::generate::GeneratorSettings;
-use mobipick::PlannerSpec;
 use serde::{Deserialize, Serialize};
-use simrobot::{Chooser, RunOptions};
 use std::cmp::Ordering;
 use std::fmt;
 use std::str::FromStr;
@@ -239,37 +236,6 @@ impl Arm {
         )
     }
 
-    /// The run options of this arm with `seed` (the rule is the scenario's
-    /// to carry: see [`Arm::planner`]).
-    pub fn options(&self, seed: u64) -> RunOptions {
-        let (chooser, rollouts) = match self.mode {
-            Mode::First => (Chooser::First, None),
-            Mode::Random => (Chooser::Random, None),
-            // By deadline the rollouts only cap the search: the deadline ends it.
-            Mode::Upom => (Chooser::Planner, Some(self.rollouts.unwrap_or(upom::MAX_ROLLOUTS))),
-        };
-        RunOptions {
-            chooser,
-            seed: Some(seed),
-            rollouts,
-            deadline_s: self.deadline_s,
-            // One planner thread: the evaluation runs in parallel over runs.
-            workers: Some(1),
-            ..RunOptions::default()
-        }
-    }
-
-    /// A scenario's planner settings under this arm's rule (as they are
-    /// for arms that do not plan).
-    pub fn planner(&self, spec: &PlannerSpec) -> PlannerSpec {
-        let mut out = spec.clone();
-        if let Some(rule) = self.rule() {
-            out.ucb = rule.ucb;
-            out.exploration = rule.exploration;
-        }
-        out
-    }
-
     fn check(&self) -> Result<(), EvalError> {
         let ok = match self.mode {
             Mode::First | Mode::Random => {
@@ -388,8 +354,11 @@ pub struct Plan {
     pub seeds: usize,
     /// The arms, sorted, without repeats.
     pub arms: Vec<Arm>,
-    /// What the scenarios are generated from.
-    pub generator: GeneratorSettings,
+    /// What the scenarios are made from, as the runner of the plan reads
+    /// it (Mobipick's generator settings; `null` for a benchmark domain's
+    /// problem files): kept with the plan so that shares and their merge
+    /// agree on it, and never read here.
+    pub generator: serde_json::Value,
 }
 
 /// Most runs one plan holds (scenarios x seeds x modes): the plan, its rows
@@ -449,7 +418,7 @@ impl Plan {
         scenarios: usize,
         seeds: usize,
         arms: &[Arm],
-        generator: GeneratorSettings,
+        generator: serde_json::Value,
     ) -> Result<Plan, EvalError> {
         if scenarios == 0 || seeds == 0 {
             return Err(EvalError::Plan("an evaluation needs a scenario and a seed".into()));
@@ -463,7 +432,6 @@ impl Plan {
         if arms.is_empty() {
             return Err(EvalError::Plan("an evaluation needs a mode".into()));
         }
-        generator.check().map_err(|e| EvalError::Plan(format!("generator settings: {e}")))?;
         let runs = scenarios.checked_mul(seeds).and_then(|n| n.checked_mul(arms.len()));
         if runs.is_none_or(|n| n > MAX_RUNS) {
             return Err(EvalError::Plan(format!(
@@ -532,7 +500,7 @@ mod tests {
     #[test]
     fn a_plan_past_the_run_limit_is_refused_before_anything_is_held() {
         let arms = [Arm::FIRST, Arm::RANDOM];
-        let g = GeneratorSettings::default();
+        let g = serde_json::Value::Null;
         let e = Plan::new(1, 1_000_000, 1_000_000, &arms, g.clone()).expect_err("10^12 runs");
         assert!(e.to_string().contains("more than 1000000 runs"), "{e}");
         assert!(Plan::new(1, usize::MAX, 2, &arms, g.clone()).is_err(), "no overflow");
@@ -541,7 +509,7 @@ mod tests {
 
     fn plan() -> Plan {
         let arms = [Arm::upom(100), Arm::FIRST, Arm::RANDOM, Arm::upom(10), Arm::FIRST];
-        Plan::new(7, 5, 3, &arms, GeneratorSettings::default()).expect("a valid plan")
+        Plan::new(7, 5, 3, &arms, serde_json::Value::Null).expect("a valid plan")
     }
 
     #[test]
@@ -591,19 +559,15 @@ mod tests {
         // Within a budget raw comes first; budgets before rules.
         let n = |k| Arm::upom(k).with_rule(Rule::NORMALISED);
         let arms = [n(1000), Arm::upom(1000), n(100), Arm::upom(100), Arm::FIRST];
-        let p = Plan::new(1, 1, 1, &arms, GeneratorSettings::default()).expect("plan");
+        let p = Plan::new(1, 1, 1, &arms, serde_json::Value::Null).expect("plan");
         assert_eq!(p.arms, vec![Arm::FIRST, Arm::upom(100), n(100), Arm::upom(1000), n(1000)]);
         assert!(n(100).same_budget(&Arm::upom(100)) && !n(100).same_budget(&n(1000)));
         // Rules are UPOM's: first keeps none, and UPOM needs one.
         assert_eq!(Arm::FIRST.with_rule(Rule::NORMALISED), Arm::FIRST);
         let ruleless = Arm { ucb: None, ..Arm::upom(10) };
-        assert!(Plan::new(1, 1, 1, &[ruleless], GeneratorSettings::default()).is_err());
+        assert!(Plan::new(1, 1, 1, &[ruleless], serde_json::Value::Null).is_err());
         let first_with = Arm { ucb: Some(Ucb::Raw), ..Arm::FIRST };
-        assert!(Plan::new(1, 1, 1, &[first_with], GeneratorSettings::default()).is_err());
-        // The arm's rule goes into the scenario's planner settings.
-        let spec = n(100).planner(&PlannerSpec::default());
-        assert_eq!((spec.ucb, spec.exploration), (Ucb::Normalised, upom::NORMALISED_EXPLORATION));
-        assert_eq!(Arm::FIRST.planner(&PlannerSpec::default()), PlannerSpec::default());
+        assert!(Plan::new(1, 1, 1, &[first_with], serde_json::Value::Null).is_err());
         // A plan written before rules existed reads with none (and is refused by check).
         let old: Arm =
             serde_json::from_str(r#"{"mode":"first","rollouts":null,"deadline_s":null}"#)
@@ -620,7 +584,7 @@ mod tests {
         assert_eq!("2/4".parse::<Shard>().expect("2/4"), Shard { index: 2, count: 4 });
         assert!("best".parse::<Mode>().is_err());
         assert_eq!("planner".parse::<Mode>().expect("planner"), Mode::Upom);
-        assert!(Plan::new(1, 1, 1, &[Arm::upom(0)], GeneratorSettings::default()).is_err());
-        assert!(Plan::new(1, 0, 1, &[Arm::FIRST], GeneratorSettings::default()).is_err());
+        assert!(Plan::new(1, 1, 1, &[Arm::upom(0)], serde_json::Value::Null).is_err());
+        assert!(Plan::new(1, 0, 1, &[Arm::FIRST], serde_json::Value::Null).is_err());
     }
 }

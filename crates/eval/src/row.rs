@@ -56,10 +56,9 @@ pub struct Row {
 }
 
 impl Row {
-    /// The row of a finished run.
-    pub fn of(spec: &RunSpec, run: &simrobot::TrialRun, wall_s: f64) -> Row {
-        let roots: Vec<_> = run.report.roots.iter().filter(|r| !r.event).collect();
-        let r = &run.result;
+    /// The row of run `spec` before its measures (all zero, no success):
+    /// what a runner fills in, `Row { utility, .., ..Row::of_spec(spec) }`.
+    pub fn of_spec(spec: &RunSpec) -> Row {
         Row {
             scenario: spec.scenario,
             scenario_seed: spec.scenario_seed,
@@ -70,17 +69,17 @@ impl Row {
             deadline_s: spec.arm.deadline_s,
             ucb: spec.arm.ucb,
             exploration: spec.arm.exploration,
-            utility: r.utility,
-            actor_utility: r.actor_utility,
-            collected: r.collected,
-            total: r.total,
-            success: !roots.is_empty() && roots.iter().all(|r| matches!(r.outcome, Some(Ok(())))),
-            roots: roots.len(),
-            retries: r.retries,
-            decisions: r.decisions,
-            acting_s: r.acting_s,
-            planning_s: r.planning_s,
-            wall_s,
+            utility: 0.0,
+            actor_utility: 0.0,
+            collected: 0,
+            total: 0,
+            success: false,
+            roots: 0,
+            retries: 0,
+            decisions: 0,
+            acting_s: 0.0,
+            planning_s: 0.0,
+            wall_s: 0.0,
         }
     }
 

@@ -3,15 +3,20 @@
 use crate::error::EvalError;
 use crate::plan::{Plan, RunSpec, Shard};
 use crate::row::Row;
-use mobipick::Scenario;
-use std::collections::BTreeMap;
-use std::panic::AssertUnwindSafe;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
-use std::time::Instant;
 
-/// Run the share `shard` of `plan` on `jobs` threads, calling `progress`
-/// with (runs done, runs in the share) after each; the rows in plan order.
+/// What runs one run of a plan: the domain's side of an evaluation (the
+/// `rae` binary has one for generated Mobipick scenarios and one for a
+/// benchmark domain's problem files).
+pub trait Runner: Sync {
+    /// The row of the run `spec` (its wall time included).
+    fn run(&self, spec: &RunSpec) -> Result<Row, EvalError>;
+}
+
+/// Run the share `shard` of `plan` on `jobs` threads with `runner`, calling
+/// `progress` with (runs done, runs in the share) after each; the rows in
+/// plan order.
 ///
 /// Threads take the next run as they come free (runs differ a hundredfold
 /// in length, so fixed chunks would leave cores idle); each row goes to
@@ -21,10 +26,10 @@ pub fn run_share(
     plan: &Plan,
     shard: Shard,
     jobs: usize,
+    runner: &dyn Runner,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Row>, EvalError> {
     let specs = plan.share(shard);
-    let scenarios = generate(plan, &specs)?;
     let slots: Vec<Mutex<Option<Row>>> = specs.iter().map(|_| Mutex::new(None)).collect();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
@@ -34,7 +39,12 @@ pub fn run_share(
         while !failed.load(Ordering::Relaxed) {
             let i = next.fetch_add(1, Ordering::Relaxed);
             let Some(spec) = specs.get(i) else { break };
-            match run_one(spec, &scenarios[&spec.scenario]) {
+            // A panic in the runner fails this run rather than the thread.
+            let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| runner.run(spec)))
+                .unwrap_or_else(|_| {
+                    Err(EvalError::Run { what: spec.what(), message: "panicked".into() })
+                });
+            match ran {
                 Ok(row) => {
                     *slots[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(row);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, specs.len());
@@ -80,60 +90,53 @@ pub fn run_share(
         .collect()
 }
 
-/// The scenarios the share needs, by index.
-fn generate(plan: &Plan, specs: &[RunSpec]) -> Result<BTreeMap<usize, Scenario>, EvalError> {
-    let mut out = BTreeMap::new();
-    for spec in specs {
-        if out.contains_key(&spec.scenario) {
-            continue;
-        }
-        let g = mobipick::generate::generate(&plan.generator, spec.scenario_seed).map_err(
-            |source| EvalError::Generate { index: spec.scenario, seed: spec.scenario_seed, source },
-        )?;
-        out.insert(spec.scenario, g.scenario);
-    }
-    Ok(out)
-}
-
-fn run_one(spec: &RunSpec, sc: &Scenario) -> Result<Row, EvalError> {
-    let opts = spec.arm.options(spec.seed);
-    // The UCB rule is a scenario setting (run options do not carry it):
-    // the arm's goes into a copy of the scenario.
-    let planned;
-    let sc = if spec.arm.rule().is_some() {
-        let mut copy = sc.clone();
-        copy.planner = spec.arm.planner(&sc.planner);
-        planned = copy;
-        &planned
-    } else {
-        sc
-    };
-    let started = Instant::now();
-    // Domain code that panics is caught by the actor; a panic here would be
-    // a bug of the simulator, and it fails this run rather than the thread.
-    let run = std::panic::catch_unwind(AssertUnwindSafe(|| simrobot::run(sc, &opts)))
-        .map_err(|_| EvalError::Run { what: spec.what(), message: "panicked".into() })?
-        .map_err(|e| EvalError::Run { what: spec.what(), message: e.to_string() })?;
-    Ok(Row::of(spec, &run, started.elapsed().as_secs_f64()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::plan::Arm;
-    use mobipick::generate::GeneratorSettings;
+
+    /// Rows made from the spec alone, slower for some runs than others.
+    struct Arithmetic;
+
+    impl Runner for Arithmetic {
+        fn run(&self, spec: &RunSpec) -> Result<Row, EvalError> {
+            let spin = (spec.seed % 7) * 20_000;
+            let utility = (0..spin).fold(spec.seed as f64, |a, k| (a + k as f64).sqrt());
+            Ok(Row {
+                utility,
+                actor_utility: utility,
+                collected: 1,
+                total: 2,
+                roots: 1,
+                acting_s: 1.0,
+                ..Row::of_spec(spec)
+            })
+        }
+    }
+
+    struct Failing;
+
+    impl Runner for Failing {
+        fn run(&self, spec: &RunSpec) -> Result<Row, EvalError> {
+            if spec.scenario == 2 {
+                panic!("a runner's bug");
+            }
+            Arithmetic.run(spec)
+        }
+    }
 
     #[test]
     fn rows_come_in_plan_order_for_any_thread_count() {
-        let plan = Plan::new(3, 3, 2, &[Arm::FIRST, Arm::RANDOM], GeneratorSettings::default())
-            .expect("plan");
+        let plan =
+            Plan::new(3, 3, 2, &[Arm::FIRST, Arm::RANDOM], serde_json::Value::Null).expect("plan");
         let strip = |rows: Vec<Row>| -> Vec<Row> {
             rows.into_iter().map(|r| Row { planning_s: 0.0, wall_s: 0.0, ..r }).collect()
         };
-        let one = strip(run_share(&plan, Shard::ALL, 1, &|_, _| {}).expect("one thread"));
+        let one =
+            strip(run_share(&plan, Shard::ALL, 1, &Arithmetic, &|_, _| {}).expect("one thread"));
         let seen = AtomicUsize::new(0);
         let three = strip(
-            run_share(&plan, Shard::ALL, 3, &|d, n| {
+            run_share(&plan, Shard::ALL, 3, &Arithmetic, &|d, n| {
                 assert!(d <= n);
                 seen.fetch_add(1, Ordering::Relaxed);
             })
@@ -146,5 +149,12 @@ mod tests {
         sorted.sort();
         assert_eq!(keys, sorted, "plan order is the summing order");
         assert!(one.iter().all(|r| r.roots == 1 && r.total > 0));
+    }
+
+    #[test]
+    fn a_runner_that_panics_fails_its_run_not_the_share() {
+        let plan = Plan::new(3, 3, 2, &[Arm::FIRST], serde_json::Value::Null).expect("plan");
+        let e = run_share(&plan, Shard::ALL, 2, &Failing, &|_, _| {}).expect_err("a failed run");
+        assert!(e.to_string().contains("panicked") && e.to_string().contains("scenario 2"), "{e}");
     }
 }

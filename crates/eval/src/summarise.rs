@@ -206,7 +206,6 @@ pub(crate) mod tests {
     use super::*;
     use crate::plan::Mode;
     use crate::row::tests::row;
-    use mobipick::generate::GeneratorSettings;
 
     pub(crate) fn plan() -> Plan {
         Plan::new(
@@ -214,7 +213,7 @@ pub(crate) mod tests {
             4,
             3,
             &[Arm::FIRST, Arm::upom(100), Arm::upom_deadline(0.01)],
-            GeneratorSettings::default(),
+            serde_json::Value::Null,
         )
         .expect("plan")
     }
@@ -266,7 +265,7 @@ pub(crate) mod tests {
         use crate::plan::Rule;
         let norm = |n| Arm::upom(n).with_rule(Rule::NORMALISED);
         let arms = [Arm::FIRST, Arm::upom(10), norm(10), Arm::upom(100), norm(100)];
-        let p = Plan::new(9, 4, 3, &arms, GeneratorSettings::default()).expect("plan");
+        let p = Plan::new(9, 4, 3, &arms, serde_json::Value::Null).expect("plan");
         // Normalised 0.5 above raw on every pair, raw as in `rows`.
         let rs: Vec<Row> = rows(&p)
             .into_iter()
@@ -308,7 +307,7 @@ pub(crate) mod tests {
             4,
             3,
             &[Arm::FIRST, Arm::upom(10), Arm::upom(100)],
-            GeneratorSettings::default(),
+            serde_json::Value::Null,
         )
         .expect("plan");
         let r = summarise(&raw_only, &rows(&raw_only), Vec::new()).expect("raw only");
@@ -348,7 +347,7 @@ pub(crate) mod tests {
 
     #[test]
     fn intervals_are_over_scenarios_not_runs() {
-        let p = Plan::new(9, 6, 4, &[Arm::FIRST, Arm::upom(100)], GeneratorSettings::default())
+        let p = Plan::new(9, 6, 4, &[Arm::FIRST, Arm::upom(100)], serde_json::Value::Null)
             .expect("plan");
         let rs = correlated(&p);
         let s = summarise(&p, &rs, Vec::new()).expect("summary");
