@@ -245,10 +245,14 @@ def per_run(r):
 def rows_of(runs, domain, budgets):
     rows = []
     for b in budgets:
-        for impl in IMPLS:
-            rs = [r for r in runs if r["domain"] == domain and r["impl"] == impl
-                  and r["budget"] == b]
-            if not rs:
+        sampled = {r["problem"] for r in runs if r["domain"] == domain
+                   and r["impl"] == "reference" and r["budget"] == b}
+        # Ours also on the reference's sample alone: the same problems.
+        for impl in IMPLS + ["ours-reference on its sample"]:
+            own = impl.split(" ")[0]
+            rs = [r for r in runs if r["domain"] == domain and r["impl"] == own
+                  and r["budget"] == b and (own == impl or r["problem"] in sampled)]
+            if not rs or (own != impl and not sampled):
                 continue
             done = [r for r in rs if r["status"] == "ok"]
             by_problem = {}
@@ -373,7 +377,8 @@ def write_doc(path, runs, args, budgets):
              "  `auto/` x %d runs per mode, each bounded by %g s (hangs, crashes: counted, left out)."
              % (args.repeats, args.timeout),
              "- `ours-reference`: ours with `--reference-rules`; `ours-ours`: ours with its",
-             "  defaults; every problem of `auto/` x seeds 1..%d." % args.seeds,
+             "  defaults; every problem of `auto/` x seeds 1..%d; `ours-reference on its" % args.seeds,
+             "  sample`: the same runs of ours on the reference's sampled problems only.",
              "- Intervals: 95 % t over problems (problem means over their runs). Efficiency: 0 for",
              "  a failed task, 1 for one that succeeded without a command (the reference prints",
              "  inf), else 1 / cost. Rollouts per CPU s: all CPU of the run (acting included).",
