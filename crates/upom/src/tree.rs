@@ -26,6 +26,10 @@ const HINT_NONE: u32 = (LABEL_BIT >> ID_BITS) - 1;
 
 const CHUNK_BITS: u32 = 16;
 const CHUNK: usize = 1 << CHUNK_BITS;
+/// The first chunk's first capacity: it doubles up to [`CHUNK`] as nodes
+/// arrive, so a small search (1,000 rollouts make about a thousand nodes)
+/// allocates kilobytes, not a whole chunk per planner call.
+const FIRST_CAPACITY: usize = 1 << 10;
 
 /// One node: its first child, its next sibling, the key of the edge into it,
 /// and that edge's statistics (meaningful for instance edges).
@@ -68,8 +72,11 @@ impl<P: Eq + Hash + Clone> Tree<P> {
     fn push(&mut self, node: Node) -> u32 {
         let id = self.len;
         if id as usize == self.chunks.len() * CHUNK {
-            // Reserved, not filled: the pages are touched as nodes arrive.
-            self.chunks.push(Vec::with_capacity(CHUNK));
+            // Later chunks are reserved whole, not filled: the pages are
+            // touched as nodes arrive. Each holds exactly CHUNK nodes.
+            let capacity =
+                if self.chunks.is_empty() { FIRST_CAPACITY.min(self.max as usize) } else { CHUNK };
+            self.chunks.push(Vec::with_capacity(capacity));
         }
         self.len += 1;
         self.chunks.last_mut().expect("a chunk was just ensured").push(node);
@@ -87,7 +94,7 @@ impl<P: Eq + Hash + Clone> Tree<P> {
 
     /// Bytes held by the arena (allocated, not just used).
     pub fn bytes(&self) -> usize {
-        self.chunks.len() * CHUNK * std::mem::size_of::<Node>()
+        self.chunks.iter().map(Vec::capacity).sum::<usize>() * std::mem::size_of::<Node>()
             + self.instances.capacity() * (std::mem::size_of::<MethodInstance<P>>() + 4)
             + self.by_id.capacity() * std::mem::size_of::<MethodInstance<P>>()
     }
@@ -280,8 +287,14 @@ mod tests {
         assert!(t.full());
         assert_eq!(t.add_instance(0, &inst(1), 1), None);
         let mut big: Tree<()> = Tree::new(200_000);
+        let node_bytes = std::mem::size_of::<Node>();
+        assert!(big.bytes() <= FIRST_CAPACITY * node_bytes, "a new tree holds kilobytes");
         let mut node = 0;
-        for _ in 0..(CHUNK + 10) {
+        for _ in 0..2000 {
+            node = big.add_label(node, Label::OK).expect("room");
+        }
+        assert_eq!(big.bytes(), 2 * FIRST_CAPACITY * node_bytes, "the first chunk doubles");
+        for _ in 2000..(CHUNK + 10) {
             node = big.add_label(node, Label::OK).expect("room");
         }
         assert_eq!(big.node_count(), CHUNK + 11);
