@@ -663,11 +663,11 @@ fn run(cli: Cli) -> Result<()> {
             let files = scenario_files(&dir)?;
             if let Some(found) = suite_runs::domain_of_files(&files, false)? {
                 // Problems in the reference's order (problem2 before problem10).
-                let files = suites::problem_files(&dir)?;
-                let found = suite_runs::domain_of_files(&files, false)?.unwrap_or(found);
+                let mut runs: Vec<_> = files.iter().zip(found).collect();
+                runs.sort_by_key(|(f, _)| suites::problem_order(f));
                 let spec = benchmark_spec_of(&planner, mode, None, reference_rules, None)?;
                 outln!("{}", suite_runs::header())?;
-                for (f, (s, text)) in files.iter().zip(&found) {
+                for (f, (s, text)) in &runs {
                     let rows = suite_runs::sweep(*s, text, f, &spec, seeds, jobs)?;
                     outln!("{}", suite_runs::line(f, &rows))?;
                 }

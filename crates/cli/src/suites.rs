@@ -92,16 +92,19 @@ pub fn problem_files(dir: &Path) -> Result<Vec<PathBuf>> {
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("toml"))
         .collect();
-    let number = |p: &PathBuf| -> (u64, String) {
-        let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
-        let digits: String = stem.chars().filter(|c| c.is_ascii_digit()).collect();
-        (digits.parse().unwrap_or(u64::MAX), stem)
-    };
-    files.sort_by_key(number);
+    files.sort_by_key(|p| problem_order(p));
     if files.is_empty() {
         return Err(BadInput(format!("{}: no problem files (*.toml)", dir.display())).into());
     }
     Ok(files)
+}
+
+/// The reference's order of problem files: by the number in the name
+/// (`problem2` before `problem10`), then by name.
+pub fn problem_order(p: &Path) -> (u64, String) {
+    let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+    let digits: String = stem.chars().filter(|c| c.is_ascii_digit()).collect();
+    (digits.parse().unwrap_or(u64::MAX), stem)
 }
 
 /// What `rae eval --domain NAME` runs.
