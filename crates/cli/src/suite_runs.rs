@@ -72,8 +72,11 @@ pub fn sweep(
 ) -> Result<Vec<RunResult>> {
     let origin = path.display().to_string();
     over_seeds(seeds, jobs, |seed| {
-        s.run(text, &origin, &RunSpec { seed, ..spec.clone() })
-            .map_err(|e| anyhow!("{origin}, seed {seed}: {e}"))
+        s.run(text, &origin, &RunSpec { seed, ..spec.clone() }).map_err(|e| match e {
+            // A file the domain refuses is bad input, as with `rae run`.
+            suite::SuiteError::Problem(m) => BadInput(m).into(),
+            e => anyhow!("{origin}, seed {seed}: {e}"),
+        })
     })
 }
 

@@ -315,6 +315,13 @@ fn what_does_not_apply_to_a_benchmark_domain_is_refused_naming_why() {
     let err = text(&out.stderr);
     assert!(err.contains("one domain at a time") && err.contains("mobipick"), "{err}");
 
+    // A problem file the domain refuses is bad input, named.
+    let bad = folder_of("bad-problem", &[]);
+    std::fs::write(bad.join("problem1.toml"), "domain = \"rescue\"\nname = 3\n").expect("written");
+    let out = rae(&["sweep", "--dir", s(&bad), "--seeds", "1"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("problem1.toml"), "{}", text(&out.stderr));
+
     // The reference's rules are the benchmark domains'.
     let out = rae(&["sweep", "--dir", "scenarios", "--seeds", "1", "--reference-rules"]);
     assert_eq!(out.status.code(), Some(2));
