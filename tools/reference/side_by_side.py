@@ -222,7 +222,7 @@ def run_ours(rae, folder, domain, problem, budget, seed, rules):
             "rep": seed, "status": "ok", "roots": r["roots"], "succeeded": r["succeeded"],
             "efficiency": r["efficiency"], "retries": r["retries"], "rollouts": r["rollouts"],
             "decisions": r.get("decisions"), "cpu_s": round(cpu, 3),
-            "wall_s": round(time.time() - started, 3)}
+            "planning_s": r.get("planning_s"), "wall_s": round(time.time() - started, 3)}
 
 
 def key(r):
@@ -310,11 +310,25 @@ def marginal(runs, domain, impl, problems, low, high):
     return d_cpu / d_ro if d_ro > 0 else None
 
 
+def planning_rate(runs, domain, impl, problems, budget):
+    """Seconds of ours' planner calls per rollout at `budget`, pooled over
+    `problems` (every call's fixed costs included: an upper bound on what one
+    more rollout costs); None when a run lacks the figure."""
+    rs = [r for r in runs if r["domain"] == domain and r["impl"] == impl
+          and r["problem"] in problems and r["budget"] == budget and r["status"] == "ok"]
+    if not rs or any(r.get("planning_s") is None for r in rs):
+        return None
+    rollouts = sum(r["rollouts"] for r in rs)
+    return sum(r["planning_s"] for r in rs) / rollouts if rollouts else None
+
+
 def speed_table(runs, domains, low=100, high=1000):
     """Per domain: the CPU of one more rollout (UPOM `low` to `high`), on the
-    problems the reference ran at both budgets, for each implementation."""
+    problems the reference ran at both budgets, for each implementation; and
+    ours' planner time per rollout at `high` on the same problems."""
     out = ["| domain | problems | reference µs per rollout | ours-reference | ours-ours "
-           "| reference / ours-ours |", "|---|---:|---:|---:|---:|---:|"]
+           "| reference / ours-ours | ours-ours planner µs per rollout at %d "
+           "| reference / that |" % high, "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for d in domains:
         def done(impl, b):
             return {r["problem"] for r in runs if r["domain"] == d and r["impl"] == impl
@@ -323,13 +337,17 @@ def speed_table(runs, domains, low=100, high=1000):
         both &= done("ours-ours", low) & done("ours-ours", high)
         both &= done("ours-reference", low) & done("ours-reference", high)
         if not both:
-            out.append("| %s | 0 | - | - | - | - |" % d)
+            out.append("| %s | 0 | - | - | - | - | - | - |" % d)
             continue
         slopes = [marginal(runs, d, impl, sorted(both), low, high) for impl in IMPLS]
-        us = ["-" if x is None else "{:,.2f}".format(x * 1e6) for x in slopes]
-        ratio = ("-" if None in (slopes[0], slopes[2]) or slopes[2] <= 0
-                 else "{:,.0f}".format(slopes[0] / slopes[2]))
-        out.append("| %s | %d | %s | %s | %s | %s |" % (d, len(both), us[0], us[1], us[2], ratio))
+        plan = planning_rate(runs, d, "ours-ours", both, high)
+        us = ["-" if x is None else "{:,.2f}".format(x * 1e6) for x in slopes + [plan]]
+
+        def ratio(x):
+            return ("-" if None in (slopes[0], x) or x <= 0
+                    else "{:,.0f}".format(slopes[0] / x))
+        out.append("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
+            d, len(both), us[0], us[1], us[2], ratio(slopes[2]), us[3], ratio(plan)))
     return "\n".join(out)
 
 
@@ -383,13 +401,21 @@ def write_doc(path, runs, args, budgets):
              "  a failed task, 1 for one that succeeded without a command (the reference prints",
              "  inf), else 1 / cost. Rollouts per CPU s: all CPU of the run (acting included).",
              "- Same machine, both implementations interleaved problem by problem, 2 cores shared",
-             "  with other work: rates are comparable within a table, not absolute.", "",
+             "  with other work: rates are comparable within a table, not absolute. (The script",
+             "  runs only what the runs file lacks: rows of one implementation re-made after a",
+             "  change to it ran without the other's beside them.)", "",
              "## Speed: the CPU of one more rollout", "",
              "Rollouts per CPU second in the tables below count all of a run's CPU: the",
              "reference's Python start, problem loading and acting weigh on it most at small",
              "budgets. Here the fixed costs cancel: per problem, the mean CPU and rollouts of",
              "its runs at UPOM 100 and at UPOM 1000; the extra CPU over the extra rollouts,",
-             "pooled over the problems every implementation ran at both budgets.", "",
+             "pooled over the problems every implementation ran at both budgets. A run of ours",
+             "at 1000 rollouts takes a few ms of CPU, near the granularity of the kernel's CPU",
+             "accounting and the jitter of starting a 100 MB binary, so its slope moved by up to 20 %",
+             "between two runs of the script here; the last columns take instead the wall",
+             "clock of ours' planner calls over their rollouts at UPOM 1000 on the same",
+             "problems: every call's fixed costs included, an upper bound on one more rollout",
+             "(on a loaded machine wall clock counts others' work too).", "",
              speed_table(runs, args.domains), ""]
     for d in args.domains:
         lines += ["## %s" % d, "", "Status: " + completeness(runs, d, budgets, args), "",

@@ -247,6 +247,7 @@ pub mod live;
 pub mod outcomes;
 pub mod record;
 pub mod refinement;
+mod reuse;
 pub mod rng;
 pub mod runner;
 pub mod testkit;

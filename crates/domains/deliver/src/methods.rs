@@ -106,16 +106,49 @@ fn is_order(t: &Task) -> bool {
 /// lists are the first `machines` shuffles after it, `order_via_pallet`'s
 /// the next ones, `skip` = machines).
 pub fn shuffled(focus: &[Vec<ObjId>], machines: usize, skip: usize) -> Vec<Vec<Vec<ObjId>>> {
-    let mut rng = PyRandom::seeded(100);
-    let mut out = Vec::with_capacity(machines);
-    for k in 0..skip + machines {
-        let mut list = focus.to_vec();
-        rng.shuffle(&mut list);
-        if k >= skip {
-            out.push(list);
+    SHUFFLES.with_borrow_mut(|cache| {
+        let perms = cache.first(focus.len(), skip + machines);
+        perms[skip..skip + machines]
+            .iter()
+            .map(|perm| perm.iter().map(|&i| focus[i].clone()).collect())
+            .collect()
+    })
+}
+
+thread_local! {
+    /// The shuffles made so far after `random.seed(100)`, per list length.
+    /// A shuffle's draws depend only on the list's length, so every
+    /// enumeration of lists of one length repeats the same permutations;
+    /// seeding CPython's generator anew for each cost more than the rest
+    /// of a deliver rollout (55 % of its CPU).
+    static SHUFFLES: std::cell::RefCell<Shuffles> = std::cell::RefCell::default();
+}
+
+/// Per list length: the generator after the shuffles made so far, and the
+/// permutations they made (position i of the k-th shuffle holds the index
+/// of the item it took).
+#[derive(Default)]
+struct Shuffles(Vec<(usize, PyRandom, Vec<Vec<usize>>)>);
+
+impl Shuffles {
+    /// The first `count` permutations of lists of `len` items after
+    /// `random.seed(100)`.
+    fn first(&mut self, len: usize, count: usize) -> &[Vec<usize>] {
+        let at = match self.0.iter().position(|(l, _, _)| *l == len) {
+            Some(at) => at,
+            None => {
+                self.0.push((len, PyRandom::seeded(100), Vec::new()));
+                self.0.len() - 1
+            }
+        };
+        let (_, rng, perms) = &mut self.0[at];
+        while perms.len() < count {
+            let mut perm: Vec<usize> = (0..len).collect();
+            rng.shuffle(&mut perm);
+            perms.push(perm);
         }
+        &perms[..count]
     }
-    out
 }
 
 /// The object lists that fit `order` in `s` (the reference's
@@ -332,4 +365,48 @@ fn redoer(cx: &mut dyn Context<Deliver>, t: &Task, _: &Params) -> Outcome {
         }
     }
     fail(cx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `shuffled` as the reference computes it: a fresh `random.seed(100)`
+    /// and `skip + machines` shuffles of the lists themselves.
+    fn reseeded(focus: &[Vec<ObjId>], machines: usize, skip: usize) -> Vec<Vec<Vec<ObjId>>> {
+        let mut rng = PyRandom::seeded(100);
+        let mut out = Vec::new();
+        for k in 0..skip + machines {
+            let mut list = focus.to_vec();
+            rng.shuffle(&mut list);
+            if k >= skip {
+                out.push(list);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn cached_shuffles_are_the_reseeded_ones_whatever_the_order_of_calls() {
+        let lists = |n: u16| (0..n).map(|o| vec![ObjId(o), ObjId(o + 1)]).collect::<Vec<_>>();
+        // Lengths interleaved, counts growing and shrinking, as enumerations
+        // of different orders would ask.
+        for (n, machines, skip) in [
+            (5, 2, 0),
+            (3, 4, 4),
+            (5, 3, 3),
+            (1, 2, 0),
+            (24, 4, 0),
+            (5, 1, 0),
+            (24, 4, 4),
+            (0, 2, 2),
+        ] {
+            let f = lists(n);
+            assert_eq!(
+                shuffled(&f, machines, skip),
+                reseeded(&f, machines, skip),
+                "{n} {machines} {skip}"
+            );
+        }
+    }
 }

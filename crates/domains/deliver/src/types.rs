@@ -96,7 +96,7 @@ pub struct Package {
 
 /// The state variables (the belief; the simulated world's truth has the
 /// same shape).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// Indexed by [`RobotId`].
     pub robots: Vec<Robot>,
@@ -114,6 +114,9 @@ pub struct State {
     /// redoer reads them (the reference's `shouldRedo`, popped when read).
     pub redo: Vec<RedoId>,
 }
+
+// Field-wise clone_from: the planner resets a rollout's state with it.
+opmodel::clone_reusing!(State { robots, machines, objects, packages, next_order, next_redo, redo });
 
 impl State {
     /// Robot `r` (ids come from a validated problem).

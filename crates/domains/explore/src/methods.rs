@@ -154,11 +154,16 @@ fn move_to(cx: &mut dyn Context<Explore>, t: &Task, _: &Params) -> Outcome {
     let from = cx.state().bot(robot).at;
     // An unreachable target stops the reference with an error; here the
     // method fails.
-    let Some(route) = cx.domain().terrain().route(from, to).map(<[Loc]>::to_vec) else {
+    let Some(steps) = cx.domain().terrain().route(from, to).map(<[Loc]>::len) else {
         return fail(cx);
     };
     let mut here = from;
-    for next in route {
+    // By index: the route borrows the domain, which `cx.command` needs
+    // mutably, and a copy of it would allocate in every rollout.
+    for i in 0..steps {
+        let Some(&next) = cx.domain().terrain().route(from, to).and_then(|r| r.get(i)) else {
+            return fail(cx);
+        };
         cx.command(Command::Move { robot, from: here, to: next })?;
         if cx.state().bot(robot).at != next {
             return fail(cx);

@@ -26,13 +26,16 @@ pub struct Bot {
 }
 
 /// The state: every robot and where every thing is (`pos`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// By [`Robot`] index.
     pub robots: Vec<Bot>,
     /// By [`Thing`] index.
     pub things: Vec<Where>,
 }
+
+// Field-wise clone_from: the planner resets a rollout's state with it.
+opmodel::clone_reusing!(State { robots, things });
 
 impl State {
     /// Robot `r`.

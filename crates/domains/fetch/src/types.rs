@@ -44,7 +44,7 @@ pub struct RobotState {
 
 /// The belief: the reference's state variables without `containers`, which
 /// is the truth of where unseen objects are and lives in the world only.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct State {
     /// Per robot, by [`Robot`] index.
     pub robots: Vec<RobotState>,
@@ -53,6 +53,9 @@ pub struct State {
     /// `state.view`, by location index (the order of `rv.LOCATIONS`).
     pub viewed: Vec<bool>,
 }
+
+// Field-wise clone_from: the planner resets a rollout's state with it.
+opmodel::clone_reusing!(State { robots, pos, viewed });
 
 impl State {
     /// A robot's variables (ids are checked when the problem is read).

@@ -79,7 +79,7 @@ pub enum Place {
 }
 
 /// The state variables, each indexed by its id.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// `state.load`, by [`Robot`].
     pub load: Vec<Load>,
@@ -94,6 +94,9 @@ pub struct State {
     /// `state.doorType`, by [`Door`].
     pub door_type: Vec<DoorKind>,
 }
+
+// Field-wise clone_from: the planner resets a rollout's state with it.
+opmodel::clone_reusing!(State { load, status, loc, pos, door_status, door_type });
 
 /// Where `moveTo` goes: a location, or wherever a robot is (the
 /// reference's `moveTo` accepts both; `fetch` moves to `state.pos[o]`,

@@ -148,7 +148,7 @@ pub struct Image {
 /// about. Rigid facts (robot kinds, weather, who is really where) live in
 /// the domain's [`crate::Map`]. As in the reference, the state holds the
 /// real statuses too: the planner's rollouts read them.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// Where each robot is, by robot index (`state.loc[r]`).
     pub loc: Vec<Loc>,
@@ -171,6 +171,20 @@ pub struct State {
     /// The wheeled robot picked to help (`state.newRobot[1]`).
     pub new_robot: Option<Robot>,
 }
+
+// Field-wise clone_from: the planner resets a rollout's state with it.
+opmodel::clone_reusing!(State {
+    loc,
+    medicine,
+    robot_status,
+    person_status,
+    person_real,
+    loc_status,
+    loc_real,
+    altitude,
+    image,
+    new_robot
+});
 
 /// A location's entry in a sorted table, if it has one.
 pub fn lookup(table: &[(Loc, LocStatus)], at: Loc) -> Option<LocStatus> {
