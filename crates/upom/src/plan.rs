@@ -3,7 +3,7 @@
 
 use crate::sim::{First, Sim};
 use crate::{Decision, PlanError, Settings};
-use opmodel::{AbortKind, Domain, DomainPanic, Ended, Instance, Rng, Runner, Utility};
+use opmodel::{AbortKind, Domain, DomainPanic, Ended, Instance, Live, Rng, Runner, Utility};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -165,26 +165,29 @@ pub fn plan_with_clock<D: Domain>(
         })
     };
     let deadline = deadline.as_ref();
+    let worker = |w: usize| {
+        // Domain panics are caught inside `rollouts`; this is for the planner's own.
+        let run = std::panic::AssertUnwindSafe(|| {
+            rollouts(domain, utility, decision, settings, w, quota(w), deadline, &mut |_| {})
+                .and_then(worker_out)
+        });
+        std::panic::catch_unwind(run)
+            .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())))
+    };
     let outs: Vec<Result<WorkerOut<D::Params>, PlanError>> = if workers == 1 {
-        vec![rollouts(domain, utility, decision, settings, 0, quota(0), deadline, &mut |_| {})
-            .and_then(worker_out)]
+        vec![worker(0)]
     } else {
-        let pool = crate::pool::pool(workers).map_err(PlanError::Worker)?;
+        // The calling thread works as worker 0; the pool's threads are the others.
+        let pool = crate::pool::pool(workers - 1).map_err(PlanError::Worker)?;
         let mut outs: Vec<Result<WorkerOut<D::Params>, PlanError>> =
             (0..workers).map(|_| Err(PlanError::Worker("worker did not run".into()))).collect();
-        pool.scope(|scope| {
-            for (w, slot) in outs.iter_mut().enumerate() {
-                let q = quota(w);
-                scope.spawn(move |_| {
-                    // Domain panics are caught inside `rollouts`; this is for the planner's own.
-                    let run = std::panic::AssertUnwindSafe(|| {
-                        rollouts(domain, utility, decision, settings, w, q, deadline, &mut |_| {})
-                            .and_then(worker_out)
-                    });
-                    *slot = std::panic::catch_unwind(run)
-                        .unwrap_or_else(|_| Err(PlanError::Worker("worker panicked".into())));
-                });
+        let (first, others) = outs.split_at_mut(1);
+        pool.in_place_scope(|scope| {
+            for (k, slot) in others.iter_mut().enumerate() {
+                let worker = &worker;
+                scope.spawn(move |_| *slot = worker(k + 1));
             }
+            first[0] = worker(0);
         });
         outs
     };
@@ -270,18 +273,6 @@ pub(crate) struct Searched<P> {
     panics: Vec<DomainPanic>,
 }
 
-impl<P> Searched<P> {
-    /// What a worker's search left.
-    pub(crate) fn new(
-        sim: Sim<P>,
-        done: u32,
-        records: Vec<RolloutRecord>,
-        panics: Vec<DomainPanic>,
-    ) -> Self {
-        Searched { sim, done, records, panics }
-    }
-}
-
 /// One worker's search, with the settings' rollouts on one worker, for
 /// [`crate::profile`]; `after` sees the search after each rollout.
 pub(crate) fn search<D: Domain>(
@@ -322,52 +313,106 @@ fn rollouts<D: Domain>(
     .with_ucb(settings.ucb)
     .with_ties(settings.ties)
     .with_cost_rule(settings.cost);
+    let loop_ = Loop { domain, settings, worker, quota, deadline, after };
+    let (record, state, time) = (&decision.record, &decision.state, decision.time);
     if !settings.shared_roots.is_off() && !decision.others.is_empty() {
-        return crate::shared::rollouts(
-            domain, utility, decision, settings, sim, worker, quota, deadline,
-        );
+        let joint = crate::shared::Joint::new(sim, utility, &decision.others, settings);
+        loop_.run(Runner::new(domain, utility, record, state, time, joint))
+    } else {
+        loop_.run(Runner::new(domain, utility, record, state, time, sim))
     }
-    let mut runner =
-        Runner::new(domain, utility, &decision.record, &decision.state, decision.time, sim)
-            .step_budget(settings.step_budget);
-    let mut done = 0u32;
-    let mut records = Vec::new();
-    let mut panics = Vec::new();
-    loop {
-        if quota.is_some_and(|q| done >= q) {
-            break;
-        }
-        if done > 0 && deadline.is_some_and(Deadline::passed) {
-            break;
-        }
-        let ended = runner.run();
-        if let Some(d) = runner.divergence() {
-            return Err(PlanError::Diverged(d.clone()));
-        }
-        match runner.live.first {
-            Some(First::Choice) => {}
-            Some(First::Command) => return Err(PlanError::NotADecision),
-            None => return Err(PlanError::NoCandidates),
-        }
-        if panics.len() < MAX_PANICS {
-            panics.extend(runner.panics().iter().take(MAX_PANICS - panics.len()).cloned());
-        }
-        runner.clear_panics();
-        let value = runner.value(&ended);
-        if settings.record_rollouts {
-            records.push(RolloutRecord {
-                worker: worker as u32,
-                choice: runner.live.root_pick.unwrap_or(0) as u32,
-                signature: runner.live.signature,
-                utility: value,
-                end: classify(&ended),
-            });
-        }
-        runner.live.finish(value);
-        after(&runner.live);
-        done += 1;
+}
+
+/// A rollout's live driver as the rollout loop sees it: the search it
+/// feeds, and what it adds to a rollout's value.
+pub(crate) trait Driver<D: Domain>: Live<D> + Sized {
+    /// The search.
+    fn search(&self) -> &Sim<D::Params>;
+    /// The search, once the rollouts are done.
+    fn into_search(self) -> Sim<D::Params>;
+    /// The value of the rollout that just ended, `own` being what the
+    /// decision's root earned in it.
+    fn rollout_value(runner: &mut Runner<'_, D, Self>, domain: &D, own: f64) -> f64;
+    /// Move the panics caught in its own domain calls to `out`, up to
+    /// `room` of them (the rest are dropped).
+    fn drain_panics(&mut self, _out: &mut Vec<DomainPanic>, _room: usize) {}
+    /// Back `value` up the tree and get ready for the next rollout.
+    fn back_up(&mut self, value: f64);
+}
+
+impl<D: Domain> Driver<D> for Sim<D::Params> {
+    fn search(&self) -> &Sim<D::Params> {
+        self
     }
-    Ok(Searched { sim: runner.live, done, records, panics })
+    fn into_search(self) -> Sim<D::Params> {
+        self
+    }
+    fn rollout_value(_: &mut Runner<'_, D, Self>, _: &D, own: f64) -> f64 {
+        own
+    }
+    fn back_up(&mut self, value: f64) {
+        self.finish(value);
+    }
+}
+
+/// One worker's rollout loop, whatever its driver.
+struct Loop<'a, 'd, D: Domain> {
+    domain: &'a D,
+    settings: &'a Settings,
+    worker: usize,
+    quota: Option<u32>,
+    deadline: Option<&'a Deadline<'d>>,
+    after: &'a mut dyn FnMut(&Sim<D::Params>),
+}
+
+impl<D: Domain> Loop<'_, '_, D> {
+    fn run<L: Driver<D>>(
+        self,
+        mut runner: Runner<'_, D, L>,
+    ) -> Result<Searched<D::Params>, PlanError> {
+        runner = runner.step_budget(self.settings.step_budget);
+        let mut done = 0u32;
+        let mut records = Vec::new();
+        let mut panics = Vec::new();
+        loop {
+            if self.quota.is_some_and(|q| done >= q) {
+                break;
+            }
+            if done > 0 && self.deadline.is_some_and(Deadline::passed) {
+                break;
+            }
+            let ended = runner.run();
+            if let Some(d) = runner.divergence() {
+                return Err(PlanError::Diverged(d.clone()));
+            }
+            match runner.live.search().first {
+                Some(First::Choice) => {}
+                Some(First::Command) => return Err(PlanError::NotADecision),
+                None => return Err(PlanError::NoCandidates),
+            }
+            let own = runner.value(&ended);
+            let value = L::rollout_value(&mut runner, self.domain, own);
+            let room = MAX_PANICS.saturating_sub(panics.len());
+            panics.extend(runner.panics().iter().take(room).cloned());
+            runner.clear_panics();
+            let room = MAX_PANICS.saturating_sub(panics.len());
+            runner.live.drain_panics(&mut panics, room);
+            if self.settings.record_rollouts {
+                let sim = runner.live.search();
+                records.push(RolloutRecord {
+                    worker: self.worker as u32,
+                    choice: sim.root_pick.unwrap_or(0) as u32,
+                    signature: sim.signature,
+                    utility: value,
+                    end: classify(&ended),
+                });
+            }
+            runner.live.back_up(value);
+            (self.after)(runner.live.search());
+            done += 1;
+        }
+        Ok(Searched { sim: runner.live.into_search(), done, records, panics })
+    }
 }
 
 /// When a call must stop, on its clock.

@@ -1,8 +1,8 @@
-//! The planner's workers: persistent threads, one pool per worker count,
-//! made on first use and kept for the process, so that a call with several
-//! workers never pays for starting threads; and the rule that small calls
-//! plan on one thread, where handing work to a pool costs more than it
-//! saves.
+//! The planner's workers: the calling thread is worker 0, and the others
+//! are persistent threads, one pool per count, made on first use and kept
+//! for the process, so that a call with several workers never pays for
+//! starting threads; and the rule that small calls plan on one thread,
+//! where handing work to a pool costs more than it saves.
 
 use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -22,7 +22,8 @@ pub fn effective_workers(workers: usize, rollouts: Option<u32>) -> usize {
     }
 }
 
-/// The pool of `workers` threads (made once).
+/// The pool of `workers` threads (made once): a call with `workers + 1`
+/// workers runs its first on the calling thread.
 pub(crate) fn pool(workers: usize) -> Result<Arc<ThreadPool>, String> {
     static POOLS: OnceLock<Mutex<Vec<Option<Arc<ThreadPool>>>>> = OnceLock::new();
     let pools = POOLS.get_or_init(|| Mutex::new(Vec::new()));
@@ -36,7 +37,7 @@ pub(crate) fn pool(workers: usize) -> Result<Arc<ThreadPool>, String> {
     }
     let made = ThreadPoolBuilder::new()
         .num_threads(workers)
-        .thread_name(|w| format!("upom-worker-{w}"))
+        .thread_name(|w| format!("upom-worker-{}", w + 1))
         .build()
         .map_err(|e| format!("cannot start the worker threads: {e}"))?;
     let made = Arc::new(made);

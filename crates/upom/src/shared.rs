@@ -23,9 +23,9 @@
 //! utility summed over every root task: the decision's as in a rollout
 //! alone, each other's over its whole record.
 
-use crate::plan::{classify, Deadline, Searched, MAX_PANICS};
-use crate::sim::{depth_check, First, Sim};
-use crate::{Decision, DepthCut, PlanError, RolloutRecord, Settings};
+use crate::plan::{Driver, MAX_PANICS};
+use crate::sim::{depth_check, Sim};
+use crate::{DepthCut, Settings};
 use opmodel::{
     AbortKind, CommandRecord, CostRule, Domain, DomainPanic, Earned, Ended, Entry, Executed,
     Instance, Label, Live, Record, Rng, Runner, Seconds, Utility,
@@ -135,7 +135,7 @@ impl<D: Domain> Live<D> for Other<'_, D::Command> {
 }
 
 impl<'d, D: Domain> Joint<'d, D> {
-    fn new(
+    pub(crate) fn new(
         sim: Sim<D::Params>,
         utility: &'d Utility,
         start: &'d [OtherRoot<D>],
@@ -531,68 +531,31 @@ impl<D: Domain> Live<D> for Joint<'_, D> {
     }
 }
 
-/// One worker's rollouts with the other roots (see the module's docs).
-#[allow(clippy::too_many_arguments)] // as `plan::rollouts`, which hands over
-pub(crate) fn rollouts<D: Domain>(
-    domain: &D,
-    utility: &Utility,
-    decision: &Decision<D>,
-    settings: &Settings,
-    sim: Sim<D::Params>,
-    worker: usize,
-    quota: Option<u32>,
-    deadline: Option<&Deadline<'_>>,
-) -> Result<Searched<D::Params>, PlanError> {
-    let joint = Joint::new(sim, utility, &decision.others, settings);
-    let mut runner =
-        Runner::new(domain, utility, &decision.record, &decision.state, decision.time, joint)
-            .step_budget(settings.step_budget);
-    let mut done = 0u32;
-    let mut records = Vec::new();
-    let mut panics = Vec::new();
-    loop {
-        if quota.is_some_and(|q| done >= q) {
-            break;
-        }
-        if done > 0 && deadline.is_some_and(Deadline::passed) {
-            break;
-        }
-        let ended = runner.run();
-        if let Some(d) = runner.divergence() {
-            return Err(PlanError::Diverged(d.clone()));
-        }
-        match runner.live.sim.first {
-            Some(First::Choice) => {}
-            Some(First::Command) => return Err(PlanError::NotADecision),
-            None => return Err(PlanError::NoCandidates),
-        }
-        let own = runner.value(&ended);
+impl<D: Domain> Driver<D> for Joint<'_, D> {
+    fn search(&self) -> &Sim<D::Params> {
+        &self.sim
+    }
+
+    fn into_search(self) -> Sim<D::Params> {
+        self.sim
+    }
+
+    /// The decision root's value plus what the others earn, run on to their
+    /// end. A panic in the others' domain code here is caught like one in
+    /// a body: what they would have earned counts as nothing.
+    fn rollout_value(runner: &mut Runner<'_, D, Self>, domain: &D, own: f64) -> f64 {
         let mut state = runner.state().clone();
         let live = &mut runner.live;
-        // A panic in the others' domain code here is caught like one in a
-        // body: what they would have earned counts as nothing.
         let others = catch_unwind(AssertUnwindSafe(|| live.finish(domain, &mut state)));
-        let others = others.unwrap_or(0.0);
-        let value = own + others;
-        if panics.len() < MAX_PANICS {
-            panics.extend(runner.panics().iter().take(MAX_PANICS - panics.len()).cloned());
-            let joint = &mut runner.live.panics;
-            panics.extend(joint.drain(..).take(MAX_PANICS.saturating_sub(panics.len())));
-        }
-        runner.clear_panics();
-        runner.live.panics.clear();
-        if settings.record_rollouts {
-            records.push(RolloutRecord {
-                worker: worker as u32,
-                choice: runner.live.sim.root_pick.unwrap_or(0) as u32,
-                signature: runner.live.sim.signature,
-                utility: value,
-                end: classify(&ended),
-            });
-        }
-        runner.live.reset();
-        runner.live.sim.finish(value);
-        done += 1;
+        own + others.unwrap_or(0.0)
     }
-    Ok(Searched::new(runner.live.sim, done, records, panics))
+
+    fn drain_panics(&mut self, out: &mut Vec<DomainPanic>, room: usize) {
+        out.extend(self.panics.drain(..).take(room));
+    }
+
+    fn back_up(&mut self, value: f64) {
+        self.reset();
+        self.sim.finish(value);
+    }
 }
