@@ -11,8 +11,31 @@ use suite::{
 };
 
 /// The stream of a run's seed the simulated world draws from (the actor and
-/// its planner calls draw from others).
+/// its planner calls draw from others), before [`world_stream`] mixes the
+/// problem into it.
 pub const WORLD_STREAM: u64 = 0x5245_5343;
+
+/// The stream of a run's seed the world of the problem read from `source`
+/// (its file in the reference, `Problem::source`) draws from.
+///
+/// Why the problem enters: with the stream of the seed alone, every problem
+/// run with seed `s` drew the same numbers in the same order. In this domain
+/// the first draw of most runs is the drone's `changeAltitude` (0.8):
+/// seeds 1 to 5 all succeed there, so every run of a side-by-side table at
+/// seeds 1..5 went without the one failure that sinks a survey (the person
+/// is marked dead), and ours succeeded 1.000 where the reference, whose
+/// every run draws afresh, succeeds 0.883. Keyed by the problem, runs of
+/// different problems draw independent worlds, as the reference's do.
+pub fn world_stream(source: &str) -> u64 {
+    // FNV-1a: stable across builds and platforms (std's hasher is not
+    // promised to be), so a seed means the same run everywhere.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in source.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    WORLD_STREAM ^ h
+}
 
 /// The rescue domain as the CLI and the evaluations use it.
 pub struct DomainSuite;
@@ -33,7 +56,7 @@ pub fn run_problem(
     let world = RescueWorld::new(
         problem.map.clone(),
         problem.initial.clone(),
-        Rng::stream(spec.seed, WORLD_STREAM),
+        Rng::stream(spec.seed, world_stream(&problem.source)),
         spec.rules.reference_world,
     );
     let mut actor = Actor::new(
@@ -70,5 +93,24 @@ impl Suite for DomainSuite {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         let report = run_problem(&p, spec)?;
         Ok(RunTrace::new(&Rescue::new(p.map.clone()), &report, summarise(&report)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_world_stream_is_fnv1a_of_the_source() {
+        // FNV-1a 64 of "a" and of "" (the published test values): the key
+        // of a problem never changes with the build.
+        assert_eq!(world_stream("a"), WORLD_STREAM ^ 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(world_stream(""), WORLD_STREAM ^ 0xcbf2_9ce4_8422_2325);
+        let (a, b) = (
+            world_stream("domains/rescue/problems/auto/problem43_SR.py"),
+            world_stream("domains/rescue/problems/auto/problem47_SR.py"),
+        );
+        assert_ne!(a, b);
+        assert_ne!(Rng::stream(1, a).next_u64(), Rng::stream(1, b).next_u64());
     }
 }

@@ -26,7 +26,7 @@ mod problem;
 mod types;
 mod world;
 
-pub use bench::{actor_settings, run_problem, DomainSuite, WORLD_STREAM};
+pub use bench::{actor_settings, run_problem, world_stream, DomainSuite, WORLD_STREAM};
 pub use commands::{apply, success_probability, visible};
 pub use domain::{Rescue, NO_ESTIMATE};
 pub use map::{DistanceWord, Duration, Durations, Map, PersonInfo, RobotInfo};
