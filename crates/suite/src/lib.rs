@@ -23,11 +23,13 @@
 mod name;
 mod result;
 mod rules;
+mod stream;
 mod trace;
 
 pub use name::{domain_of, DomainName, NameError};
 pub use result::{retries_of, summarise, RunResult};
 pub use rules::{Rules, RunSpec, Ties};
+pub use stream::problem_stream;
 pub use trace::RunTrace;
 
 use thiserror::Error;

@@ -91,12 +91,14 @@ impl Factory {
     /// The factory of `domain`'s problem, its chance drawn from `seed`;
     /// `reference`: numpy's generator with the reference's reseeding.
     pub fn new(domain: &Deliver, seed: u64, reference: bool) -> Factory {
+        // Keyed by the problem too (see `suite::problem_stream`).
+        let stream = suite::problem_stream(WORLD_STREAM, &domain.problem().source);
         let source = if reference {
             // The reference's numpy starts unseeded (from the OS); ours from the seed.
-            let s = Rng::stream(seed, WORLD_STREAM).next_u64();
+            let s = Rng::stream(seed, stream).next_u64();
             Source::Numpy(NumpyLegacy::seeded((s >> 32) as u32))
         } else {
-            Source::Ours(Rng::stream(seed, WORLD_STREAM))
+            Source::Ours(Rng::stream(seed, stream))
         };
         Factory {
             problem: Arc::new(domain.problem().clone()),

@@ -38,7 +38,7 @@ pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, Su
         p.storm,
         p.events.clone(),
         pace,
-        Rng::stream(spec.seed, WORLD_STREAM),
+        Rng::stream(spec.seed, suite::problem_stream(WORLD_STREAM, &p.source)),
     );
     let settings = actor_settings(spec);
     let mut actor = Actor::new(

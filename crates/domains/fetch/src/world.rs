@@ -35,15 +35,17 @@ pub struct FetchWorld {
 pub const STEP_ORDER: f64 = 1e-3;
 
 impl FetchWorld {
-    /// The world of `problem`, its chance drawn from stream [`WORLD_STREAM`] of `seed`.
+    /// The world of `problem`, its chance drawn from `seed`'s stream
+    /// [`suite::problem_stream`] of [`WORLD_STREAM`] and the problem's source.
     /// Commands take the time `clock` says (one tick each on the step clock).
     pub fn new(problem: Arc<Problem>, clock: Clock, seed: u64) -> FetchWorld {
         let truth = problem.initial.clone();
+        let rng = Rng::stream(seed, suite::problem_stream(WORLD_STREAM, &problem.source));
         FetchWorld {
             problem,
             clock,
             truth,
-            rng: Rng::stream(seed, WORLD_STREAM),
+            rng,
             running: BTreeMap::new(),
             steps_at: BTreeMap::new(),
         }

@@ -195,10 +195,13 @@ fn on_the_reference_clock_an_emergency_interleaves_with_a_fetch_as_in_the_refere
         let report = run_problem(&p33, &spec(Mode::First, seed, &reference)).expect("runs");
         let k = kinds_by_root(&report);
         let fetch = ["Wait", "Move", "Perceive", "Move", "Perceive", "Move", "Perceive", "Take"];
-        if k[0] == fetch && k[1] == ["MoveToEmergency", "AddressEmergency"] {
+        // As traced: those commands, every one of them succeeding (a Take
+        // that fails and is retried sends the same kinds).
+        let all_ok = report.roots.iter().all(|r| r.record.commands().all(|c| c.ok));
+        if k[0] == fetch && k[1] == ["MoveToEmergency", "AddressEmergency"] && all_ok {
             as_traced += 1;
             let r = suite::summarise(&report);
-            assert!((r.efficiency - (0.25 + 1.0 / 16.0) / 2.0).abs() < 1e-12);
+            assert!((r.efficiency - (0.25 + 1.0 / 16.0) / 2.0).abs() < 1e-12, "seed {seed}: {r:?}");
         }
     }
     assert!(as_traced >= 12, "problem33 as the reference traces it in {as_traced} of 20 seeds");

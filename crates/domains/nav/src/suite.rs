@@ -50,7 +50,12 @@ pub fn run_problem(
     spec: &RunSpec,
 ) -> Result<(RunReport<Nav>, NavWorld), SuiteError> {
     let domain = Nav::new(problem.map.clone());
-    let world = NavWorld::new(Arc::new(problem.map.clone()), problem.state.clone(), spec.seed);
+    let world = NavWorld::new(
+        Arc::new(problem.map.clone()),
+        problem.state.clone(),
+        spec.seed,
+        &problem.source,
+    );
     let run = |e: ActorError| SuiteError::Run(format!("{}: {e}", problem.name));
     let submit = |e: rae::SubmitError, t: &crate::Task| {
         SuiteError::Run(format!("{}: task {t:?}: {e}", problem.name))

@@ -26,12 +26,14 @@ pub struct NavWorld {
 const WORLD_STREAM: u64 = 0x5D_0000;
 
 impl NavWorld {
-    /// The world of a problem starting in `truth`, its chance drawn from `seed`.
-    pub fn new(map: Arc<Map>, truth: State, seed: u64) -> NavWorld {
+    /// The world of the problem read from `source` (`Problem::source`),
+    /// starting in `truth`, its chance drawn from `seed` (the stream
+    /// [`suite::problem_stream`] of the source).
+    pub fn new(map: Arc<Map>, truth: State, seed: u64, source: &str) -> NavWorld {
         NavWorld {
             map,
             truth,
-            rng: Rng::stream(seed, WORLD_STREAM),
+            rng: Rng::stream(seed, suite::problem_stream(WORLD_STREAM, source)),
             running: Vec::new(),
             log: Vec::new(),
         }

@@ -49,7 +49,7 @@ fn the_test_kit_finds_no_contract_break_on_a_dozen_problems() {
 fn the_world_reports_every_effect_the_model_has() {
     for p in varied() {
         let domain = Nav::new(p.map.clone());
-        let mut world = NavWorld::new(Arc::new(p.map.clone()), p.state.clone(), 3);
+        let mut world = NavWorld::new(Arc::new(p.map.clone()), p.state.clone(), 3, &p.source);
         let roots: Vec<_> = p.tasks.iter().map(|a| a.task.clone()).collect();
         let r = rae::check_world(&domain, &mut world, &roots, p.state.clone(), &Default::default())
             .unwrap_or_else(|e| panic!("{}: {e}", p.name));

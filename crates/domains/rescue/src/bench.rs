@@ -16,25 +16,10 @@ use suite::{
 pub const WORLD_STREAM: u64 = 0x5245_5343;
 
 /// The stream of a run's seed the world of the problem read from `source`
-/// (its file in the reference, `Problem::source`) draws from.
-///
-/// Why the problem enters: with the stream of the seed alone, every problem
-/// run with seed `s` drew the same numbers in the same order. In this domain
-/// the first draw of most runs is the drone's `changeAltitude` (0.8):
-/// seeds 1 to 5 all succeed there, so every run of a side-by-side table at
-/// seeds 1..5 went without the one failure that sinks a survey (the person
-/// is marked dead), and ours succeeded 1.000 where the reference, whose
-/// every run draws afresh, succeeds 0.883. Keyed by the problem, runs of
-/// different problems draw independent worlds, as the reference's do.
+/// (`Problem::source`) draws from: [`suite::problem_stream`] of
+/// [`WORLD_STREAM`] (see there why the problem enters).
 pub fn world_stream(source: &str) -> u64 {
-    // FNV-1a: stable across builds and platforms (std's hasher is not
-    // promised to be), so a seed means the same run everywhere.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in source.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    WORLD_STREAM ^ h
+    suite::problem_stream(WORLD_STREAM, source)
 }
 
 /// The rescue domain as the CLI and the evaluations use it.
@@ -101,11 +86,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_world_stream_is_fnv1a_of_the_source() {
-        // FNV-1a 64 of "a" and of "" (the published test values): the key
-        // of a problem never changes with the build.
-        assert_eq!(world_stream("a"), WORLD_STREAM ^ 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(world_stream(""), WORLD_STREAM ^ 0xcbf2_9ce4_8422_2325);
+    fn problems_draw_different_worlds_from_one_seed() {
         let (a, b) = (
             world_stream("domains/rescue/problems/auto/problem43_SR.py"),
             world_stream("domains/rescue/problems/auto/problem47_SR.py"),
