@@ -63,6 +63,11 @@ pub struct Runner<'a, D: Domain, L: Live<D>> {
     enumerator: Enumerator<D>,
     tail: Vec<Entry<D>>,
     panics: Vec<DomainPanic>,
+    /// By record position: its completed sub-tasks (see `runner_skip.rs`).
+    spans: Vec<skip::Span>,
+    /// Direct writes of the state so far (`state_mut`), to tell spans that
+    /// made one.
+    mutations: u64,
 }
 
 impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
@@ -103,6 +108,8 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
             enumerator: Enumerator::new(),
             tail: Vec::new(),
             panics: Vec::new(),
+            spans: Vec::new(),
+            mutations: 0,
         }
     }
 
@@ -326,8 +333,16 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         if self.abort.is_some() {
             return Err(Fail::Aborted);
         }
+        let mut measure = None;
         match self.peek() {
-            Some(Entry::Task(t)) if *t == task => self.consume(),
+            Some(Entry::Task(t)) if *t == task => {
+                let at = self.pos;
+                self.consume();
+                match self.skip_or_measure(at) {
+                    Ok(()) => return Ok(()),
+                    Err(m) => measure = Some(m),
+                }
+            }
             Some(_) => return Err(self.diverge(format!("task {task:?}"))),
             None => {
                 if self.record_tail {
@@ -340,6 +355,9 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
         let result = self.refine();
         if let Some(f) = self.frames.pop() {
             self.attempts.close(&f.attempts);
+        }
+        if let Some(m) = measure {
+            self.measured(m, result.is_ok());
         }
         result
     }
@@ -565,6 +583,7 @@ impl<D: Domain, L: Live<D>> Context<D> for Runner<'_, D, L> {
 
     fn state_mut(&mut self) -> &mut D::State {
         self.tick();
+        self.mutations += 1;
         self.materialize();
         &mut self.state
     }
@@ -578,6 +597,9 @@ impl<D: Domain, L: Live<D>> Context<D> for Runner<'_, D, L> {
         self.domain
     }
 }
+
+#[path = "runner_skip.rs"]
+mod skip;
 
 #[cfg(test)]
 #[path = "runner_tests.rs"]

@@ -64,6 +64,11 @@ impl Domain for Toy {
     }
 }
 
+thread_local! {
+    /// Runs of `sub`'s body on this test's thread.
+    static SUB_BODIES: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
 fn toy() -> Toy {
     let root = Method::new(
         "root",
@@ -78,6 +83,7 @@ fn toy() -> Toy {
         "sub",
         |t| matches!(t, T::Sub(_)),
         |cx: &mut dyn Context<Toy>, t, p| {
+            SUB_BODIES.with(|n| n.set(n.get() + 1));
             let T::Sub(k) = t else { return Err(Fail::because("sub got another task")) };
             cx.command(C::Step(k * 10 + p))
         },
@@ -291,4 +297,61 @@ fn the_refinement_tree_shows_retries_and_failures() {
     let text = crate::render_text(&d, &tree);
     assert!(text.contains("(attempt 2) [ok]"), "{text}");
     assert!(text.contains("Step(11) [FAILED]"), "{text}");
+}
+
+/// The root's record cut where sub(2) is asked for: sub(1) (a failed
+/// attempt, then its retry) is complete behind the frontier.
+fn cut_at_sub2(d: &Toy, u: &Utility) -> (Record<Toy>, S) {
+    let start = S { log: vec![], fails_left: 1 };
+    let fresh = Record::new(T::Root, start.clone());
+    let mut r = Runner::new(d, u, &fresh, &start, Seconds::ZERO, sim(100, true)).recording(true);
+    assert_eq!(r.run(), Ended::Done(Ok(())));
+    let mut entries = r.take_tail();
+    let at = entries.iter().position(|e| matches!(e, Entry::Task(T::Sub(2)))).expect("sub(2)");
+    entries.truncate(at + 1);
+    let record = Record { root: T::Root, start: Arc::new(start), entries };
+    (record, S { log: vec![11, 99], fails_left: 0 })
+}
+
+#[test]
+fn a_completed_sub_task_is_replayed_once_then_skipped_with_the_same_results() {
+    let (d, u) = (toy(), Utility::efficiency());
+    let (record, now) = cut_at_sub2(&d, &u);
+    let mut r = Runner::new(&d, &u, &record, &now, Seconds(13.0), sim(100, true));
+    let before = SUB_BODIES.with(|n| n.get());
+    let first = r.run();
+    let once = (r.value(&first), r.state().clone(), r.steps.get(), r.earned(), r.time());
+    // sub(1)'s two attempts replayed, sub(2) live.
+    assert_eq!(SUB_BODIES.with(|n| n.get()) - before, 3);
+    assert!(matches!(r.spans[2], skip::Span::Skip { .. }), "{:?}", r.spans);
+    assert!(matches!(r.spans[0], skip::Span::Replay), "the root reaches the frontier");
+    for _ in 0..3 {
+        let before = SUB_BODIES.with(|n| n.get());
+        r.live.depth = 0;
+        let again = r.run();
+        assert_eq!(again, first);
+        let twice = (r.value(&again), r.state().clone(), r.steps.get(), r.earned(), r.time());
+        assert_eq!(twice.0.to_bits(), once.0.to_bits());
+        assert_eq!((&twice.1, twice.2, twice.3, twice.4), (&once.1, once.2, once.3, once.4));
+        assert_eq!(SUB_BODIES.with(|n| n.get()) - before, 1, "only sub(2) runs");
+    }
+}
+
+#[test]
+fn a_skip_that_would_pass_the_step_budget_replays_and_stops_where_it_always_did() {
+    let (d, u) = (toy(), Utility::efficiency());
+    let (record, now) = cut_at_sub2(&d, &u);
+    for budget in 1..=16 {
+        let mut fresh =
+            Runner::new(&d, &u, &record, &now, Seconds(13.0), sim(100, true)).step_budget(budget);
+        let want = fresh.run();
+        let mut warmed = Runner::new(&d, &u, &record, &now, Seconds(13.0), sim(100, true));
+        warmed.run();
+        let mut warmed = warmed.step_budget(budget);
+        warmed.live.depth = 0;
+        let got = warmed.run();
+        assert_eq!(got, want, "budget {budget}");
+        assert_eq!(warmed.value(&got).to_bits(), fresh.value(&want).to_bits(), "budget {budget}");
+        assert_eq!(warmed.state(), fresh.state(), "budget {budget}");
+    }
 }
