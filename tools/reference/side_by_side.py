@@ -21,7 +21,8 @@ and left out of the measures. The reference's generator is not seeded,
 except nav's (`NAV_SEED` = the repeat's number, the adapter's); rescue and
 deliver reseed numpy themselves as they go. Ours runs every problem of the
 set `--seeds` times per mode (seeds 1..N), with the reference's rules
-(`--reference-rules`) and with ours. Modes: RAE alone (ours `--mode first`,
+(`--reference-rules`), with ours, and with ours on the reference's world
+(`--reference-world`). Modes: RAE alone (ours `--mode first`,
 the reference `--planner None`) and UPOM at each budget (ours `--mode planner
 --rollouts N`, the reference `--planner UPOM --n_RO N`). Budgets run in that
 order, outermost; within a budget problems in order, and for each problem
@@ -74,7 +75,7 @@ sys.path.insert(0, HERE)
 import prepare_reference  # noqa: E402 (beside this file)
 
 DOMAINS = ["fetch", "nav", "explore", "rescue", "deliver"]
-IMPLS = ["reference", "ours-reference", "ours-ours"]
+IMPLS = ["reference", "ours-reference", "ours-ours", "ours-world"]
 
 # Two-sided 95 % t quantiles by degrees of freedom (then the normal's).
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
@@ -211,6 +212,8 @@ def run_ours(rae, folder, domain, problem, budget, seed, rules):
         args += ["--mode", "planner", "--rollouts", str(budget)]
     if rules == "reference":
         args.append("--reference-rules")
+    elif rules == "world":
+        args.append("--reference-world")
     before = cpu_of_children()
     started = time.time()
     p = subprocess.run(args, capture_output=True, text=True)
@@ -339,7 +342,7 @@ def speed_table(runs, domains, low=100, high=1000):
         if not both:
             out.append("| %s | 0 | - | - | - | - | - | - |" % d)
             continue
-        slopes = [marginal(runs, d, impl, sorted(both), low, high) for impl in IMPLS]
+        slopes = [marginal(runs, d, impl, sorted(both), low, high) for impl in IMPLS[:3]]
         plan = planning_rate(runs, d, "ours-ours", both, high)
         us = ["-" if x is None else "{:,.2f}".format(x * 1e6) for x in slopes + [plan]]
 
@@ -349,6 +352,41 @@ def speed_table(runs, domains, low=100, high=1000):
         out.append("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
             d, len(both), us[0], us[1], us[2], ratio(slopes[2]), us[3], ratio(plan)))
     return "\n".join(out)
+
+
+def paired_table(runs, domains, budgets):
+    """Per domain and mode: ours-world minus ours-reference, paired by
+    problem (problem means over their seeds), every problem both ran."""
+    out = ["| domain | mode | problems | success ratio, ours-world - ours-reference "
+           "| efficiency, ours-world - ours-reference |", "|---|---|---:|---:|---:|"]
+    for d in domains:
+        for b in budgets:
+            means = {}
+            for impl in ("ours-world", "ours-reference"):
+                by = {}
+                for r in runs:
+                    if (r["domain"] == d and r["impl"] == impl and r["budget"] == b
+                            and r["status"] == "ok"):
+                        by.setdefault(r["problem"], []).append(per_run(r))
+                means[impl] = {p: [sum(v[i] for v in vs) / len(vs) for i in range(2)]
+                               for p, vs in by.items()}
+            both = sorted(set(means["ours-world"]) & set(means["ours-reference"]))
+            if not both:
+                continue
+            diffs = [[means["ours-world"][p][i] - means["ours-reference"][p][i] for p in both]
+                     for i in range(2)]
+            mode = "RAE alone" if b is None else "UPOM %d" % b
+            out.append("| %s | %s | %d | %s | %s |" % (
+                d, mode, len(both), signed(mean_ci(diffs[0]), 3), signed(mean_ci(diffs[1]), 4)))
+    return "\n".join(out)
+
+
+def signed(mc, digits):
+    if math.isnan(mc[0]):
+        return "-"
+    if math.isnan(mc[1]):
+        return "%+.*f" % (digits, mc[0])
+    return "%+.*f ± %.*f" % (digits, mc[0], digits, mc[1])
 
 
 def expected(domain, args):
@@ -364,7 +402,7 @@ def completeness(runs, domain, budgets, args):
         got = [sum(1 for r in runs if r["domain"] == domain and r["impl"] == impl
                    and r["budget"] == b) for impl in IMPLS]
         mode = "RAE alone" if b is None else "UPOM %d" % b
-        want = [ref_n, ours_n, ours_n]
+        want = [ref_n, ours_n, ours_n, ours_n]
         if got == want:
             parts.append("%s complete" % mode)
         elif not any(got):
@@ -395,7 +433,8 @@ def write_doc(path, runs, args, budgets):
              "  `auto/` x %d runs per mode, each bounded by %g s (hangs, crashes: counted, left out)."
              % (args.repeats, args.timeout),
              "- `ours-reference`: ours with `--reference-rules`; `ours-ours`: ours with its",
-             "  defaults; every problem of `auto/` x seeds 1..%d; `ours-reference on its" % args.seeds,
+             "  defaults; `ours-world`: ours with `--reference-world` (below); every problem",
+             "  of `auto/` x seeds 1..%d; `ours-reference on its" % args.seeds,
              "  sample`: the same runs of ours on the reference's sampled problems only.",
              "- Intervals: 95 % t over problems (problem means over their runs). Efficiency: 0 for",
              "  a failed task, 1 for one that succeeded without a command (the reference prints",
@@ -416,7 +455,15 @@ def write_doc(path, runs, args, budgets):
              "clock of ours' planner calls over their rollouts at UPOM 1000 on the same",
              "problems: every call's fixed costs included, an upper bound on one more rollout",
              "(on a loaded machine wall clock counts others' work too).", "",
-             speed_table(runs, args.domains), ""]
+             speed_table(runs, args.domains), "",
+             "## Our rules on the reference's problems", "",
+             "`ours-world` (ours with `--reference-world`): our planner's and actor's rules on",
+             "the reference's world and with its cost booking (a failed command costs 20), so",
+             "that success and efficiency mean what they mean for `ours-reference`; `ours-ours`",
+             "also changes the world (each domain's README says how: clocks, reseeding), which",
+             "moves RAE alone as much as the planner. Paired by problem over every problem of",
+             "`auto/` (95 % t over problems):", "",
+             paired_table(runs, args.domains, budgets), ""]
     for d in args.domains:
         lines += ["## %s" % d, "", "Status: " + completeness(runs, d, budgets, args), "",
                   table(runs, d, budgets), ""]
@@ -507,7 +554,7 @@ def main():
                             if ("reference", d, p, b, rep) not in seen:
                                 keep(run_reference(copy, args.python, d, p, b, rep, args.timeout))
                     for s in range(1, args.seeds + 1):
-                        for rules in ("reference", "ours"):
+                        for rules in ("reference", "ours", "world"):
                             if ("ours-" + rules, d, p, b, s) not in seen:
                                 keep(run_ours(args.rae, folder, d, p, b, s, rules))
                 print("%s %s %s done" % (d, "RAE alone" if b is None else "UPOM %d" % b, p),

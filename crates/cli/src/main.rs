@@ -264,6 +264,12 @@ enum Cmd {
         /// rules where ours differ (see `rae eval --reference-rules`).
         #[arg(long)]
         reference_rules: bool,
+        /// For a benchmark domain's problem file: our planner's and actor's
+        /// rules on the reference's world and cost booking (its world's
+        /// departures and a failed command booked 20), so that success and
+        /// efficiency compare like for like with `--reference-rules`.
+        #[arg(long, conflicts_with = "reference_rules")]
+        reference_world: bool,
         /// For a benchmark domain's problem file: let the planner's rollouts
         /// see the other root tasks, `open` (the bare flag) or `scheduled`
         /// (also those to arrive later); see docs/shared-roots.md.
@@ -352,10 +358,19 @@ fn default_input(given: Option<PathBuf>, default: &str, flag: &str) -> Result<Pa
 /// unless given; the planner at the reference's C = 2).
 fn benchmark_spec(
     args: &RunArgs,
-    reference_rules: bool,
+    rules: suite::Rules,
     shared_roots: Option<&str>,
 ) -> Result<suite::RunSpec> {
-    benchmark_spec_of(&args.planner, args.mode, args.seed, reference_rules, shared_roots)
+    benchmark_spec_of(&args.planner, args.mode, args.seed, rules, shared_roots)
+}
+
+/// The rules `--reference-rules` asks for (ours without it).
+fn rules_of(reference_rules: bool) -> suite::Rules {
+    if reference_rules {
+        suite::Rules::reference()
+    } else {
+        suite::Rules::ours()
+    }
 }
 
 /// [`benchmark_spec`] from its parts (for the commands without a `RunArgs`).
@@ -363,7 +378,7 @@ fn benchmark_spec_of(
     planner: &PlannerArgs,
     mode: ModeArg,
     seed: Option<u64>,
-    reference_rules: bool,
+    mut rules: suite::Rules,
     shared_roots: Option<&str>,
 ) -> Result<suite::RunSpec> {
     let opts = planner.options()?;
@@ -377,7 +392,6 @@ fn benchmark_spec_of(
             rae::Mode::Plan(p)
         }
     };
-    let mut rules = if reference_rules { suite::Rules::reference() } else { suite::Rules::ours() };
     if let Some(which) = shared_roots {
         rules.shared_roots = serde_json::from_value(serde_json::Value::String(which.into()))
             .map_err(|_| {
@@ -438,7 +452,16 @@ fn run(cli: Cli) -> Result<()> {
     // checked by its domain's suite.
     match &cli.command {
         Cmd::Run {
-            file, run: args, json, ros, logs, fox, reference_rules, shared_roots, ..
+            file,
+            run: args,
+            json,
+            ros,
+            logs,
+            fox,
+            reference_rules,
+            reference_world,
+            shared_roots,
+            ..
         } => {
             if let Some((s, text)) = suites::benchmark_file(file)? {
                 if ros.ros2 || logs.log.is_some() || logs.mcap.is_some() || fox.any() {
@@ -449,12 +472,24 @@ fn run(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                let spec = benchmark_spec(args, *reference_rules, shared_roots.as_deref())?;
+                let rules = if *reference_world {
+                    suite::Rules::ours_in_reference_world()
+                } else {
+                    rules_of(*reference_rules)
+                };
+                let spec = benchmark_spec(args, rules, shared_roots.as_deref())?;
                 return suites::run(s, &text, file, &spec, *json);
             }
             if shared_roots.is_some() {
                 return Err(BadInput(format!(
                     "{}: --shared-roots is for benchmark domains' problem files only (a Mobipick scenario plans each root alone)",
+                    file.display()
+                ))
+                .into());
+            }
+            if *reference_rules || *reference_world {
+                return Err(BadInput(format!(
+                    "{}: --reference-rules and --reference-world are for benchmark domains' problem files only (this is a Mobipick scenario)",
                     file.display()
                 ))
                 .into());
@@ -572,8 +607,13 @@ fn run(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                let spec =
-                    benchmark_spec_of(&planner, ModeArg::Planner, seed, reference_rules, None)?;
+                let spec = benchmark_spec_of(
+                    &planner,
+                    ModeArg::Planner,
+                    seed,
+                    rules_of(reference_rules),
+                    None,
+                )?;
                 // A heatmap has a row per file; the tree is the first file's.
                 let n = if matches!(figure, FigureArg::Heatmap) { files.len() } else { 1 };
                 let runs = suite_runs::traces(&files[..n], &found[..n], &spec)?;
@@ -665,7 +705,8 @@ fn run(cli: Cli) -> Result<()> {
                 // Problems in the reference's order (problem2 before problem10).
                 let mut runs: Vec<_> = files.iter().zip(found).collect();
                 runs.sort_by_key(|(f, _)| suites::problem_order(f));
-                let spec = benchmark_spec_of(&planner, mode, None, reference_rules, None)?;
+                let spec =
+                    benchmark_spec_of(&planner, mode, None, rules_of(reference_rules), None)?;
                 outln!("{}", suite_runs::header())?;
                 for (f, (s, text)) in &runs {
                     let rows = suite_runs::sweep(*s, text, f, &spec, seeds, jobs)?;

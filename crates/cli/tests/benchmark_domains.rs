@@ -332,6 +332,33 @@ fn what_does_not_apply_to_a_benchmark_domain_is_refused_naming_why() {
     );
 }
 
+#[test]
+fn our_rules_on_the_reference_world_run_and_are_refused_where_they_do_not_apply() {
+    // Seed 1 of this problem has a failed command, which the rule sets book apart.
+    let fetch = root().join("problems/reference/fetch/auto/problem10.toml");
+    let json = |extra: &[&str]| {
+        let mut args = vec!["run", s(&fetch), "--json", "--mode", "first", "--seed", "1"];
+        args.extend_from_slice(extra);
+        let out = rae(&args);
+        assert!(out.status.success(), "{extra:?}: {}", text(&out.stderr));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("a JSON result")
+    };
+    let (ours, world, reference) =
+        (json(&[]), json(&["--reference-world"]), json(&["--reference-rules"]));
+    // RAE alone: the rules left are the world's and the cost booking, which
+    // --reference-world shares with --reference-rules.
+    for k in ["succeeded", "efficiency", "commands"] {
+        assert_eq!(world[k], reference[k], "{k}: {world} against {reference}");
+    }
+    assert!(ours["efficiency"] != reference["efficiency"], "failures are booked 20: {ours}");
+
+    let out = rae(&["run", s(&fetch), "--reference-world", "--reference-rules"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    let out = rae(&["run", "scenarios/1.1-box-used.toml", "--reference-world"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("Mobipick scenario"), "{}", text(&out.stderr));
+}
+
 /// A summary without its wall-clock section.
 fn without_timing(v: &serde_json::Value) -> String {
     let mut v = v.clone();

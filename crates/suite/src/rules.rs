@@ -67,6 +67,14 @@ impl Rules {
         }
     }
 
+    /// Our planner's and actor's rules on the reference's world and with
+    /// its cost booking (a failed command costs 20): the reference's
+    /// problem as it poses it, solved with our rules, so that success and
+    /// efficiency compare like for like with [`Rules::reference`].
+    pub fn ours_in_reference_world() -> Self {
+        Rules { failure_cost: Some(20.0), reference_world: true, ..Rules::ours() }
+    }
+
     /// The reference's rules, as its code behaves.
     pub fn reference() -> Self {
         Rules {
