@@ -273,12 +273,14 @@ def rows_of(runs, domain, budgets):
     return rows
 
 
-def cell(mc, digits):
+def cell(mc, digits, sign=""):
+    """A mean and its interval as a table cell (`sign` "+" to sign the mean)."""
     if math.isnan(mc[0]):
         return "-"
+    mean = ("%+.*f" if sign else "%.*f") % (digits, mc[0])
     if math.isnan(mc[1]):
-        return "%.*f" % (digits, mc[0])
-    return "%.*f ± %.*f" % (digits, mc[0], digits, mc[1])
+        return mean
+    return "%s ± %.*f" % (mean, digits, mc[1])
 
 
 def table(runs, domain, budgets):
@@ -377,16 +379,9 @@ def paired_table(runs, domains, budgets):
                      for i in range(2)]
             mode = "RAE alone" if b is None else "UPOM %d" % b
             out.append("| %s | %s | %d | %s | %s |" % (
-                d, mode, len(both), signed(mean_ci(diffs[0]), 3), signed(mean_ci(diffs[1]), 4)))
+                d, mode, len(both), cell(mean_ci(diffs[0]), 3, "+"), cell(mean_ci(diffs[1]), 4, "+")))
     return "\n".join(out)
 
-
-def signed(mc, digits):
-    if math.isnan(mc[0]):
-        return "-"
-    if math.isnan(mc[1]):
-        return "%+.*f" % (digits, mc[0])
-    return "%+.*f ± %.*f" % (digits, mc[0], digits, mc[1])
 
 
 def expected(domain, args):
