@@ -95,5 +95,9 @@ pub fn ranges_markdown() -> String {
         };
         s.push_str(&format!("| `{}` | {kind} | {} | {} |\n", r.field, r.interval(), r.unit));
     }
+    // How many tables and objects a lab may have: an id is one byte.
+    for (what, most) in [("tables", mobipick::MAX_TABLES), ("objects", mobipick::MAX_OBJECTS)] {
+        s.push_str(&format!("| `{what}` (how many) | integer | [1, {most}] | {what} |\n"));
+    }
     s
 }

@@ -4,6 +4,7 @@ mod clash;
 mod eval;
 mod faults;
 mod foxglove;
+mod generate;
 mod live;
 mod logs;
 mod mobipick_eval;
@@ -236,6 +237,9 @@ enum Cmd {
     /// Print the accepted range of every numeric scenario field and flag
     /// (the table of RELIABILITY.md), as Markdown.
     Ranges,
+    /// Write a generated lab as a scenario file to stdout: exactly N tools
+    /// and a box on M tables, drawn from a seed (the lab grows to fit).
+    Generate(generate::GenerateArgs),
     /// Compare the acting modes (first, random, upom) over generated
     /// scenarios times seeds: mean utility with 95 % intervals, paired
     /// differences; one share of it with --shard, merged by `eval merge`.
@@ -732,6 +736,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Eval(args) => eval::run(args)?,
+        Cmd::Generate(args) => generate::run(&args)?,
         Cmd::Ranges => {
             rae_cli::output::write(format_args!("{}", flags::ranges_markdown()))?;
         }

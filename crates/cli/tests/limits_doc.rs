@@ -16,8 +16,8 @@ fn reliability_md_states_the_limits_the_code_checks() {
     let mib = mobipick::MAX_SCENARIO_BYTES >> 20;
     assert_eq!(mib << 20, mobipick::MAX_SCENARIO_BYTES, "the cap is a whole number of MiB");
     let expected = [
-        format!("1 to {} tables (`mobipick::MAX_TABLES`)", mobipick::MAX_TABLES),
-        format!("1 to {} objects (`mobipick::MAX_OBJECTS`)", mobipick::MAX_OBJECTS),
+        format!("1 to {} tables (`mobipick::MAX_TABLES`", mobipick::MAX_TABLES),
+        format!("1 to {} objects (`mobipick::MAX_OBJECTS`", mobipick::MAX_OBJECTS),
         format!("at most {} views (`mobipick::MAX_VIEWS`)", thousands(mobipick::MAX_VIEWS as u64)),
         format!("at most {} (`mobipick::MAX_EVENTS`)", thousands(mobipick::MAX_EVENTS as u64)),
         format!(

@@ -116,9 +116,10 @@ fn state(rest: &[Seg], is_key: bool) -> Meta {
         ("holding", 1) => Meta::id(IdKind::Object),
         ("pan" | "lift", 1) => Meta::number(Meaning::Coordinate),
         ("arm", 1) => Meta::tag(),
-        ("n_objects" | "n_tables" | "not_visited", 1) | ("collected", 2) => {
-            Meta::number(Meaning::Integer)
-        }
+        ("n_objects" | "n_tables", 1) => Meta::number(Meaning::Integer),
+        // Sets: lists of ids (tables; objects per table for `collected`).
+        ("not_visited" | "left" | "scanned", 2) => Meta::id(IdKind::Table),
+        ("collected", 3) => Meta::id(IdKind::Object),
         _ => Meta::PLAIN,
     }
 }

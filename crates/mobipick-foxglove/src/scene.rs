@@ -353,7 +353,7 @@ impl LabScene {
         let (far, p_far) = s
             .table_ids()
             .filter(|&tb| Some(tb) != b.on)
-            .map(|tb| (tb, f64::from(b.elsewhere[tb.0 as usize])))
+            .map(|tb| (tb, f64::from(s.elsewhere(o)[tb.0 as usize])))
             .fold((None, 0.0), |best, (tb, p)| if p > best.1 { (Some(tb), p) } else { best });
         match far {
             Some(tb) if p_far > here => {

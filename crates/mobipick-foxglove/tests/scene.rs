@@ -44,7 +44,7 @@ fn an_object_never_perceived_is_believed_only_as_the_prior_puts_it() {
     assert!(entity(&with, &format!("object/{name}/true")).is_some());
     // The learning belief's prior spreads it over the tables: drawn in the
     // middle of the likeliest, as faint as the prior says; never at a pose.
-    let prior = s.obj(ObjId(0)).elsewhere.iter().copied().fold(0.0f32, f32::max);
+    let prior = s.elsewhere(ObjId(0)).to_vec().iter().copied().fold(0.0f32, f32::max);
     match entity(&with, &format!("object/{name}/belief")) {
         None => assert_eq!(prior, 0.0),
         Some(e) => {
@@ -79,8 +79,9 @@ fn the_likeliest_place_is_drawn_with_its_probability_as_opacity() {
         b.pose = Some(pose);
         b.on = Some(tb);
         b.here = 0.3;
-        b.elsewhere = [0.0; mobipick::MAX_TABLES];
-        b.elsewhere[other.0 as usize] = 0.6;
+        let far = s.elsewhere_mut(o);
+        far.fill(0.0);
+        far[other.0 as usize] = 0.6;
     }
     let name = &sc.layout.objects[0].name;
     let scene = lab.scene(1.0, &s, None);
@@ -94,7 +95,7 @@ fn the_likeliest_place_is_drawn_with_its_probability_as_opacity() {
 
     // Likelier where it was seen: drawn there, at 0.3 + nothing else bigger.
     s.obj_mut(o).here = 0.7;
-    s.obj_mut(o).elsewhere[other.0 as usize] = 0.2;
+    s.elsewhere_mut(o)[other.0 as usize] = 0.2;
     let scene = lab.scene(2.0, &s, None);
     let e = entity(&scene, &format!("object/{name}/belief")).expect("a belief is drawn");
     let p = e.cubes[0].pose.as_ref().and_then(|p| p.position.as_ref()).expect("a position");

@@ -6,7 +6,7 @@
 
 use crate::config::{Estimates, TableSpec};
 use crate::state::{Pose, State};
-use crate::types::{ObjId, ObjectClass, TableId, MAX_TABLES};
+use crate::types::{ObjId, ObjectClass, TableId, TableSet};
 
 /// The parts of a table top an object not located yet may stand in, each
 /// equally likely at first: 2 along the depth by 4 along the width.
@@ -100,13 +100,10 @@ pub(crate) fn found_cell(
     cells(cover).last().unwrap_or(0)
 }
 
-/// Source tables of `s` other than `except`, as a bit set, and their count.
-fn sources_but(s: &State, except: Option<TableId>) -> (u8, u32) {
-    let bits = s
-        .table_ids()
-        .filter(|&t| t != s.target && Some(t) != except)
-        .fold(0u8, |acc, t| acc | (1 << t.0));
-    (bits, bits.count_ones())
+/// Source tables of `s` other than `except`, and their count.
+fn sources_but(s: &State, except: Option<TableId>) -> (TableSet, u32) {
+    let set: TableSet = s.table_ids().filter(|&t| t != s.target && Some(t) != except).collect();
+    (set, set.len())
 }
 
 /// The prior of objects not seen yet: `prior_on_tables` shared equally
@@ -114,9 +111,9 @@ fn sources_but(s: &State, except: Option<TableId>) -> (u8, u32) {
 pub(crate) fn prior(s: &mut State, e: &Estimates) {
     let (bits, n) = sources_but(s, None);
     let share = if n == 0 { 0.0 } else { e.prior_on_tables as f32 / n as f32 };
-    for o in 0..s.n_objects as usize {
-        for t in 0..MAX_TABLES {
-            s.objects[o].elsewhere[t] = if bits & (1 << t) != 0 { share } else { 0.0 };
+    for o in s.object_ids() {
+        for (t, x) in s.elsewhere_mut(o).iter_mut().enumerate() {
+            *x = if bits.has(TableId(t as u8)) { share } else { 0.0 };
         }
     }
 }
@@ -126,19 +123,19 @@ pub(crate) fn prior(s: &mut State, e: &Estimates) {
 pub(crate) fn seen(s: &mut State, o: ObjId, on: Option<TableId>, e: &Estimates) {
     let (bits, n) = sources_but(s, on);
     let rest = (1.0 - e.stays as f32) / (n + 1) as f32;
-    let b = s.obj_mut(o);
+    let (b, elsewhere) = s.belief_mut(o);
     b.here = if on.is_some() { e.stays as f32 } else { 0.0 };
     b.missed = false;
-    for t in 0..MAX_TABLES {
-        b.elsewhere[t] = if bits & (1 << t) != 0 { rest } else { 0.0 };
+    for (t, x) in elsewhere.iter_mut().enumerate() {
+        *x = if bits.has(TableId(t as u8)) { rest } else { 0.0 };
     }
 }
 
 /// `o`'s whereabouts are certain (held, in a box, placed, just read finely).
 pub(crate) fn certain(s: &mut State, o: ObjId) {
-    let b = s.obj_mut(o);
+    let (b, elsewhere) = s.belief_mut(o);
     b.here = 1.0;
-    b.elsewhere = [0.0; MAX_TABLES];
+    elsewhere.fill(0.0);
     b.missed = false;
 }
 
@@ -148,9 +145,9 @@ pub(crate) fn certain(s: &mut State, o: ObjId) {
 /// read of `o` itself) that changed the belief marks `o` as looked for in
 /// vain; a table perception does not, since it looks from one view only.
 pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32, directed: bool) {
-    let b = s.obj_mut(o);
+    let (b, elsewhere) = s.belief_mut(o);
     let believed_here = b.on == Some(tb);
-    let m = if believed_here { b.here } else { b.elsewhere[tb.0 as usize] };
+    let m = if believed_here { b.here } else { elsewhere[tb.0 as usize] };
     let norm = 1.0 - m * pd;
     if m <= 0.0 || pd <= 0.0 || norm <= f32::EPSILON {
         // Nothing to learn, or an outcome the belief called impossible:
@@ -160,7 +157,7 @@ pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32, directed: bo
     if b.on.is_some() {
         b.here /= norm;
     }
-    for x in &mut b.elsewhere {
+    for x in elsewhere.iter_mut() {
         *x /= norm;
     }
     let shrunk = m * (1.0 - pd) / norm;
@@ -169,11 +166,12 @@ pub(crate) fn missed(s: &mut State, o: ObjId, tb: TableId, pd: f32, directed: bo
         b.missed |= directed && shrunk < m;
         b.here = shrunk;
     } else {
-        b.elsewhere[tb.0 as usize] = shrunk;
+        elsewhere[tb.0 as usize] = shrunk;
     }
 }
 
 /// The probability that `o` stands on `tb`.
+#[inline]
 pub fn chance_on(s: &State, o: ObjId, tb: TableId) -> f32 {
     let b = s.obj(o);
     if s.holding == Some(o) || b.inside.is_some() || b.delivered {
@@ -182,7 +180,7 @@ pub fn chance_on(s: &State, o: ObjId, tb: TableId) -> f32 {
     if b.on == Some(tb) {
         b.here
     } else {
-        b.elsewhere[tb.0 as usize]
+        s.elsewhere_on(o, tb)
     }
 }
 
@@ -194,7 +192,7 @@ pub fn chance_somewhere(s: &State, o: ObjId) -> f32 {
         return 1.0;
     }
     let here = if b.on.is_some() { b.here } else { 0.0 };
-    here + b.elsewhere.iter().sum::<f32>()
+    here + s.elsewhere(o).iter().sum::<f32>()
 }
 
 /// Whether a perception of `tb` could find a tool not yet believed there.
@@ -220,9 +218,9 @@ mod tests {
     fn the_prior_shares_its_mass_among_source_tables_only() {
         let mut s = state();
         prior(&mut s, &Estimates { prior_on_tables: 0.9, ..Estimates::default() });
-        let b = s.obj(ObjId(0));
-        assert!((b.elsewhere[0] - 0.3).abs() < 1e-6);
-        assert_eq!(b.elsewhere[3], 0.0, "nothing on the target table");
+        let b = s.elsewhere(ObjId(0));
+        assert!((b[0] - 0.3).abs() < 1e-6);
+        assert_eq!(b[3], 0.0, "nothing on the target table");
         assert!((chance_somewhere(&s, ObjId(0)) - 0.9).abs() < 1e-6);
     }
 
@@ -233,12 +231,12 @@ mod tests {
         s.obj_mut(ObjId(0)).on = Some(TableId(0));
         seen(&mut s, ObjId(0), Some(TableId(0)), &e);
         assert!((chance_somewhere(&s, ObjId(0)) - (0.95 + 0.05 * 2.0 / 3.0)).abs() < 1e-6);
-        let before = s.obj(ObjId(0)).elsewhere[1];
+        let before = s.elsewhere(ObjId(0))[1];
         missed(&mut s, ObjId(0), TableId(0), 0.9, true);
         let b = s.obj(ObjId(0));
         // 0.95 * 0.1 / (1 - 0.95 * 0.9)
         assert!((b.here - 0.095 / 0.145).abs() < 1e-5, "{}", b.here);
-        assert!(b.elsewhere[1] > before, "the other tables gain");
+        assert!(s.elsewhere(ObjId(0))[1] > before, "the other tables gain");
         let mut sure = state();
         sure.obj_mut(ObjId(1)).on = Some(TableId(1));
         certain(&mut sure, ObjId(1));
@@ -255,8 +253,8 @@ mod tests {
         for _ in 0..3 {
             missed(&mut s, ObjId(1), TableId(2), 0.85, false);
         }
-        let b = s.obj(ObjId(1));
-        assert!(b.elsewhere[2] < b.elsewhere[0] / 50.0);
+        let b = s.elsewhere(ObjId(1));
+        assert!(b[2] < b[0] / 50.0);
         assert!(chance_somewhere(&s, ObjId(1)) <= 1.0 + 1e-6);
         assert!(discoverable(&s, TableId(0)));
         assert!(!discoverable(&s, TableId(3)), "the target table is no source");

@@ -188,9 +188,9 @@ impl Variant<'_> {
 pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
     let (nt, no) = (d.layout.tables.len(), d.layout.objects.len());
     for (field, got, want, what) in
-        [("n_tables", s.n_tables, nt, "tables"), ("n_objects", s.n_objects, no, "objects")]
+        [("n_tables", s.n_tables(), nt, "tables"), ("n_objects", s.n_objects(), no, "objects")]
     {
-        if usize::from(got) != want {
+        if got != want {
             return Err(Invalid::new(
                 field,
                 format!("{got} {what}, but the domain's layout has {want}"),
@@ -211,43 +211,25 @@ pub(crate) fn state(d: &Mobipick, s: &State) -> Result<(), Invalid> {
     if let Some(o) = s.holding {
         variant(d, "holding", &[A::Obj(o)])?;
     }
-    for (i, b) in s.objects.iter().enumerate() {
-        let at = || format!("objects[{i}]");
-        if i >= no {
-            if *b != Belief::unknown(ObjectClass::Tool) {
-                return Err(Invalid::new(
-                    at(),
-                    format!(
-                        "unused (the layout has {no} objects): must be a tool with nothing known"
-                    ),
-                ));
-            }
-            continue;
-        }
-        belief(d, s, ObjId(i as u8), b).map_err(|e| e.within(&at()))?;
+    for o in s.object_ids() {
+        belief(d, s, o, s.obj(o)).map_err(|e| e.within(&format!("objects[{}]", o.0)))?;
     }
-    let tables = if nt >= 8 { u8::MAX } else { (1u8 << nt) - 1 };
-    for (field, bits) in [("not_visited", s.not_visited), ("left", s.left), ("scanned", s.scanned)]
-    {
-        if bits & !tables != 0 {
+    for (field, set) in [("not_visited", s.not_visited), ("left", s.left), ("scanned", s.scanned)] {
+        if let Some(tb) = set.iter().find(|tb| usize::from(tb.0) >= nt) {
             return Err(Invalid::new(
                 field,
-                format!(
-                    "bit {} is set, but the layout has {nt} tables",
-                    (bits & !tables).trailing_zeros()
-                ),
+                format!("holds table {}, but the layout has {nt} tables", tb.0),
             ));
         }
     }
     looked(d, s)?;
     for (tb, set) in s.collected.iter().enumerate() {
         for o in set.iter() {
-            let b = &s.objects[usize::from(o.0)];
             let problem = if tb >= nt {
                 format!("holds object {}, but there is no table {tb}", o.0)
-            } else if usize::from(o.0) >= no {
+            } else if !s.is_object(o) {
                 format!("holds object {}, but the layout has {no} objects", o.0)
-            } else if !b.delivered || b.origin != Some(TableId(tb as u8)) {
+            } else if !s.obj(o).delivered || s.obj(o).origin != Some(TableId(tb as u8)) {
                 format!("holds object {}, which was not delivered from this table", o.0)
             } else {
                 continue;
@@ -296,16 +278,17 @@ fn looked(d: &Mobipick, s: &State) -> Result<(), Invalid> {
 /// One object's belief, in state `s`.
 /// The learning belief's probabilities: each in 0..=1, none on tables the
 /// layout lacks, their sum at most 1 (rounding allowed).
-fn mass(s: &State, b: &Belief) -> Result<(), Invalid> {
+fn mass(b: &Belief, elsewhere: &[f32]) -> Result<(), Invalid> {
     let bad = |x: f32| !(0.0..=1.0).contains(&x);
     if bad(b.here) {
         return Err(Invalid::new("here", format!("{} is not a probability", b.here)));
     }
-    for (t, &x) in b.elsewhere.iter().enumerate() {
-        if bad(x) || (t >= usize::from(s.n_tables) && x != 0.0) {
-            let why =
-                if bad(x) { "is not a probability" } else { "is on a table the layout lacks" };
-            return Err(Invalid::new(format!("elsewhere[{t}]"), format!("{x} {why}")));
+    for (t, &x) in elsewhere.iter().enumerate() {
+        if bad(x) {
+            return Err(Invalid::new(
+                format!("elsewhere[{t}]"),
+                format!("{x} is not a probability"),
+            ));
         }
     }
     if b.seen_from >= 1 << 4 {
@@ -314,7 +297,7 @@ fn mass(s: &State, b: &Belief) -> Result<(), Invalid> {
             format!("{:#b} has bits beyond the four sides of a table", b.seen_from),
         ));
     }
-    let total = if b.on.is_some() { b.here } else { 0.0 } + b.elsewhere.iter().sum::<f32>();
+    let total = if b.on.is_some() { b.here } else { 0.0 } + elsewhere.iter().sum::<f32>();
     if total > 1.0 + 1e-3 {
         return Err(Invalid::new("elsewhere", format!("the probabilities sum to {total}, over 1")));
     }
@@ -335,7 +318,7 @@ fn belief(d: &Mobipick, s: &State, o: ObjId, b: &Belief) -> Result<(), Invalid> 
     if let Some(p) = &b.pose {
         check_pose(p).map_err(|e| e.within("pose"))?;
     }
-    mass(s, b)?;
+    mass(b, s.elsewhere(o))?;
     if b.fine && b.pose.is_none() {
         return Err(Invalid::new("fine", "a fine estimate of a pose that is not known"));
     }

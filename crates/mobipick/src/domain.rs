@@ -5,7 +5,7 @@ use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::sight::Sight;
 use crate::state::{Pose, State};
-use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId};
+use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId, TableSet};
 use crate::view::Viewer;
 use opmodel::{Decay, Domain, Invalid, Label, Method, MethodId, Rng, Sampled, Seconds, Utility};
 use serde::{Deserialize, Serialize};
@@ -332,7 +332,7 @@ impl Mobipick {
             }
             // Seen on a table the robot had left: that table changed.
             if let Some(tb) = on {
-                state.left &= !(1 << tb.0);
+                state.left.remove(tb);
             }
         }
     }
@@ -529,13 +529,14 @@ impl Mobipick {
             let b = s.obj(o);
             let kept = b.delivered || held == Some(o) || b.inside.is_some();
             if !kept {
-                s.objects[o.0 as usize] = fresh.objects[o.0 as usize];
+                *s.obj_mut(o) = *fresh.obj(o);
+                s.elsewhere_mut(o).copy_from_slice(fresh.elsewhere(o));
             }
         }
         s.not_visited = fresh.not_visited;
-        s.left = 0;
+        s.left = TableSet::default();
         s.looked = fresh.looked;
-        s.scanned = 0;
+        s.scanned = TableSet::default();
         s.stale = true;
     }
 
@@ -630,8 +631,8 @@ impl Domain for Mobipick {
                 if rng.chance(e.nav_success) {
                     s.base = goal;
                     s.at = Some(to);
-                    for o in 0..s.n_objects {
-                        s.objects[o as usize].fine = false;
+                    for b in &mut s.objects {
+                        b.fine = false;
                     }
                     Sampled::success(t)
                 } else {
@@ -778,15 +779,15 @@ impl Domain for Mobipick {
         match *obs {
             Observation::Base(pose, at) => {
                 if pose.distance(&s.base) > 1e-9 {
-                    for o in 0..s.n_objects {
-                        s.objects[o as usize].fine = false;
+                    for b in &mut s.objects {
+                        b.fine = false;
                     }
                 }
                 s.base = pose;
                 s.at = at;
             }
             Observation::Object(o, pose, fine) => {
-                if (o.0) < s.n_objects {
+                if s.is_object(o) {
                     self.place_belief(s, o, pose, fine);
                 }
             }
@@ -797,32 +798,32 @@ impl Domain for Mobipick {
             | Observation::Glimpsed(..)
                 if !self.learns() => {}
             Observation::Glimpsed(o, pose) => {
-                if o.0 >= s.n_objects || s.holding == Some(o) || s.obj(o).inside.is_some() {
+                if !s.is_object(o) || s.holding == Some(o) || s.obj(o).inside.is_some() {
                     return;
                 }
                 self.glimpsed(s, o, pose);
             }
             Observation::NotDetected(o, pan, lift) => {
-                if let Some(tb) = (o.0 < s.n_objects).then(|| s.obj(o).on).flatten() {
+                if let Some(tb) = s.is_object(o).then(|| s.obj(o).on).flatten() {
                     let pd = self.read_detect(s, o, pan, lift);
                     belief::missed(s, o, tb, pd, true);
                 }
             }
             Observation::TablePerceived(tb, pan, lift, found) => {
-                if tb.0 < s.n_tables {
+                if s.is_table(tb) {
                     self.not_seen(s, tb, (pan, lift), found);
                 }
             }
             Observation::ReadEnded(o, tb, pan, lift, glimpsed) => {
                 // The read's own object learnt from its `NotDetected`.
-                if tb.0 < s.n_tables && o.0 < s.n_objects {
+                if s.is_table(tb) && s.is_object(o) {
                     let mut found = glimpsed;
                     found.insert(o);
                     self.not_seen(s, tb, (pan, lift), found);
                 }
             }
             Observation::Inside(o, bx) => {
-                if (o.0) < s.n_objects && bx.0 < s.n_objects {
+                if s.is_object(o) && s.is_object(bx) {
                     let b = s.obj_mut(o);
                     b.inside = Some(bx);
                     b.on = None;
@@ -832,12 +833,12 @@ impl Domain for Mobipick {
                 }
             }
             Observation::Placed(o, tb) => {
-                if (o.0) < s.n_objects && (tb.0) < s.n_tables {
+                if s.is_object(o) && s.is_table(tb) {
                     self.placed(s, o, tb);
                 }
             }
             Observation::Holding(h) => {
-                if h.is_some_and(|o| o.0 >= s.n_objects) {
+                if h.is_some_and(|o| !s.is_object(o)) {
                     return;
                 }
                 s.holding = h;

@@ -47,7 +47,7 @@ pub mod ranges {
 }
 pub use state::{Belief, Pose, State};
 pub use types::{
-    ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Side, Surface, TableId, MAX_OBJECTS,
-    MAX_TABLES,
+    ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Side, Surface, TableId, TableSet,
+    MAX_OBJECTS, MAX_TABLES,
 };
 pub use view::Viewer;

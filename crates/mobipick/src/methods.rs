@@ -8,7 +8,7 @@ use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
 use crate::sight::Sight;
 use crate::state::State;
-use crate::types::{ArmPose, ObjId, Place, Robot, Surface, TableId};
+use crate::types::{ArmPose, ObjId, Place, Robot, Surface, TableId, TableSet};
 use opmodel::{Context, Fail, Method, Outcome};
 
 pub(super) type Cx<'a> = dyn Context<Mobipick> + 'a;
@@ -52,9 +52,9 @@ pub(super) fn drive(cx: &mut Cx<'_>, r: Robot, to: Place) -> Outcome {
     cx.task(Task::Drive(r, to))
 }
 
-/// The unvisited source tables with something known to collect, as a bit set.
-fn tables_left(s: &State) -> u8 {
-    s.tables_left().fold(0, |acc, tb| acc | (1 << tb.0))
+/// The unvisited source tables with something known to collect.
+fn tables_left(s: &State) -> TableSet {
+    s.tables_left().collect()
 }
 
 fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
@@ -62,7 +62,7 @@ fn collect_all_objs(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     cx.task(Task::Explore(r))?;
     loop {
         let left = tables_left(cx.state());
-        if cx.time() > cx.domain().limit || left == 0 {
+        if cx.time() > cx.domain().limit || left.is_empty() {
             break;
         }
         // A failure that visited some table still made progress: go on with
@@ -90,7 +90,7 @@ pub(super) fn explore(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 /// the base could not reach it (an unreachable table is skipped, not
 /// fatal).
 pub(super) fn scan(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
-    cx.state_mut().scanned |= 1 << tb.0;
+    cx.state_mut().scanned.insert(tb);
     if drive(cx, r, Place::Scan(tb)).is_err() {
         return Ok(());
     }

@@ -1,13 +1,15 @@
 //! The domain's vocabulary: robots, tables, objects, places, arm postures,
-//! and the small fixed-size sets the state is built from.
+//! and the fixed-size id sets the state is built from.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Most tables a scenario may have.
-pub const MAX_TABLES: usize = 8;
-/// Most objects a scenario may have.
-pub const MAX_OBJECTS: usize = 16;
+/// Most tables a scenario may have: a table id is one byte, so a table set
+/// is 32 bytes and a state copy stays a few plain copies.
+pub const MAX_TABLES: usize = 256;
+/// Most objects (the box included) a scenario may have: an object id is
+/// one byte.
+pub const MAX_OBJECTS: usize = 256;
 
 /// A robot (the paper's `r`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -127,49 +129,193 @@ pub enum Surface {
     Box(ObjId),
 }
 
-/// A set of objects, as a bit set (no allocation in state copies).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct ObjSet(pub u16);
+/// The words of an id set: one bit per possible one-byte id.
+const WORDS: usize = 4;
 
-impl ObjSet {
-    /// Whether `o` is in the set.
-    pub fn has(self, o: ObjId) -> bool {
-        self.0 & (1 << o.0) != 0
+/// A set of one-byte ids as a fixed bit set (no allocation in state copies).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+struct Bits([u64; WORDS]);
+
+impl Bits {
+    fn has(&self, i: u8) -> bool {
+        self.0[usize::from(i) / 64] & (1 << (i % 64)) != 0
     }
 
-    /// The set with `o` added.
-    pub fn insert(&mut self, o: ObjId) {
-        self.0 |= 1 << o.0;
+    fn insert(&mut self, i: u8) {
+        self.0[usize::from(i) / 64] |= 1 << (i % 64);
     }
 
-    /// The set with `o` removed.
-    pub fn remove(&mut self, o: ObjId) {
-        self.0 &= !(1 << o.0);
+    fn remove(&mut self, i: u8) {
+        self.0[usize::from(i) / 64] &= !(1 << (i % 64));
     }
 
-    /// How many objects.
-    pub fn len(self) -> u32 {
-        self.0.count_ones()
+    fn len(&self) -> u32 {
+        self.0.iter().map(|w| w.count_ones()).sum()
     }
 
-    /// Whether it is empty.
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
+    fn is_empty(&self) -> bool {
+        self.0.iter().all(|&w| w == 0)
     }
 
-    /// The members, in id order.
-    pub fn iter(self) -> impl Iterator<Item = ObjId> {
-        (0..MAX_OBJECTS as u8).filter(move |&i| self.0 & (1 << i) != 0).map(ObjId)
+    /// The members in increasing order, one step per member.
+    fn iter(self) -> impl Iterator<Item = u8> {
+        self.0.into_iter().enumerate().flat_map(|(k, mut w)| {
+            std::iter::from_fn(move || {
+                (w != 0).then(|| {
+                    let b = w.trailing_zeros();
+                    w &= w - 1;
+                    (k * 64) as u8 + b as u8
+                })
+            })
+        })
+    }
+
+    /// The ids below `n`.
+    fn below(n: usize) -> Bits {
+        let mut b = Bits::default();
+        for (k, w) in b.0.iter_mut().enumerate() {
+            let bits = n.saturating_sub(k * 64).min(64);
+            *w = if bits == 64 { u64::MAX } else { (1u64 << bits) - 1 };
+        }
+        b
     }
 }
 
-impl FromIterator<ObjId> for ObjSet {
-    fn from_iter<I: IntoIterator<Item = ObjId>>(iter: I) -> Self {
-        let mut set = ObjSet::default();
-        for o in iter {
-            set.insert(o);
+impl Serialize for Bits {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
+    }
+}
+
+/// Reads a set as its ids in a list, or (as files before the list form
+/// wrote them) a bit set in one integer, bit `i` for id `i`.
+struct BitsVisitor;
+
+impl<'de> serde::de::Visitor<'de> for BitsVisitor {
+    type Value = Bits;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a list of ids from 0 to 255 (or a bit set integer)")
+    }
+
+    fn visit_u64<E: serde::de::Error>(self, mask: u64) -> Result<Bits, E> {
+        Ok(Bits([mask, 0, 0, 0]))
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Bits, A::Error> {
+        let mut b = Bits::default();
+        while let Some(i) = seq.next_element::<u8>()? {
+            b.insert(i);
         }
-        set
+        Ok(b)
+    }
+}
+
+impl<'de> Deserialize<'de> for Bits {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(BitsVisitor)
+    }
+}
+
+/// A set of ids of one kind, over [`Bits`].
+macro_rules! id_set {
+    ($(#[$doc:meta])* $set:ident of $id:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+        #[serde(transparent)]
+        pub struct $set(Bits);
+
+        impl $set {
+            /// Whether `x` is in the set.
+            pub fn has(self, x: $id) -> bool {
+                self.0.has(x.0)
+            }
+
+            /// Add `x`.
+            pub fn insert(&mut self, x: $id) {
+                self.0.insert(x.0);
+            }
+
+            /// Remove `x`.
+            pub fn remove(&mut self, x: $id) {
+                self.0.remove(x.0);
+            }
+
+            /// How many members.
+            pub fn len(self) -> u32 {
+                self.0.len()
+            }
+
+            /// Whether it is empty.
+            pub fn is_empty(self) -> bool {
+                self.0.is_empty()
+            }
+
+            /// The members, in id order.
+            pub fn iter(self) -> impl Iterator<Item = $id> {
+                self.0.iter().map($id)
+            }
+
+            /// The ids below `n` (every one of `n` things).
+            pub fn below(n: usize) -> $set {
+                $set(Bits::below(n))
+            }
+        }
+
+        impl FromIterator<$id> for $set {
+            fn from_iter<I: IntoIterator<Item = $id>>(iter: I) -> Self {
+                let mut set = $set::default();
+                for x in iter {
+                    set.insert(x);
+                }
+                set
+            }
+        }
+    };
+}
+
+id_set!(
+    /// A set of objects (written as a list of object ids).
+    ObjSet of ObjId
+);
+id_set!(
+    /// A set of tables (written as a list of table ids).
+    TableSet of TableId
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sets_hold_every_one_byte_id() {
+        let ids = [0u8, 1, 63, 64, 127, 128, 200, 255];
+        let s: ObjSet = ids.iter().map(|&i| ObjId(i)).collect();
+        assert_eq!(s.len(), ids.len() as u32);
+        assert_eq!(s.iter().map(|o| o.0).collect::<Vec<_>>(), ids);
+        let mut t = s;
+        t.remove(ObjId(64));
+        assert!(!t.has(ObjId(64)) && t.has(ObjId(63)) && t.has(ObjId(255)));
+        assert!(ObjSet::default().is_empty());
+    }
+
+    #[test]
+    fn below_counts_across_words() {
+        for n in [0, 1, 63, 64, 65, 128, 200, 256] {
+            let s = TableSet::below(n);
+            assert_eq!(s.len() as usize, n, "{n}");
+            assert_eq!(s.iter().last().map(|t| t.0 as usize + 1).unwrap_or(0), n, "{n}");
+        }
+    }
+
+    #[test]
+    fn sets_read_lists_and_old_bit_sets_and_write_lists() {
+        let s: ObjSet = serde_json::from_str("[0, 2, 70]").expect("a list of ids");
+        assert_eq!(serde_json::to_string(&s).expect("serialises"), "[0,2,70]");
+        let old: ObjSet = serde_json::from_str("5").expect("an old bit set");
+        assert_eq!(old.iter().map(|o| o.0).collect::<Vec<_>>(), [0, 2]);
+        serde_json::from_str::<ObjSet>("[256]").expect_err("an id past one byte");
+        let e = serde_json::from_str::<ObjSet>("-1").expect_err("not a set");
+        assert!(e.to_string().contains("list of ids"), "{e}");
     }
 }

@@ -222,6 +222,14 @@ fn numbers_that_cannot_be_meant_are_rejected_naming_their_field() {
     expect_rejected(&d, cases);
 }
 
+/// Whether the array at `path` is a set of ids (a state's table sets, or
+/// the objects collected from one table).
+fn is_set(path: &str) -> bool {
+    let (parent, last) = split(path);
+    [".not_visited", ".left", ".scanned"].iter().any(|s| path.ends_with(s))
+        || (last.starts_with('[') && parent.ends_with(".collected"))
+}
+
 #[test]
 fn fields_deleted_duplicated_or_renamed_are_rejected() {
     let d = domain();
@@ -246,8 +254,9 @@ fn fields_deleted_duplicated_or_renamed_are_rejected() {
             obj.insert("Bogus".into(), value);
             let text = serde_json::to_string(&renamed).expect("JSON");
             cases.push((format!("{path} renamed"), parent.to_string(), text));
-        } else if !parent.ends_with("record.entries") {
-            // Fixed-length arrays and variant arguments lose an element.
+        } else if !parent.ends_with("record.entries") && !is_set(parent) {
+            // Fixed-length arrays and variant arguments lose an element (a
+            // set of ids less one is another set, as valid).
             let mut cut = v.clone();
             let i: usize = last[1..last.len() - 1].parse().expect("index");
             at_mut(&mut cut, parent).as_array_mut().expect("an array").remove(i);

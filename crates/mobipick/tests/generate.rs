@@ -125,11 +125,11 @@ fn a_thousand_default_scenarios_are_valid_and_read_back_unchanged() {
 
 #[test]
 fn the_largest_settings_fill_the_lab_and_stay_valid() {
-    let s = GeneratorSettings::max_sizes();
+    let s = GeneratorSettings::crowded();
     let all = round_trips(&s, "max", 0..200);
     for g in &all {
-        assert_eq!(g.scenario.layout.tables.len(), mobipick::MAX_TABLES);
-        assert_eq!(g.scenario.layout.objects.len(), mobipick::MAX_OBJECTS);
+        assert_eq!(g.scenario.layout.tables.len(), 8);
+        assert_eq!(g.scenario.layout.objects.len(), 16);
         // Tools past the known names are numbered and carry their size.
         assert!(g.file.objects.iter().any(|o| o.name.ends_with("_2") && o.size.is_some()));
     }
@@ -188,7 +188,7 @@ fn the_estimate_gap_sets_how_far_the_estimates_are_from_the_truth() {
 fn the_same_seed_gives_the_same_text() {
     let settings = [
         GeneratorSettings::default(),
-        GeneratorSettings::max_sizes(),
+        GeneratorSettings::crowded(),
         GeneratorSettings { estimate_gap: 1.0, ..GeneratorSettings::default() },
     ];
     for s in &settings {
@@ -214,9 +214,11 @@ fn settings_that_could_draw_an_invalid_scenario_are_refused() {
     let cases = [
         (GeneratorSettings { tables: Interval { min: 1, max: 3 }, ..d() }, "tables"),
         (GeneratorSettings { tables: Interval { min: 4, max: 3 }, ..d() }, "tables"),
-        (GeneratorSettings { tables: Interval { min: 2, max: 9 }, ..d() }, "tables"),
+        (GeneratorSettings { tables: Interval { min: 2, max: 257 }, ..d() }, "tables"),
+        (GeneratorSettings { tables: Interval { min: 2, max: 9 }, ..d() }, "lab_size"),
         (GeneratorSettings { tools: Interval { min: 0, max: 3 }, ..d() }, "tools"),
         (GeneratorSettings { tools: Interval { min: 1, max: 15 }, ..d() }, "tools"),
+        (GeneratorSettings { tools: Interval { min: 1, max: 256 }, ..d() }, "tools"),
         (GeneratorSettings { reward: Interval { min: -1.0, max: 3.0 }, ..d() }, "reward"),
         (GeneratorSettings { grasp: Interval { min: 0.5, max: 1.5 }, ..d() }, "grasp"),
         (GeneratorSettings { grasp: Interval { min: f64::NAN, max: 0.9 }, ..d() }, "grasp"),
@@ -262,4 +264,28 @@ fn settings_read_from_json_with_defaults_for_what_is_left_out() {
     assert_eq!(s.faults, FaultRates::default());
     assert_eq!(made(&s, 7).scenario.layout.tables.len(), 3);
     assert!(serde_json::from_str::<GeneratorSettings>(r#"{"tabels": 3}"#).is_err());
+}
+
+#[test]
+fn sized_labs_hold_exactly_the_tools_and_tables_asked_for() {
+    for (tools, tables) in [(4, 3), (64, 3), (64, 32), (100, 40), (1, 2), (255, 64)] {
+        let s = GeneratorSettings::sized(tools, tables).expect("a size that fits");
+        for g in round_trips(&s, "sized", 0..3) {
+            let lay = &g.scenario.layout;
+            assert_eq!(lay.tables.len(), tables, "{tools} tools on {tables} tables");
+            let n_tools = lay.objects.iter().filter(|o| o.class == ObjectClass::Tool).count();
+            assert_eq!(n_tools, tools, "{tools} tools on {tables} tables");
+            assert_eq!(lay.objects.len(), tools + 1, "and the box");
+        }
+    }
+    for (tools, tables, field) in
+        [(256, 8, "tools"), (0, 8, "tools"), (8, 257, "tables"), (8, 1, "tables")]
+    {
+        match GeneratorSettings::sized(tools, tables) {
+            Err(GenerateError::Settings { field: f, .. }) => {
+                assert_eq!(f, field, "{tools}/{tables}")
+            }
+            other => panic!("{tools} tools on {tables} tables: expected a refusal, got {other:?}"),
+        }
+    }
 }

@@ -64,9 +64,9 @@ fn the_prior_and_a_sighting_say_where_an_object_may_be() {
     // Not seen yet: the prior shared among the three source tables.
     let share = e.prior_on_tables as f32 / 3.0;
     for tb in [T1, T2, T3] {
-        assert!(close(s.obj(DRILL).elsewhere[tb.0 as usize], share));
+        assert!(close(s.elsewhere(DRILL)[tb.0 as usize], share));
     }
-    assert_eq!(s.obj(DRILL).elsewhere[GOAL.0 as usize], 0.0, "nothing on the target");
+    assert_eq!(s.elsewhere(DRILL)[GOAL.0 as usize], 0.0, "nothing on the target");
     // Seen on table_2: there with `stays`, the rest on the other source
     // tables and "taken away", in equal shares.
     let s = seen_from(&sc, &d, Place::Start);
@@ -74,8 +74,9 @@ fn the_prior_and_a_sighting_say_where_an_object_may_be() {
     assert_eq!(b.on, Some(T2));
     assert!(close(b.here, e.stays as f32));
     let rest = (1.0 - e.stays as f32) / 3.0;
-    assert!(close(b.elsewhere[T1.0 as usize], rest) && close(b.elsewhere[T3.0 as usize], rest));
-    assert_eq!(b.elsewhere[T2.0 as usize], 0.0);
+    let far = s.elsewhere(DRILL);
+    assert!(close(far[T1.0 as usize], rest) && close(far[T3.0 as usize], rest));
+    assert_eq!(far[T2.0 as usize], 0.0);
 }
 
 #[test]
@@ -92,7 +93,7 @@ fn a_failed_read_lowers_the_belief_alike_for_actor_and_planner() {
     let want = q * (1.0 - pd) / (1.0 - q * pd);
     assert!(close(actor.obj(DRILL).here, want), "{} != {want}", actor.obj(DRILL).here);
     assert!(actor.obj(DRILL).missed);
-    assert!(actor.obj(DRILL).elsewhere[T1.0 as usize] > s.obj(DRILL).elsewhere[T1.0 as usize]);
+    assert!(actor.elsewhere(DRILL)[T1.0 as usize] > s.elsewhere(DRILL)[T1.0 as usize]);
     // The planner: success at here x read_detect, and a sampled miss leaves
     // the same belief as the reported one.
     let mut rng = Rng::seed(5);
@@ -152,11 +153,11 @@ fn a_table_perception_learns_from_what_it_did_not_report() {
     // Not located: in each cell alike, detectable from the front with
     // `side_visible`, then found with `table_detect` where the look covers.
     let pd = (e.table_detect * e.side_visible) as f32 * cover as f32 / 8.0;
-    let before = s.obj(RELAY).elsewhere;
+    let before = s.elsewhere(RELAY).to_vec();
     let m = before[T3.0 as usize];
     let mut after = s.clone();
     d.observe(&mut after, &Observation::TablePerceived(T3, view.0, view.1, ObjSet::default()));
-    let b = after.obj(RELAY).elsewhere;
+    let b = after.elsewhere(RELAY).to_vec();
     assert!(close(b[T3.0 as usize], m * (1.0 - pd) / (1.0 - m * pd)), "table_3: {b:?}");
     assert!(b[T1.0 as usize] > before[T1.0 as usize], "the others gain");
     // The planner finds an unseen object at the belief's chance times that
@@ -174,7 +175,7 @@ fn a_table_perception_learns_from_what_it_did_not_report() {
             assert!(d.layout.table(T3).contains(pose.x, pose.y, 0.0));
         } else {
             // The same update as the actor's from the same miss.
-            assert_eq!(t.obj(RELAY).elsewhere, b);
+            assert_eq!(t.elsewhere(RELAY).to_vec(), b);
             assert_eq!(t.looked, after.looked, "the look is counted alike");
         }
     }
@@ -203,15 +204,14 @@ fn a_miss_from_one_side_leaves_hope_for_the_others() {
     };
     let mut front = d.initial_state();
     perceive(&mut front, Place::Base(T3));
-    let m = front.obj(RELAY).elsewhere[T3.0 as usize];
+    let m = front.elsewhere(RELAY)[T3.0 as usize];
     // A second look from the front learns less than the first: what the
     // front did not show, it will likely not show again.
     let mut again = front.clone();
     perceive(&mut again, Place::Base(T3));
     let mut aside = front.clone();
     perceive(&mut aside, Place::Side(T3, mobipick::Side::Left));
-    let (a, b) =
-        (again.obj(RELAY).elsewhere[T3.0 as usize], aside.obj(RELAY).elsewhere[T3.0 as usize]);
+    let (a, b) = (again.elsewhere(RELAY)[T3.0 as usize], aside.elsewhere(RELAY)[T3.0 as usize]);
     assert!(b < a && a < m, "a look from the left says more: {m} -> front {a}, left {b}");
     // Reads follow the side too: an object seen only from the left is
     // expected less surely from the front.
@@ -272,11 +272,11 @@ fn a_glimpse_moves_what_was_believed_elsewhere_and_reopens_a_left_table() {
     let sc = scenario();
     let d = sc.domain();
     let mut s = seen_from(&sc, &d, Place::Base(T1));
-    s.left |= 1 << T1.0;
+    s.left.insert(T1);
     let on_t1 = d.layout.table(T1).local(0.1, 0.1, 0.0);
     d.observe(&mut s, &Observation::Glimpsed(RELAY, on_t1));
     assert_eq!(s.obj(RELAY).on, Some(T1));
-    assert_eq!(s.left & (1 << T1.0), 0, "table_1 changed: it is open again");
+    assert!(!s.left.has(T1), "table_1 changed: it is open again");
     // Glimpsed where it was believed: the estimate stays, the doubt goes.
     let mut t = seen_from(&sc, &d, Place::Base(T2));
     let pose = t.obj(DRILL).pose;
@@ -335,7 +335,7 @@ fn a_left_table_with_only_hunches_is_visited_again_only_on_evidence() {
     // The multimeter was looked for in vain and the robot left table_1.
     let (pan, lift) = seeing_view(&d, &s, MULTIMETER);
     d.observe(&mut s, &Observation::NotDetected(MULTIMETER, pan, lift));
-    s.left |= 1 << T1.0;
+    s.left.insert(T1);
     assert!(!tables(&s).contains(&Params::Table(T1)), "left, and nothing new seen there");
     assert!(tables(&s).contains(&Params::Table(T2)), "fresh tools wait on table_2");
     assert!(tables(&s).contains(&Params::Table(T3)), "table_3 may hold what was not seen");
@@ -352,7 +352,7 @@ fn a_left_table_calls_the_robot_back_for_a_tool_more_likely_there_than_not() {
         offered(&d, Task::CollectObjsFromTable(R), s).into_iter().map(|(_, p)| p).collect()
     };
     let mut s = seen_from(&sc, &d, Place::Base(T2));
-    s.left |= 1 << T2.0;
+    s.left.insert(T2);
     // In doubt (below what a sighting gives) but more likely there than not,
     // and never looked for in vain: the robot may come back, and may not stop.
     s.obj_mut(RELAY).here = 0.8;
@@ -424,10 +424,10 @@ fn bad_probabilities_in_a_state_are_refused_naming_the_field() {
     let s = seen_from(&sc, &d, Place::Start);
     let cases: [(&str, Breaks); 5] = [
         ("objects[1].here", |s| s.obj_mut(DRILL).here = 1.5),
-        ("objects[1].elsewhere[0]", |s| s.obj_mut(DRILL).elsewhere[0] = -0.1),
-        ("objects[1].elsewhere", |s| s.obj_mut(DRILL).elsewhere[0] = 0.5),
-        ("left", |s| s.left = 1 << 6),
-        ("scanned", |s| s.scanned = 1 << 6),
+        ("objects[1].elsewhere[0]", |s| s.elsewhere_mut(DRILL)[0] = -0.1),
+        ("objects[1].elsewhere", |s| s.elsewhere_mut(DRILL)[0] = 0.5),
+        ("left", |s| s.left.insert(TableId(6))),
+        ("scanned", |s| s.scanned.insert(TableId(6))),
     ];
     for (field, break_it) in cases {
         let mut t = s.clone();

@@ -285,8 +285,8 @@ fn the_minimal_scenario_is_valid() {
     // The domain and its state build from it.
     let d = sc.domain();
     let s = d.initial_state();
-    assert_eq!(s.n_objects, 2);
-    assert_eq!(s.n_tables, 2);
+    assert_eq!(s.n_objects(), 2);
+    assert_eq!(s.n_tables(), 2);
 }
 
 #[test]
@@ -302,7 +302,7 @@ fn every_shipped_scenario_parses() {
         assert!(!sc.trial.is_empty());
         let d = sc.domain();
         let s = d.initial_state();
-        assert_eq!(s.n_objects as usize, sc.layout.objects.len());
+        assert_eq!(s.n_objects(), sc.layout.objects.len());
         assert_eq!(sc.objects.len(), sc.layout.objects.len());
         let _ = sc.utility();
         n += 1;
@@ -657,7 +657,7 @@ fn table_and_object_counts() {
     // Exactly MAX_TABLES tables and MAX_OBJECTS objects are fine.
     let mut full = v.to_string();
     for i in 2..MAX_TABLES {
-        full = before_objects(&full, &table_block(&format!("extra_{i}"), 10.0 * i as f64));
+        full = before_objects(&full, &table_block(&format!("extra_{i}"), 3.0 * i as f64));
     }
     for i in 2..MAX_OBJECTS {
         full = before_faults(&full, &object_block(&format!("thing_{i}"), "source"));
@@ -668,7 +668,7 @@ fn table_and_object_counts() {
     let s = sc.domain().initial_state();
     assert!(s.table_ids().all(|tb| s.is_unvisited(tb)));
 
-    let too_many_tables = before_objects(&full, &table_block("one_too_many", 99.0));
+    let too_many_tables = before_objects(&full, &table_block("one_too_many", 900.0));
     let too_many_objects = before_faults(&full, &object_block("one_too_many", "source"));
     let no_tables = {
         let t = remove_block(&remove_block(v, "[[tables]]", 1), "[[tables]]", 0);
@@ -679,8 +679,8 @@ fn table_and_object_counts() {
         replace_line(&t, "seed = 7", "seed = 7\nobjects = []")
     };
     for (name, text, field, frag) in [
-        ("too many tables", too_many_tables, "tables", "between 1 and 8"),
-        ("too many objects", too_many_objects, "objects", "between 1 and 16"),
+        ("too many tables", too_many_tables, "tables", "between 1 and 256"),
+        ("too many objects", too_many_objects, "objects", "between 1 and 256"),
         ("no tables", no_tables, "tables", "got 0"),
         ("no objects", empty_objects, "objects", "got 0"),
     ] {

@@ -210,17 +210,21 @@ fn offered_again(run: &TrialRun) -> usize {
     for d in &run.report.decisions {
         let (Task::CollectObjsFromTable(_), Some(input)) = (&d.task, &d.input) else { continue };
         for c in &d.candidates {
-            let Some(tb) =
-                (0..input.state.n_tables).find(|&t| c.instance.contains(&format!("TableId({t}))")))
-            else {
+            let named = |t: &mobipick::TableId| c.instance.contains(&format!("TableId({}))", t.0));
+            let Some(tb) = input.state.table_ids().find(named) else {
                 continue;
             };
-            let left = input.state.left & (1 << tb) != 0;
-            let likely = input.state.collectable(mobipick::TableId(tb)).any(|o| {
+            let left = input.state.left.has(tb);
+            let likely = input.state.collectable(tb).any(|o| {
                 let b = input.state.obj(o);
                 !b.missed && b.here >= 0.5
             });
-            assert!(!left || likely, "{}: table {tb} offered after the robot left it", c.instance);
+            assert!(
+                !left || likely,
+                "{}: table {} offered after the robot left it",
+                c.instance,
+                tb.0
+            );
             back += usize::from(left);
         }
     }

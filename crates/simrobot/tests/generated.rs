@@ -55,10 +55,9 @@ fn fifty_generated_scenarios_run_with_the_planner() {
 }
 
 #[test]
-fn the_largest_and_most_deceiving_settings_run_too() {
-    let wide =
-        GeneratorSettings { estimate_gap: MAX_ESTIMATE_GAP, ..GeneratorSettings::max_sizes() };
-    runs(&GeneratorSettings::max_sizes(), 0..100, &first());
+fn crowded_and_most_deceiving_settings_run_too() {
+    let wide = GeneratorSettings { estimate_gap: MAX_ESTIMATE_GAP, ..GeneratorSettings::crowded() };
+    runs(&GeneratorSettings::crowded(), 0..100, &first());
     runs(&wide, 100..200, &first());
     runs(&wide, 200..210, &planner());
 }

@@ -136,18 +136,70 @@ pub const MAX_LAB_SIZE: f64 = 200.0;
 pub const MIN_LIMIT: f64 = 60.0;
 
 impl GeneratorSettings {
-    /// The largest sensible settings: [`MAX_TABLES`] tables, as many tools
-    /// as fit beside the box, faults and events often.
-    pub fn max_sizes() -> GeneratorSettings {
+    /// A crowded lab of the paper's kind: 8 tables, 15 tools beside the box,
+    /// faults and events often.
+    pub fn crowded() -> GeneratorSettings {
         GeneratorSettings {
-            tables: between(MAX_TABLES, MAX_TABLES),
-            tools: between(MAX_OBJECTS - 1, MAX_OBJECTS - 1),
+            tables: between(8, 8),
+            tools: between(15, 15),
             box_chance: 1.0,
             side_chance: 0.5,
             faults: FaultRates { navigation: 0.3, perception: 0.2, grasp: 0.2, e_stop: 0.3 },
             event_rate: 0.3,
             ..GeneratorSettings::default()
         }
+    }
+
+    /// Exactly `tools` tools and a box on `tables` tables (the target
+    /// included), the rest the defaults: the lab grows to give every table
+    /// a cell, the tables' tops to hold every object on the sources, and
+    /// the time limit with the work (a tenth of the default limit more per
+    /// tool past six, a fifth per table past five: exploring scans every
+    /// source table).
+    pub fn sized(tools: usize, tables: usize) -> Result<GeneratorSettings, GenerateError> {
+        let mut s = GeneratorSettings {
+            tables: between(tables, tables),
+            tools: between(tools, tools),
+            box_chance: 1.0,
+            ..GeneratorSettings::default()
+        };
+        let count = |field: &'static str, n: usize, lo: usize, hi: usize, what: &str| {
+            if (lo..=hi).contains(&n) {
+                return Ok(());
+            }
+            let message = format!("{n} {field}: {lo} to {hi} {what}");
+            Err(GenerateError::Settings { field, message })
+        };
+        count("tables", tables, 2, MAX_TABLES, "(the target and at least one source)")?;
+        count("tools", tools, 1, MAX_OBJECTS - 1, "(the box is one more object)")?;
+        // The smallest tops (grown from the defaults' smallest, deeper up to
+        // the defaults' deepest, wider without end) whose slots hold the
+        // objects on the sources, spread evenly.
+        let per_source = (tools + 1).div_ceil(tables - 1);
+        let (d, w) = (0..=190)
+            .map(|k| {
+                let grow = 0.1 * f64::from(k);
+                ((s.table_depth.min + grow).min(s.table_depth.max), s.table_width.min + grow)
+            })
+            .find(|&(d, w)| layout::slots(d, w).len() >= per_source)
+            .ok_or_else(|| GenerateError::Settings {
+                field: "tools",
+                message: format!(
+                    "{tools} tools and a box do not fit on {} source tables",
+                    tables - 1
+                ),
+            })?;
+        s.table_depth = between(d, d.max(s.table_depth.max));
+        s.table_width = between(w, w.max(s.table_width.max));
+        let perception = Perception::default();
+        let cell = 2.0 * layout::max_claim(&s, &perception);
+        let per_side = ((tables + 1) as f64).sqrt().ceil();
+        s.lab_size = s.lab_size.max(per_side * cell);
+        let more =
+            1.0 + (tools.saturating_sub(6) as f64) / 10.0 + (tables.saturating_sub(5) as f64) / 5.0;
+        s.limit = between(s.limit.min * more, s.limit.max * more);
+        s.check()?;
+        Ok(s)
     }
 
     /// Refuse settings that could draw an invalid scenario.

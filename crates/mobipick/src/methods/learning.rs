@@ -82,7 +82,7 @@ impl Doubt {
 /// `limit` ends the search; a look that can show a tool and does not
 /// lowers its chance, and a failed read of it settles it.
 fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
-    let left = s.left & (1 << tb.0) != 0;
+    let left = s.left.has(tb);
     let fresh = s.collectable(tb).any(|o| doubt.likely(s, o));
     let doubtful = s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
     tb != s.target && (fresh || (!left && doubtful))
@@ -150,7 +150,7 @@ fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
     arm(cx, Command::SetArmJoints(r, view.0, view.1))?;
     cx.command(Command::PerceiveTable(r, tb, view.0, view.1))?;
     cx.state_mut().visit(tb);
-    cx.state_mut().left &= !(1 << tb.0);
+    cx.state_mut().left.remove(tb);
     let doubt = Doubt::new(&cx.domain().estimates);
     while cx.time() <= cx.domain().limit {
         // What the last step could not use (a store into a box not there)
@@ -159,13 +159,13 @@ fn process_table(cx: &mut Cx<'_>, r: Robot, tb: TableId) -> Outcome {
             break;
         }
         let s = cx.state();
-        if !worth_a_visit(s, tb, doubt) || s.left & (1 << tb.0) != 0 {
+        if !worth_a_visit(s, tb, doubt) || s.left.has(tb) {
             break;
         }
         // A filled box goes once nothing else goes in, and the robot leaves
         // the table with it: only new evidence brings it back.
         if s.collectable(tb).next().is_none() && s.loaded_box_on(tb).is_some() {
-            cx.state_mut().left |= 1 << tb.0;
+            cx.state_mut().left.insert(tb);
             break;
         }
         // Collect something, look again, or leave: the planner weighs them.
@@ -219,7 +219,7 @@ fn end_exploration(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
 /// The source tables not scanned yet where a tool not located may stand.
 fn to_scan(s: &State) -> impl Iterator<Item = TableId> + '_ {
     s.table_ids()
-        .filter(|&tb| tb != s.target && s.scanned & (1 << tb.0) == 0)
+        .filter(|&tb| tb != s.target && !s.scanned.has(tb))
         .filter(|&tb| belief::discoverable(s, tb))
 }
 
@@ -231,9 +231,9 @@ fn stop_collecting(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::CollectObjsFromTable(_) = *t else { return Err(wrong_task()) };
     let s = cx.state_mut();
     let target = s.target;
-    for tb in (0..s.n_tables).map(TableId).filter(|&tb| tb != target) {
-        s.left |= 1 << tb.0;
-    }
+    let mut left = s.left;
+    s.table_ids().filter(|&tb| tb != target).for_each(|tb| left.insert(tb));
+    s.left = left;
     Ok(())
 }
 
@@ -246,7 +246,7 @@ fn fresh_somewhere(s: &State, doubt: Doubt) -> bool {
 
 fn leave_table(cx: &mut Cx<'_>, t: &Task, _p: &Params) -> Outcome {
     let Task::AtTable(_, tb) = *t else { return Err(wrong_task()) };
-    cx.state_mut().left |= 1 << tb.0;
+    cx.state_mut().left.insert(tb);
     Ok(())
 }
 

@@ -23,7 +23,7 @@ pub(super) fn box_to_table(cx: &mut Cx<'_>, t: &Task, p: &Params) -> Outcome {
         return Err(wrong_task());
     };
     cx.task(Task::MoveObject(r, b, tb, to))?;
-    cx.state_mut().left |= 1 << tb.0;
+    cx.state_mut().left.insert(tb);
     process_table(cx, r, to)
 }
 
