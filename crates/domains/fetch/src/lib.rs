@@ -20,8 +20,12 @@
 //! its checks; `commands.rs` the command functions, shared by the model and
 //! the world as the reference shares them; `methods.rs` the methods;
 //! `domain.rs` the `Domain` impl; `world.rs` the simulated world; `running.rs`
-//! the suite interface.
+//! the suite interface; `bare.rs` the bare loop (rollouts without the
+//! engine, the floor its cost per rollout is measured against); `bench.rs`
+//! the benchmark decision.
 
+mod bare;
+pub mod bench;
 mod commands;
 mod domain;
 mod methods;
@@ -30,6 +34,7 @@ mod running;
 mod types;
 mod world;
 
+pub use bare::{BareError, BareLoop};
 pub use commands::{chance, counter_cost, Ran};
 pub use domain::{Clock, Fetch};
 pub use problem::{parse, Arrival, Durations, Map, NoEvent, Problem, ProblemError};
