@@ -128,12 +128,13 @@ pub fn run(
             if s.viewed[li] {
                 return AT_ONCE;
             }
-            let found = match how {
-                Perceive::Truth(containers) => containers[li].clone().unwrap_or_default(),
-                Perceive::Sample => sample_contents(problem, s, li, rng),
-            };
-            for t in found {
-                s.pos[t.0 as usize] = Pos::At(l);
+            match how {
+                Perceive::Truth(containers) => {
+                    for t in containers[li].iter().flatten() {
+                        s.pos[t.0 as usize] = Pos::At(l);
+                    }
+                }
+                Perceive::Sample => sample_contents(problem, s, li, l, rng),
             }
             s.viewed[li] = true;
             Ran { ok: true, seconds: d.perceive }
@@ -195,18 +196,22 @@ pub fn run(
     }
 }
 
-/// The planner's guess of what unviewed location `li` holds: each object of
-/// unknown position is in one of the unviewed locations, uniformly, drawn in
-/// `rv.OBJECTS` order (the reference redraws them at every perceive).
-fn sample_contents(problem: &Problem, s: &State, li: usize, rng: &mut Rng) -> Vec<Thing> {
-    let unviewed: Vec<usize> = (0..s.viewed.len()).filter(|&i| !s.viewed[i]).collect();
-    let mut found = Vec::new();
+/// The planner's guess of what unviewed location `li` (at `l`) holds: each
+/// object of unknown position is in one of the unviewed locations,
+/// uniformly, drawn in `rv.OBJECTS` order (the reference redraws them at
+/// every perceive); those drawn at `li` are placed there. Without a list of
+/// the unviewed locations: the draw picks `li` when it equals `li`'s rank
+/// among them (the same draws as indexing the list, and no allocation in a
+/// rollout).
+fn sample_contents(problem: &Problem, s: &mut State, li: usize, l: Loc, rng: &mut Rng) {
+    let unviewed = s.viewed.iter().filter(|v| !**v).count();
+    let rank = s.viewed[..li].iter().filter(|v| !**v).count();
     for &o in &problem.objects {
-        if s.pos(o) == Pos::Unknown && unviewed[rng.below(unviewed.len())] == li {
-            found.push(o);
+        // Placing an object changes no other object's test: each is read once.
+        if s.pos(o) == Pos::Unknown && rng.below(unviewed) == rank {
+            s.pos[o.0 as usize] = Pos::At(l);
         }
     }
-    found
 }
 
 /// The reference's cost of a command that succeeded: its `DURATION.COUNTER`
