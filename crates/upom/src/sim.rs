@@ -351,6 +351,9 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         if node == 0 && self.root.is_none() {
             self.root = Some(candidates.to_vec());
         }
+        if candidates.len() == 1 {
+            return Ok(self.choose_only(node, &candidates[0]));
+        }
         self.map.clear();
         self.untried.clear();
         let mut total = 0u64;
@@ -413,6 +416,37 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
 }
 
 impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
+    /// [`Live::choose`] with one candidate, `only`, at `node`: the same
+    /// draw, tree, path and signature as the general rule makes, without
+    /// its buffers or UCB1 (tasks with one method are most choices in
+    /// many domains). The general rule draws an index among the untried
+    /// (here: off the tree, at a fresh node, or while the one child is
+    /// unvisited), else takes the UCB1 argmax of one, index 0.
+    fn choose_only(&mut self, node: u32, only: &MethodInstance<P>) -> usize {
+        let child = if node == NONE { NONE } else { self.tree.child_of(node, only) };
+        if node == NONE || child == NONE || self.tree.get(child).n == 0 {
+            // Drawn for the generator's sake: it moves as the general rule's does.
+            let _ = self.rng.below(1);
+        }
+        if node == 0 {
+            self.root_pick = Some(0);
+        }
+        self.cursor = if node == NONE {
+            NONE
+        } else if child != NONE {
+            child
+        } else if self.may_expand() {
+            self.tree.add_instance(node, only, 0).unwrap_or(NONE)
+        } else {
+            NONE
+        };
+        if self.cursor != NONE {
+            self.path.push(self.cursor);
+        }
+        self.signature = mix(mix(self.signature, 1 + only.method.0 as u64), 0);
+        0
+    }
+
     /// A command of the decision's root that ended without its model
     /// (a wait that the other root tasks ended): counted and keyed in the
     /// tree as a sampled outcome labelled `label` would be.

@@ -154,6 +154,23 @@ impl<P: Eq + Hash + Clone> Tree<P> {
         self.children(node).find(|&c| Tree::<P>::instance_id(self.get(c).key) == Some(id))
     }
 
+    /// The child of `node` keyed by `instance` (`NONE` if there is none):
+    /// there is at most one, since a choice adds a child for an instance
+    /// only when it matched none.
+    pub fn child_of(&self, node: u32, instance: &MethodInstance<P>) -> u32 {
+        let mut c = self.get(node).first;
+        while c != NONE {
+            let child = self.get(c);
+            if child.key & LABEL_BIT == 0
+                && self.by_id.get((child.key & ID_MASK) as usize) == Some(instance)
+            {
+                return c;
+            }
+            c = child.next;
+        }
+        NONE
+    }
+
     /// The child of `node` reached by sampling `label`, if there is one.
     pub fn find_label(&self, node: u32, label: Label) -> Option<u32> {
         let key = LABEL_BIT | (label.0 & !LABEL_BIT);
