@@ -188,6 +188,9 @@ impl<D: Domain> Attempts<D> {
     pub fn drop_spent(&mut self, domain: &D, mark: &FrameMark, cands: &mut Vec<Instance<D>>) {
         self.removed.clear();
         let start = mark.attempts;
+        if self.list.len() == start {
+            return; // nothing tried in the frame yet
+        }
         if index_of(&self.indexed, start).is_some() {
             self.find_spent_many(domain, start, cands);
         } else {

@@ -311,6 +311,12 @@ impl<D: Domain> Method<D> {
         self.retries
     }
 
+    /// Whether this method has one instance, with default parameters, in
+    /// every state (no parameter expression, no precondition).
+    pub(crate) fn has_one_instance(&self) -> bool {
+        self.params.is_none() && self.pre.is_none()
+    }
+
     /// Whether this method refines `task`.
     pub fn refines(&self, task: &D::Task) -> bool {
         (self.refines)(task)

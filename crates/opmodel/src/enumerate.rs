@@ -2,7 +2,7 @@
 //! with domain panics caught and the refining methods of each task class
 //! remembered (see [`Domain::task_class`]).
 
-use crate::domain::{Domain, Instance, MethodId};
+use crate::domain::{Domain, Instance, MethodId, MethodInstance};
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -19,6 +19,11 @@ enum Slot {
     Unknown,
     /// Their ids are `ids[lo..hi]`.
     Known(u32, u32),
+    /// Known (ids `ids[lo..hi]`, the first two), and each method has one
+    /// instance, with default parameters, always applicable (no params, no
+    /// pre): the instances are `fixed[a..b]` (the last two), whatever the
+    /// state, and are copied out without asking the methods.
+    Fixed(u32, u32, u32, u32),
     /// Tasks of the class were refined by different methods: ask each time.
     Mixed,
 }
@@ -37,8 +42,19 @@ pub(crate) struct Enumerator<D: Domain> {
     out: Vec<D::Params>,
     slots: Vec<Slot>,
     ids: Vec<u16>,
+    fixed: Vec<Instance<D>>,
     asked: Vec<u16>,
     hits: u32,
+}
+
+impl Slot {
+    /// The range of `ids` a known class's methods are.
+    fn ids(self) -> Option<(u32, u32)> {
+        match self {
+            Slot::Known(lo, hi) | Slot::Fixed(lo, hi, _, _) => Some((lo, hi)),
+            Slot::Unknown | Slot::Mixed => None,
+        }
+    }
 }
 
 fn message(p: &(dyn std::any::Any + Send)) -> String {
@@ -55,6 +71,7 @@ impl<D: Domain> Enumerator<D> {
             out: Vec::new(),
             slots: Vec::new(),
             ids: Vec::new(),
+            fixed: Vec::new(),
             asked: Vec::new(),
             hits: 0,
         }
@@ -81,8 +98,12 @@ impl<D: Domain> Enumerator<D> {
         };
         let slot =
             class.map_or(Slot::Mixed, |c| self.slots.get(c).copied().unwrap_or(Slot::Unknown));
-        if let Slot::Known(lo, hi) = slot {
+        if let Some((lo, hi)) = slot.ids() {
             if !self.verify_now() {
+                if let Slot::Fixed(_, _, a, b) = slot {
+                    cands.extend(self.fixed[a as usize..b as usize].iter().cloned());
+                    return;
+                }
                 let ids = &self.ids[lo as usize..hi as usize];
                 let (scratch, out) = (&mut self.scratch, &mut self.out);
                 instances(domain, ids, task, state, scratch, out, cands, &mut caught);
@@ -90,16 +111,28 @@ impl<D: Domain> Enumerator<D> {
             }
         }
         let clean = self.ask(domain, task, &mut caught);
-        match (class, slot) {
-            (Some(c), Slot::Unknown) if clean => {
+        match (class, slot.ids()) {
+            (Some(c), None) if clean && slot == Slot::Unknown => {
                 let lo = self.ids.len() as u32;
                 self.ids.extend_from_slice(&self.asked);
                 if self.slots.len() <= c {
                     self.slots.resize(c + 1, Slot::Unknown);
                 }
-                self.slots[c] = Slot::Known(lo, self.ids.len() as u32);
+                let hi = self.ids.len() as u32;
+                let methods = domain.methods();
+                self.slots[c] =
+                    if self.asked.iter().all(|&i| methods[i as usize].has_one_instance()) {
+                        let a = self.fixed.len() as u32;
+                        self.fixed.extend(self.asked.iter().map(|&i| MethodInstance {
+                            method: MethodId(i),
+                            params: D::Params::default(),
+                        }));
+                        Slot::Fixed(lo, hi, a, self.fixed.len() as u32)
+                    } else {
+                        Slot::Known(lo, hi)
+                    };
             }
-            (Some(c), Slot::Known(lo, hi))
+            (Some(c), Some((lo, hi)))
                 if clean && self.ids[lo as usize..hi as usize] != self.asked[..] =>
             {
                 self.slots[c] = Slot::Mixed;
@@ -213,6 +246,7 @@ mod tests {
     enum T {
         A(u8),
         B(u8),
+        C(u8),
     }
 
     /// `task_class` is the variant; `split` adds a method that refines only
@@ -238,6 +272,7 @@ mod tests {
             self.classes.then_some(match t {
                 T::A(_) => 0,
                 T::B(_) => 1,
+                T::C(_) => 2,
             })
         }
     }
@@ -249,13 +284,17 @@ mod tests {
             Method::new("a", |t| matches!(t, T::A(_)), body)
                 .params(|_t, _s, out| out.extend([1, 2])),
             Method::new("b", |t| matches!(t, T::B(_)), body),
+            // Class C: methods of one instance each, copied out once known.
+            Method::new("c1", |t| matches!(t, T::C(_)), body),
             Method::new("boom", |t| matches!(t, T::B(_)), body).params(|t, _s, out| {
                 assert!(*t != T::B(9), "no");
                 out.push(5);
             }),
         ];
+        methods.push(Method::new("c2", |t| matches!(t, T::C(_)), body));
         if split {
             methods.push(Method::new("small_a", |t| matches!(t, T::A(x) if *x < 5), body));
+            methods.push(Method::new("small_c", |t| matches!(t, T::C(x) if *x < 5), body));
         }
         Dom { methods, classes }
     }
@@ -269,13 +308,16 @@ mod tests {
     fn classes_give_the_same_instances_as_asking_every_method() {
         let (with, without) = (dom(true, false), dom(false, false));
         let (mut e1, mut e2) = (Enumerator::new(), Enumerator::new());
-        for t in [T::A(1), T::B(1), T::A(7), T::B(9), T::A(1), T::B(9), T::B(2)] {
+        for t in [T::A(1), T::B(1), T::C(1), T::A(7), T::B(9), T::A(1), T::C(4), T::B(9), T::B(2)] {
             for _ in 0..20 {
                 assert_eq!(fill(&mut e1, &with, t), fill(&mut e2, &without, t), "{t:?}");
             }
         }
         assert_eq!(fill(&mut e1, &with, T::A(3)).0, vec![(0, 1), (0, 2)]);
-        assert_eq!(fill(&mut e1, &with, T::B(3)).0, vec![(1, 0), (2, 5)]);
+        assert_eq!(fill(&mut e1, &with, T::B(3)).0, vec![(1, 0), (3, 5)]);
+        assert_eq!(fill(&mut e1, &with, T::C(3)).0, vec![(2, 0), (4, 0)]);
+        assert!(matches!(e1.slots[2], Slot::Fixed(..)), "{:?}", e1.slots[2]);
+        assert!(matches!(e1.slots[1], Slot::Known(..)), "boom has params");
         let (cands, caught) = fill(&mut e1, &with, T::B(9));
         assert_eq!(cands, vec![(1, 0)], "the panicking method is skipped");
         assert_eq!(caught, vec!["boom (task, pre or params): no".to_string()]);
@@ -284,22 +326,29 @@ mod tests {
     #[test]
     fn a_class_whose_tasks_different_methods_refine_is_reported_and_dropped() {
         let d = dom(true, true);
-        let mut e = Enumerator::new();
-        // The class is learnt from A(1) (refined by a and small_a).
-        assert_eq!(fill(&mut e, &d, T::A(1)).0, vec![(0, 1), (0, 2), (3, 0)]);
-        let mut reports = Vec::new();
-        for _ in 0..(2 * VERIFY_EVERY) {
-            let (cands, caught) = fill(&mut e, &d, T::A(7));
-            reports.extend(caught);
-            if !reports.is_empty() {
-                assert_eq!(cands, vec![(0, 1), (0, 2)], "once found out, the class is asked");
+        // Class A has a method with params (its instances are asked for),
+        // class C only methods of one instance (copied out once known).
+        for (small, big, first, then) in [
+            (T::A(1), T::A(7), vec![(0, 1), (0, 2), (5, 0)], vec![(0, 1), (0, 2)]),
+            (T::C(1), T::C(7), vec![(2, 0), (4, 0), (6, 0)], vec![(2, 0), (4, 0)]),
+        ] {
+            let mut e = Enumerator::new();
+            // The class is learnt from the small task (refined by one method more).
+            assert_eq!(fill(&mut e, &d, small).0, first);
+            let mut reports = Vec::new();
+            for _ in 0..(2 * VERIFY_EVERY) {
+                let (cands, caught) = fill(&mut e, &d, big);
+                reports.extend(caught);
+                if !reports.is_empty() {
+                    assert_eq!(cands, then, "once found out, the class is asked");
+                }
             }
-        }
-        if cfg!(debug_assertions) {
-            assert_eq!(reports.len(), 1, "{reports:?}");
-            assert!(reports[0].contains("class 0 holds tasks that different methods refine"));
-            assert_eq!(fill(&mut e, &d, T::A(7)).0, vec![(0, 1), (0, 2)]);
-            assert_eq!(fill(&mut e, &d, T::A(2)).0, vec![(0, 1), (0, 2), (3, 0)]);
+            if cfg!(debug_assertions) {
+                assert_eq!(reports.len(), 1, "{reports:?}");
+                assert!(reports[0].contains("holds tasks that different methods refine"));
+                assert_eq!(fill(&mut e, &d, big).0, then);
+                assert_eq!(fill(&mut e, &d, small).0, first);
+            }
         }
     }
 }

@@ -428,9 +428,13 @@ impl<'a, D: Domain, L: Live<D>> Runner<'a, D, L> {
     }
 
     fn note_attempt(&mut self, instance: &Instance<D>, at: usize) {
+        // Past the frontier a driver that does not retry never asks for this
+        // frame's attempts again (the attempt's end, live, ends the frame):
+        // no need to count it.
+        let counted = !self.live_mode || self.live.retries_failures();
         let frame = self.frames.last_mut().expect("attempts happen inside a frame");
         frame.method = Some(instance.method);
-        frame.last = Some(self.attempts.note(&frame.attempts, instance, at));
+        frame.last = counted.then(|| self.attempts.note(&frame.attempts, instance, at));
     }
 
     /// The next instance to attempt and its index among the candidates
