@@ -57,9 +57,16 @@ pub(crate) struct Sim<P> {
     keys: Vec<u32>,
     map: Vec<u32>,
     untried: Vec<usize>,
+    /// `ln k` for `k` below [`LN_TABLE`], as far as needed so far.
+    ln: Vec<f64>,
 }
 
 const SIG_START: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// Visit totals below this take `ln` from [`Sim`]'s table (32 KB at most):
+/// a choice's `ln N` costs a libm call otherwise, a sizeable share of a
+/// short rollout.
+const LN_TABLE: usize = 4096;
 
 /// The tree key of an outcome under [`OutcomeKeys::State`]: its label and
 /// a hash of the state it left, in the 31 bits a label key holds.
@@ -119,6 +126,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             keys: Vec::new(),
             map: Vec::new(),
             untried: Vec::new(),
+            ln: Vec::new(),
         }
     }
 
@@ -215,9 +223,9 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     /// The UCB1 pick among the children in `map` (all tried, `total`
     /// visits between them) with constant `c`; of equals, the first or the
     /// last wins as [`Ties`] says.
-    fn ucb_pick(&self, c: f64, total: u64) -> usize {
+    fn ucb_pick(&mut self, c: f64, total: u64) -> usize {
         let mut best = (0, f64::NEG_INFINITY);
-        let ln_total = (total as f64).ln();
+        let ln_total = self.ln_of(total);
         let last = self.ties == Ties::Last;
         for (i, &e) in self.map.iter().enumerate() {
             let edge = self.tree.get(e);
@@ -227,6 +235,20 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             }
         }
         best.0
+    }
+
+    /// `ln(total)`: from a table for small totals (filled as they come, by
+    /// the same `ln`, so the value is the same to the bit), computed past it.
+    fn ln_of(&mut self, total: u64) -> f64 {
+        let Ok(t) = usize::try_from(total) else { return (total as f64).ln() };
+        if t >= LN_TABLE {
+            return (total as f64).ln();
+        }
+        while self.ln.len() <= t {
+            let k = self.ln.len();
+            self.ln.push((k as f64).ln());
+        }
+        self.ln[t]
     }
 
     /// Whether this rollout may add a node: always when expanding every

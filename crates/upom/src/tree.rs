@@ -174,7 +174,16 @@ impl<P: Eq + Hash + Clone> Tree<P> {
     /// The child of `node` reached by sampling `label`, if there is one.
     pub fn find_label(&self, node: u32, label: Label) -> Option<u32> {
         let key = LABEL_BIT | (label.0 & !LABEL_BIT);
-        self.children(node).find(|&c| self.get(c).key == key)
+        // One look-up per child (every command of a rollout comes here).
+        let mut c = self.get(node).first;
+        while c != NONE {
+            let child = self.get(c);
+            if child.key == key {
+                return Some(c);
+            }
+            c = child.next;
+        }
+        None
     }
 
     /// The id of an instance, interned on first use (`None` past
