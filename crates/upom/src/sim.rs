@@ -57,9 +57,16 @@ pub(crate) struct Sim<P> {
     keys: Vec<u32>,
     map: Vec<u32>,
     untried: Vec<usize>,
+    /// `ln k` for `k` below [`LN_TABLE`], as far as needed so far.
+    ln: Vec<f64>,
 }
 
 const SIG_START: u64 = 0xCBF2_9CE4_8422_2325;
+
+/// Visit totals below this take `ln` from [`Sim`]'s table (32 KB at most):
+/// a choice's `ln N` costs a libm call otherwise, a sizeable share of a
+/// short rollout.
+const LN_TABLE: usize = 4096;
 
 /// The tree key of an outcome under [`OutcomeKeys::State`]: its label and
 /// a hash of the state it left, in the 31 bits a label key holds.
@@ -119,6 +126,7 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             keys: Vec::new(),
             map: Vec::new(),
             untried: Vec::new(),
+            ln: Vec::new(),
         }
     }
 
@@ -215,9 +223,9 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
     /// The UCB1 pick among the children in `map` (all tried, `total`
     /// visits between them) with constant `c`; of equals, the first or the
     /// last wins as [`Ties`] says.
-    fn ucb_pick(&self, c: f64, total: u64) -> usize {
+    fn ucb_pick(&mut self, c: f64, total: u64) -> usize {
         let mut best = (0, f64::NEG_INFINITY);
-        let ln_total = (total as f64).ln();
+        let ln_total = self.ln_of(total);
         let last = self.ties == Ties::Last;
         for (i, &e) in self.map.iter().enumerate() {
             let edge = self.tree.get(e);
@@ -227,6 +235,20 @@ impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
             }
         }
         best.0
+    }
+
+    /// `ln(total)`: from a table for small totals (filled as they come, by
+    /// the same `ln`, so the value is the same to the bit), computed past it.
+    fn ln_of(&mut self, total: u64) -> f64 {
+        let Ok(t) = usize::try_from(total) else { return (total as f64).ln() };
+        if t >= LN_TABLE {
+            return (total as f64).ln();
+        }
+        while self.ln.len() <= t {
+            let k = self.ln.len();
+            self.ln.push((k as f64).ln());
+        }
+        self.ln[t]
     }
 
     /// Whether this rollout may add a node: always when expanding every
@@ -351,6 +373,9 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
         if node == 0 && self.root.is_none() {
             self.root = Some(candidates.to_vec());
         }
+        if candidates.len() == 1 {
+            return Ok(self.choose_only(node, &candidates[0]));
+        }
         self.map.clear();
         self.untried.clear();
         let mut total = 0u64;
@@ -413,6 +438,37 @@ impl<D: Domain> Live<D> for Sim<D::Params> {
 }
 
 impl<P: Eq + std::hash::Hash + Clone> Sim<P> {
+    /// [`Live::choose`] with one candidate, `only`, at `node`: the same
+    /// draw, tree, path and signature as the general rule makes, without
+    /// its buffers or UCB1 (tasks with one method are most choices in
+    /// many domains). The general rule draws an index among the untried
+    /// (here: off the tree, at a fresh node, or while the one child is
+    /// unvisited), else takes the UCB1 argmax of one, index 0.
+    fn choose_only(&mut self, node: u32, only: &MethodInstance<P>) -> usize {
+        let child = if node == NONE { NONE } else { self.tree.child_of(node, only) };
+        if node == NONE || child == NONE || self.tree.get(child).n == 0 {
+            // Drawn for the generator's sake: it moves as the general rule's does.
+            let _ = self.rng.below(1);
+        }
+        if node == 0 {
+            self.root_pick = Some(0);
+        }
+        self.cursor = if node == NONE {
+            NONE
+        } else if child != NONE {
+            child
+        } else if self.may_expand() {
+            self.tree.add_instance(node, only, 0).unwrap_or(NONE)
+        } else {
+            NONE
+        };
+        if self.cursor != NONE {
+            self.path.push(self.cursor);
+        }
+        self.signature = mix(mix(self.signature, 1 + only.method.0 as u64), 0);
+        0
+    }
+
     /// A command of the decision's root that ended without its model
     /// (a wait that the other root tasks ended): counted and keyed in the
     /// tree as a sampled outcome labelled `label` would be.
