@@ -52,16 +52,26 @@ fn cell_weights(s: &State, tb: TableId, side: usize, e: &Estimates) -> [(f32, f3
     // (1 - p)^k for the counts 0..=3, multiplied as `powi` does (the
     // same bits), without its call in the rollouts' hottest loop.
     let m = 1.0 - p;
-    let powers = [1.0, m, m * m, m * (m * m)];
+    let powers: [f32; 4] = [1.0, m, m * m, m * (m * m)];
+    // Per count of vain looks from a side: the chance the object is
+    // visible from it and still missed, and that term or not visible at
+    // all (the same operations, in the same order, as per cell).
+    let visible = powers.map(|x| q * x);
+    let factor = powers.map(|x| q * x + 1.0 - q);
+    let word = s.looked[tb.0 as usize];
     let mut out = [(0.0, 0.0); CELLS];
     for (c, w) in out.iter_mut().enumerate() {
-        let missed = |d: usize| powers[looks(s, tb, c, d) as usize];
+        // Cell c's counts, two bits per side, are byte c of the word.
+        let counts = word >> (c * SIDES * 2);
+        let count = |d: usize| ((counts >> (d * 2)) & 3) as usize;
         let mut others = 1.0;
-        for d in (0..SIDES).filter(|&d| d != side) {
-            others *= q * missed(d) + 1.0 - q;
+        for d in 0..SIDES {
+            if d != side {
+                others *= factor[count(d)];
+            }
         }
-        let visible = q * missed(side);
-        *w = (visible * others, (visible + 1.0 - q) * others);
+        let v = visible[count(side)];
+        *w = (v * others, (v + 1.0 - q) * others);
     }
     out
 }

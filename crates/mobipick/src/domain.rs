@@ -3,6 +3,7 @@
 
 use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Methods, Perception};
+use crate::memo::KeyHash;
 use crate::sight::Sight;
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjSet, ObjectClass, Place, Robot, Surface, TableId, TableSet};
@@ -344,38 +345,34 @@ impl Mobipick {
         let table = self.layout.table(tb);
         let scan = u64::from(s.arm == ArmPose::Scan);
         let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
-        // Computed on the first cell the memo does not know, then kept.
-        let mut frustum = None;
-        let mut cover = 0u8;
-        for c in 0..belief::CELLS {
-            // Tagged apart from the keys of `sees` by the all-ones last word.
-            // The table's pose and the cell's index name the cell, so its
-            // centre (a sine and a cosine) is worked out on a miss only.
-            let key = [
-                s.base.x.to_bits(),
-                s.base.y.to_bits(),
-                s.base.theta.to_bits(),
-                table.center.x.to_bits(),
-                table.center.y.to_bits(),
-                table.height.to_bits(),
-                scan,
-                view,
-                c as u64,
-                u64::from(tb.0),
-                table.center.theta.to_bits(),
-                u64::MAX,
-            ];
-            let visible = self.sight.memo.get_or(&key, || {
-                let centre = belief::cell_centre(table, c);
-                let f = frustum
-                    .get_or_insert_with(|| self.sight.viewer.frustum(s.base, s.arm, pan, lift));
-                let obb = Viewer::obb(centre, CELL_PROBE, table.height);
-                f.as_ref().is_some_and(|f| f.contains_box(&obb))
-            });
-            if visible {
-                cover |= 1 << c;
+        // Tagged apart from the keys of `sees` by the all-ones last word.
+        // The table's pose names its cells, so their centres (a sine and a
+        // cosine each) are worked out on a miss only; the eight answers
+        // share one word of the memo.
+        let key = KeyHash::of(&[
+            s.base.x.to_bits(),
+            s.base.y.to_bits(),
+            s.base.theta.to_bits(),
+            table.center.x.to_bits(),
+            table.center.y.to_bits(),
+            table.height.to_bits(),
+            scan,
+            view,
+            u64::from(tb.0),
+            table.center.theta.to_bits(),
+            u64::MAX,
+        ]);
+        let cover = self.sight.memo.get_or_bits::<{ belief::CELLS as u32 }>(key.finish(), || {
+            let Some(f) = self.sight.viewer.frustum(s.base, s.arm, pan, lift) else { return 0 };
+            let mut cover = 0;
+            for c in 0..belief::CELLS {
+                let obb = Viewer::obb(belief::cell_centre(table, c), CELL_PROBE, table.height);
+                if f.contains_box(&obb) {
+                    cover |= 1 << c;
+                }
             }
-        }
+            cover
+        }) as u8;
         Look { view: (pan, lift), cover, side: s.side(), unlocated: OnceCell::new() }
     }
 

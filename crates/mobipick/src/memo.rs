@@ -10,9 +10,10 @@
 //! other for ever, as they did with one slot each), and a miss recomputes.
 //! Answers never depend on what is cached, so runs stay deterministic. The
 //! slots are chosen by a second hash, so a different check in them gets a
-//! wrong answer only if its 62 tag bits agree too: odds of 2^-61 per such
-//! look-up, below 1e-12 for a whole planning call of a few hundred
-//! thousand checks.
+//! wrong answer only if its tag bits agree too: 62 bits for a yes-or-no
+//! answer (odds of 2^-61 per such look-up, below 1e-12 for a whole
+//! planning call of a few hundred thousand checks), 55 for the eight cells
+//! a look covers (one word for all eight; odds of 2^-54 per look-up).
 
 use opmodel::fxhash::FxHasher;
 use std::hash::Hasher;
@@ -21,8 +22,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Slots in the table (a power of two): 32 KB.
 const SLOTS: usize = 4096;
 
-/// The inputs of one check, as bit patterns.
-pub(crate) type Key = [u64; 12];
+/// The inputs of one check, as bit patterns (the tests' keys).
+#[cfg(test)]
+type Key = [u64; 12];
 
 /// The memo table.
 pub(crate) struct Memo {
@@ -36,25 +38,41 @@ impl Memo {
     }
 
     /// The answer for `key`, from the table or from `compute`.
+    #[cfg(test)]
     pub fn get_or(&self, key: &Key, compute: impl FnOnce() -> bool) -> bool {
-        // Bit 0 holds the answer; bit 1 is set so that no tag is 0 (empty).
-        let h = hash(key);
-        let tag = (h & !1) | 2;
+        self.get_or_hashed(KeyHash::of(key).finish(), compute)
+    }
+
+    /// The answer for the key whose [`KeyHash`] finished as `h`, from the
+    /// table or from `compute`.
+    #[inline]
+    pub fn get_or_hashed(&self, h: u64, compute: impl FnOnce() -> bool) -> bool {
+        self.get_or_bits::<1>(h, || u64::from(compute())) == 1
+    }
+
+    /// An answer of `W` bits (below 16) for the key hashed to `h`, from the
+    /// table or from `compute` (which must fit it in `W` bits): the other
+    /// bits of the word hold the tag, so a wider answer leaves fewer tag
+    /// bits (`64 - W - 1`).
+    pub fn get_or_bits<const W: u32>(&self, h: u64, compute: impl FnOnce() -> u64) -> u64 {
+        let answer_bits = (1u64 << W) - 1;
+        // Bit W is set so that no tag is 0 (empty).
+        let tag = (h & !answer_bits) | (1 << W);
         let i = pair(h);
         let (first, second) = (&self.slots[i], &self.slots[i + 1]);
         let entry = first.load(Ordering::Relaxed);
-        if entry & !1 == tag {
-            return entry & 1 == 1;
+        if entry & !answer_bits == tag {
+            return entry & answer_bits;
         }
         let other = second.load(Ordering::Relaxed);
-        if other & !1 == tag {
-            return other & 1 == 1;
+        if other & !answer_bits == tag {
+            return other & answer_bits;
         }
-        let answer = compute();
+        let answer = compute() & answer_bits;
         // A race between workers may lose an entry, never mix two: each
         // word is one tag with its answer.
         second.store(entry, Ordering::Relaxed);
-        first.store(tag | u64::from(answer), Ordering::Relaxed);
+        first.store(tag | answer, Ordering::Relaxed);
         answer
     }
 }
@@ -69,14 +87,34 @@ fn pair(h: u64) -> usize {
 /// the tag are independent bits.
 const SLOT_SALT: u64 = 0x9E37_79B9_7F4A_7C15;
 
-/// FxHash over the words, then SplitMix64's finaliser so that keys that
-/// differ in a few low bits spread over the whole word.
-fn hash(key: &Key) -> u64 {
-    let mut h = FxHasher::default();
-    for &w in key {
-        h.write_u64(w);
+/// A key's hash built word by word: FxHash over the words, then
+/// SplitMix64's finaliser so that keys that differ in a few low bits spread
+/// over the whole word. Checks that share their first words (one object
+/// under every camera view, one table's cells) hash those words once and
+/// finish a copy per check; the hash is the same as of the whole key.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct KeyHash(FxHasher);
+
+impl KeyHash {
+    /// The hash state after `words`.
+    pub fn of(words: &[u64]) -> KeyHash {
+        KeyHash::default().then(words)
     }
-    mix(h.finish())
+
+    /// This state with `words` appended.
+    #[inline]
+    pub fn then(mut self, words: &[u64]) -> KeyHash {
+        for &w in words {
+            self.0.write_u64(w);
+        }
+        self
+    }
+
+    /// The finished hash.
+    #[inline]
+    pub fn finish(self) -> u64 {
+        mix(self.0.finish())
+    }
 }
 
 /// SplitMix64's finaliser (a bijection on 64-bit words).
@@ -90,6 +128,10 @@ fn mix(mut z: u64) -> u64 {
 mod tests {
     use super::*;
     use std::cell::Cell;
+
+    fn hash(key: &Key) -> u64 {
+        KeyHash::of(key).finish()
+    }
 
     #[test]
     fn answers_come_back_and_a_miss_recomputes() {
@@ -113,6 +155,33 @@ mod tests {
         // Far more keys than slots: every answer is still right.
         for k in 0..(4 * SLOTS as u64) {
             assert_eq!(f(k), k % 3 == 0);
+        }
+    }
+
+    #[test]
+    fn a_key_hashed_in_parts_hashes_as_a_whole() {
+        let key: Key = [3, 1, 4, 1, 5, 9, 2, 6, 5, 3, 5, 8];
+        let whole = KeyHash::of(&key).finish();
+        for cut in 0..=key.len() {
+            assert_eq!(KeyHash::of(&key[..cut]).then(&key[cut..]).finish(), whole, "cut at {cut}");
+        }
+        assert_ne!(KeyHash::of(&key[..11]).then(&[9]).finish(), whole);
+    }
+
+    #[test]
+    fn wide_answers_come_back_whole_beside_yes_or_no_ones() {
+        let m = Memo::new();
+        let wide = |k: u64| hash(&[k, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, u64::MAX]);
+        let narrow = |k: u64| hash(&[k, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 0]);
+        for k in 0..1000u64 {
+            assert_eq!(m.get_or_bits::<8>(wide(k), || k % 251), k % 251);
+            assert_eq!(m.get_or_bits::<8>(wide(k), || unreachable!("kept")), k % 251);
+            assert_eq!(m.get_or_hashed(narrow(k), || k % 2 == 0), k % 2 == 0);
+        }
+        // Both kinds share the table: every answer is still right.
+        for k in 0..1000u64 {
+            assert_eq!(m.get_or_bits::<8>(wide(k), || k % 251), k % 251);
+            assert_eq!(m.get_or_hashed(narrow(k), || k % 2 == 0), k % 2 == 0);
         }
     }
 

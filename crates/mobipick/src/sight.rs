@@ -2,7 +2,7 @@
 //! domain and the learning methods share (a method's parameters may depend
 //! on which camera views can show an object at all).
 
-use crate::memo::Memo;
+use crate::memo::{KeyHash, Memo};
 use crate::state::{Pose, State};
 use crate::types::ObjId;
 use crate::view::Viewer;
@@ -35,9 +35,20 @@ impl Sight {
         pan: i16,
         lift: i16,
     ) -> bool {
+        self.of(state, pose, size, height).sees(o, pan, lift)
+    }
+
+    /// The checks of one box estimate from the believed base of `state`,
+    /// under any view: their common inputs hashed once.
+    pub(crate) fn of(
+        &self,
+        state: &State,
+        pose: Pose,
+        size: [f64; 3],
+        height: f64,
+    ) -> BoxSight<'_> {
         let base = state.base;
-        let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
-        let key = [
+        let prefix = KeyHash::of(&[
             base.x.to_bits(),
             base.y.to_bits(),
             base.theta.to_bits(),
@@ -48,9 +59,29 @@ impl Sight {
             size[1].to_bits(),
             size[2].to_bits(),
             height.to_bits(),
-            view,
-            u64::from(o.0),
-        ];
-        self.memo.get_or(&key, || self.viewer.box_visible(base, pan, lift, pose, size, height))
+        ]);
+        BoxSight { sight: self, base, pose, size, height, prefix }
+    }
+}
+
+/// The frustum checks of one box estimate from one base pose.
+pub(crate) struct BoxSight<'a> {
+    sight: &'a Sight,
+    base: Pose,
+    pose: Pose,
+    size: [f64; 3],
+    height: f64,
+    prefix: KeyHash,
+}
+
+impl BoxSight<'_> {
+    /// Whether object `o`'s box lies wholly inside the frustum at (pan, lift).
+    #[inline]
+    pub(crate) fn sees(&self, o: ObjId, pan: i16, lift: i16) -> bool {
+        let view = (u64::from(pan as u16) << 16) | u64::from(lift as u16);
+        let h = self.prefix.then(&[view, u64::from(o.0)]).finish();
+        let (s, b) = (self.sight, self);
+        s.memo
+            .get_or_hashed(h, || s.viewer.box_visible(b.base, pan, lift, b.pose, b.size, b.height))
     }
 }

@@ -296,16 +296,18 @@ fn perceive_where_readable(
         .params(move |t, s: &State, out| {
             let Task::Perceive(_, o) = *t else { return };
             let b = s.obj(o);
-            let readable = |&(pan, lift): &(i16, i16)| match (b.pose, b.on) {
-                (Some(pose), Some(tb)) => {
-                    let (size, height) = (sizes[o.0 as usize], heights[tb.0 as usize]);
-                    pose.distance(&s.base) <= d_max
-                        && sight.sees(s, o, pose, size, height, pan, lift)
-                }
-                _ => false,
-            };
             let before = out.len();
-            out.extend(views.iter().filter(|v| readable(v)).map(|&(p, l)| Params::View(p, l)));
+            if let (Some(pose), Some(tb)) = (b.pose, b.on) {
+                if pose.distance(&s.base) <= d_max {
+                    let boxed = sight.of(s, pose, sizes[o.0 as usize], heights[tb.0 as usize]);
+                    out.extend(
+                        views
+                            .iter()
+                            .filter(|&&(pan, lift)| boxed.sees(o, pan, lift))
+                            .map(|&(p, l)| Params::View(p, l)),
+                    );
+                }
+            }
             if out.len() == before {
                 let near = b.pose.is_some_and(|pose| pose.distance(&s.base) <= d_max);
                 let some = if near { &views[..] } else { &views[..1] };
