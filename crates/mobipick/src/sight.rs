@@ -74,7 +74,56 @@ pub(crate) struct BoxSight<'a> {
     prefix: KeyHash,
 }
 
+/// Views per memo word of [`BoxSight::views_seen`] (the answer's bits; the
+/// word's other 48 hold the tag).
+const VIEWS_PER_WORD: usize = 15;
+
+/// A list of camera views (pan, lift) and a hash of it, so that the memo's
+/// answers for the list are told apart from those for another.
+pub(crate) struct ViewList {
+    views: Vec<(i16, i16)>,
+    id: u64,
+}
+
+impl ViewList {
+    /// The list of `views`, in their order.
+    pub(crate) fn new(views: Vec<(i16, i16)>) -> ViewList {
+        let words: Vec<u64> =
+            views.iter().map(|&(p, l)| (u64::from(p as u16) << 16) | u64::from(l as u16)).collect();
+        let id = KeyHash::of(&words).then(&[views.len() as u64]).finish();
+        ViewList { views, id }
+    }
+
+    /// The views, in their order.
+    pub(crate) fn views(&self) -> &[(i16, i16)] {
+        &self.views
+    }
+}
+
 impl BoxSight<'_> {
+    /// The views of `list` under which object `o`'s box lies wholly inside
+    /// the frustum, in the list's order: the answers for each run of
+    /// [`VIEWS_PER_WORD`] views share one memo word (one look-up instead of
+    /// one per view), computed by the same check as [`BoxSight::sees`].
+    pub(crate) fn views_seen(&self, o: ObjId, list: &ViewList, mut seen: impl FnMut((i16, i16))) {
+        let (s, b) = (self.sight, self);
+        for (i, chunk) in list.views.chunks(VIEWS_PER_WORD).enumerate() {
+            // Tagged apart from the other keys by the last word.
+            let h = b.prefix.then(&[list.id, i as u64, u64::from(o.0), u64::MAX - 1]).finish();
+            let mask = s.memo.get_or_bits::<{ VIEWS_PER_WORD as u32 }>(h, || {
+                chunk.iter().enumerate().fold(0, |mask, (j, &(pan, lift))| {
+                    let yes = s.viewer.box_visible(b.base, pan, lift, b.pose, b.size, b.height);
+                    mask | (u64::from(yes) << j)
+                })
+            });
+            for (j, &v) in chunk.iter().enumerate() {
+                if mask & (1 << j) != 0 {
+                    seen(v);
+                }
+            }
+        }
+    }
+
     /// Whether object `o`'s box lies wholly inside the frustum at (pan, lift).
     #[inline]
     pub(crate) fn sees(&self, o: ObjId, pan: i16, lift: i16) -> bool {

@@ -10,7 +10,7 @@ use super::{
 use crate::belief;
 use crate::config::{Estimates, Exploration, Layout, Perception};
 use crate::domain::{Command, Mobipick, Params, Task};
-use crate::sight::Sight;
+use crate::sight::{Sight, ViewList};
 use crate::state::{Pose, State};
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, Robot, Surface, TableId};
 use opmodel::{Fail, Method, Outcome};
@@ -82,10 +82,13 @@ impl Doubt {
 /// `limit` ends the search; a look that can show a tool and does not
 /// lowers its chance, and a failed read of it settles it.
 fn worth_a_visit(s: &State, tb: TableId, doubt: Doubt) -> bool {
-    let left = s.left.has(tb);
-    let fresh = s.collectable(tb).any(|o| doubt.likely(s, o));
-    let doubtful = s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
-    tb != s.target && (fresh || (!left && doubtful))
+    // The cheap tests first: this runs for every table at every round.
+    if tb == s.target {
+        return false;
+    }
+    let fresh = || s.collectable(tb).any(|o| doubt.likely(s, o));
+    let doubtful = || s.collectable(tb).next().is_some() || belief::discoverable(s, tb);
+    fresh() || (!s.left.has(tb) && doubtful())
 }
 
 /// Whether leaving (or looking again) is an option at `t`'s table: nothing
@@ -288,7 +291,7 @@ fn perceive_where_readable(
     perception: &Perception,
     sight: &Sight,
 ) -> Method<Mobipick> {
-    let views = super::views(perception);
+    let list = ViewList::new(super::views(perception));
     let sizes: Vec<[f64; 3]> = layout.objects.iter().map(|o| o.size).collect();
     let heights: Vec<f64> = layout.tables.iter().map(|t| t.height).collect();
     let (sight, d_max) = (sight.clone(), perception.d_max);
@@ -300,17 +303,12 @@ fn perceive_where_readable(
             if let (Some(pose), Some(tb)) = (b.pose, b.on) {
                 if pose.distance(&s.base) <= d_max {
                     let boxed = sight.of(s, pose, sizes[o.0 as usize], heights[tb.0 as usize]);
-                    out.extend(
-                        views
-                            .iter()
-                            .filter(|&&(pan, lift)| boxed.sees(o, pan, lift))
-                            .map(|&(p, l)| Params::View(p, l)),
-                    );
+                    boxed.views_seen(o, &list, |(p, l)| out.push(Params::View(p, l)));
                 }
             }
             if out.len() == before {
                 let near = b.pose.is_some_and(|pose| pose.distance(&s.base) <= d_max);
-                let some = if near { &views[..] } else { &views[..1] };
+                let some = if near { list.views() } else { &list.views()[..1] };
                 out.extend(some.iter().map(|&(p, l)| Params::View(p, l)));
             }
         })
