@@ -9,12 +9,15 @@ use crate::state::Command;
 use crate::Explore;
 use opmodel::{Context, Fail, Method, Outcome};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Tasks and the one event (the reference's `declare_task` list).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Task {
     /// `doActivities(r, actList)`: do each activity at its location, keep the data.
-    DoActivities { robot: Robot, activities: Vec<(Activity, Loc)> },
+    /// (Shared, not owned: the planner copies tasks in every rollout, and a
+    /// list's copy would allocate.)
+    DoActivities { robot: Robot, activities: Arc<[(Activity, Loc)]> },
     /// `explore(r, activity, l)`.
     Explore { robot: Robot, activity: Activity, at: Loc },
     /// `getEquipment(r, activity)`.

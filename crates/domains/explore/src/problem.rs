@@ -357,7 +357,7 @@ fn task(c: &Checker, i: usize, t: &TaskFile) -> Result<Task, ProblemError> {
             for (k, (a, l)) in t.activities.iter().flatten().enumerate() {
                 acts.push((*a, c.loc(format!("tasks[{i}].activities[{k}]"), l)?));
             }
-            Task::DoActivities { robot, activities: acts }
+            Task::DoActivities { robot, activities: acts.into() }
         }
         TaskName::Explore => Task::Explore { robot, activity, at: loc()? },
         TaskName::GetEquipment => Task::GetEquipment { robot, activity },

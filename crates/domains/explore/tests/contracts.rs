@@ -52,7 +52,7 @@ fn instances_come_in_the_references_declaration_order() {
     let p = common::problem("auto", "problem110");
     let d = Explore::new(p.terrain.clone());
     let r = Robot(0);
-    let acts = Task::DoActivities { robot: r, activities: vec![(Activity::Process, Loc(3))] };
+    let acts = Task::DoActivities { robot: r, activities: [(Activity::Process, Loc(3))].into() };
     assert_eq!(
         names(&d, &acts, &p),
         ["DoActivities_Method1", "DoActivities_Method2", "DoActivities_Method3"]
@@ -90,7 +90,7 @@ fn the_heuristic_is_one_over_the_distances_left_from_the_root_robot() {
     let uav = Robot(2);
     let root = Task::DoActivities {
         robot: uav,
-        activities: vec![(Activity::Survey, Loc(1)), (Activity::Survey, Loc(4))],
+        activities: [(Activity::Survey, Loc(1)), (Activity::Survey, Loc(4))].into(),
     };
     assert!((d.h2(&root, &p.state) - 1.0 / 90.0).abs() < 1e-12);
     let em = Task::HandleEmergency { robot: uav, at: Loc(3) };

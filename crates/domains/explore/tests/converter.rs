@@ -43,7 +43,7 @@ fn auto_problem100_matches_the_reference_file() {
             8.0,
             Task::DoActivities {
                 robot: uav,
-                activities: vec![(Activity::Survey, Loc(3)), (Activity::Survey, Loc(0))]
+                activities: [(Activity::Survey, Loc(3)), (Activity::Survey, Loc(0))].into()
             }
         )
     );
@@ -71,7 +71,7 @@ fn manual_problem11_matches_the_reference_file() {
         p.tasks,
         vec![(
             1.0,
-            Task::DoActivities { robot: Robot(1), activities: vec![(Activity::Survey, Loc(1))] }
+            Task::DoActivities { robot: Robot(1), activities: [(Activity::Survey, Loc(1))].into() }
         )]
     );
     assert_eq!(p.events, vec![(1.0, Task::AlienSpotted { at: Loc(2) })]);
@@ -103,11 +103,12 @@ fn training_problem221_matches_the_reference_file() {
         p.tasks[1].1,
         Task::DoActivities {
             robot: Robot(0),
-            activities: vec![
+            activities: [
                 (Activity::Sample, Loc(6)),
                 (Activity::Process, Loc(3)),
                 (Activity::Sample, Loc(1))
             ]
+            .into()
         }
     );
     assert_eq!(p.tasks[2].1, Task::HandleEmergency { robot: Robot(1), at: Loc(4) });
