@@ -5,6 +5,8 @@ mod eval;
 mod faults;
 mod foxglove;
 mod generate;
+mod learn;
+mod learn_runs;
 mod live;
 mod logs;
 mod mobipick_eval;
@@ -244,6 +246,9 @@ enum Cmd {
     /// scenarios times seeds: mean utility with 95 % intervals, paired
     /// differences; one share of it with --shard, merged by `eval merge`.
     Eval(eval::EvalArgs),
+    /// Learning from the planner: `rae learn data` writes planner decisions
+    /// as a dataset (Arrow IPC; docs/learning-data.md).
+    Learn(learn::LearnArgs),
     /// Run one scenario and print what the robot does (with --ros2: on a
     /// robot already serving over ROS 2, e.g. `rae robot-sim --ros2`).
     Run {
@@ -736,6 +741,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Eval(args) => eval::run(args)?,
+        Cmd::Learn(args) => learn::run(args)?,
         Cmd::Generate(args) => generate::run(&args)?,
         Cmd::Ranges => {
             rae_cli::output::write(format_args!("{}", flags::ranges_markdown()))?;

@@ -5,6 +5,7 @@ use mobipick::generate::{generate, GeneratorSettings};
 use mobipick::{PlannerSpec, Scenario};
 use rae_eval::{Arm, EvalError, Mode, Plan, Row, RunSpec, Runner, Shard};
 use simrobot::{Chooser, RunOptions};
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
@@ -51,6 +52,18 @@ pub fn planner(arm: &Arm, spec: &PlannerSpec) -> PlannerSpec {
     out
 }
 
+/// The scenario as `arm` runs it: the UCB rule is a scenario setting (run
+/// options do not carry it), so an arm's rule goes into a copy.
+pub fn under_arm<'a>(sc: &'a Scenario, arm: &Arm) -> Cow<'a, Scenario> {
+    if arm.rule().is_some() {
+        let mut copy = sc.clone();
+        copy.planner = planner(arm, &sc.planner);
+        Cow::Owned(copy)
+    } else {
+        Cow::Borrowed(sc)
+    }
+}
+
 /// The row of a finished run.
 pub fn row_of(spec: &RunSpec, run: &simrobot::TrialRun, wall_s: f64) -> Row {
     let roots: Vec<_> = run.report.roots.iter().filter(|r| !r.event).collect();
@@ -94,6 +107,11 @@ impl GeneratedRuns {
         }
         Ok(GeneratedRuns { scenarios })
     }
+
+    /// The generated scenario of index `index`, if it is of this share.
+    pub fn scenario(&self, index: usize) -> Option<&Scenario> {
+        self.scenarios.get(&index)
+    }
 }
 
 impl Runner for GeneratedRuns {
@@ -103,19 +121,9 @@ impl Runner for GeneratedRuns {
             message: "its scenario is not of this share".into(),
         })?;
         let opts = options(&spec.arm, spec.seed);
-        // The UCB rule is a scenario setting (run options do not carry it):
-        // the arm's goes into a copy of the scenario.
-        let planned;
-        let sc = if spec.arm.rule().is_some() {
-            let mut copy = sc.clone();
-            copy.planner = planner(&spec.arm, &sc.planner);
-            planned = copy;
-            &planned
-        } else {
-            sc
-        };
+        let sc = under_arm(sc, &spec.arm);
         let started = Instant::now();
-        let run = simrobot::run(sc, &opts)
+        let run = simrobot::run(&sc, &opts)
             .map_err(|e| EvalError::Run { what: spec.what(), message: e.to_string() })?;
         Ok(row_of(spec, &run, started.elapsed().as_secs_f64()))
     }

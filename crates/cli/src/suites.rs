@@ -124,7 +124,7 @@ pub struct DomainEval {
 }
 
 /// The arm's run spec with `seed`.
-fn spec_of(arm: &Arm, seed: u64, rules: &Rules) -> RunSpec {
+pub fn spec_of(arm: &Arm, seed: u64, rules: &Rules) -> RunSpec {
     let mode = match arm.mode {
         Mode::First => rae::Mode::First,
         Mode::Random => rae::Mode::Random,
@@ -148,7 +148,7 @@ pub fn upom_arm(n: u32) -> Arm {
 
 /// An evaluation row of a benchmark run: the reference's efficiency as the
 /// utility, succeeded root tasks as "collected" of "total".
-fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
+pub fn row_of(spec: &rae_eval::RunSpec, r: &RunResult, wall_s: f64) -> Row {
     Row {
         utility: r.efficiency,
         actor_utility: r.utility,
@@ -204,6 +204,7 @@ impl rae_eval::Runner for ProblemRuns<'_> {
             Ok(r) => Ok(row_of(spec, &r, started.elapsed().as_secs_f64())),
             // A problem file the domain refuses is bad input.
             Err(SuiteError::Problem(m)) => Err(EvalError::Plan(m)),
+            Err(e @ SuiteError::NoFeatures(_)) => Err(EvalError::Plan(e.to_string())),
             Err(SuiteError::Run(m)) => Err(EvalError::Run {
                 what: format!("{file} (seed {}, {})", spec.seed, spec.arm),
                 message: m,

@@ -881,6 +881,10 @@ impl Domain for Mobipick {
             .sum()
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     fn check_state(&self, state: &State) -> Result<(), Invalid> {
         crate::check::state(self, state)
     }

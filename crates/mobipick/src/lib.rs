@@ -22,6 +22,7 @@ mod belief;
 mod check;
 mod config;
 mod domain;
+mod features;
 pub mod generate;
 mod memo;
 mod methods;
@@ -34,6 +35,7 @@ mod view;
 pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
 pub use config::{Estimates, Exploration, Layout, Methods, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
+pub use features::FEATURE_VERSION;
 pub use generate::{generate, GenerateError, Generated, GeneratorSettings, ScenarioFile};
 pub use scenario::{
     Change, Fault, ObjectTruth, PlannerSpec, Scenario, ScenarioError, Trigger, Truth, WorldEvent,

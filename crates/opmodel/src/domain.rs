@@ -117,6 +117,13 @@ pub trait Domain: Send + Sync + Sized + 'static {
         None
     }
 
+    /// The domain's features for learning (fixed-length encodings of a
+    /// decision context and of its candidates, see [`crate::features`]);
+    /// the default, `None`, says the domain has none.
+    fn features(&self) -> Option<&dyn crate::features::Features<Self>> {
+        None
+    }
+
     /// The method with this id, if there is one.
     fn method(&self, id: MethodId) -> Option<&Method<Self>> {
         self.methods().get(id.0 as usize)

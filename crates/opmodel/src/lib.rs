@@ -241,6 +241,7 @@ pub mod context;
 pub mod cost;
 pub mod domain;
 mod enumerate;
+pub mod features;
 pub mod fxhash;
 pub mod input;
 pub mod live;
@@ -260,6 +261,7 @@ pub use cost::{ActingCost, CostRule};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
+pub use features::{FeatureError, FeaturePart, FeatureSchema, Features};
 pub use input::{read_capped, ReadError};
 pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
 pub use outcomes::{Branch, OutcomesError};

@@ -70,6 +70,10 @@ pub struct ActorSettings {
     /// between tries (see [`RetryPolicy`] for the defaults and why).
     #[serde(default)]
     pub retry: RetryPolicy,
+    /// Encode every planner decision with the domain's features into the
+    /// report's examples (see [`crate::examples`]); off, nothing is encoded.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub record_examples: bool,
 }
 
 impl ActorSettings {
@@ -84,6 +88,7 @@ impl ActorSettings {
             acting_cost: ActingCost::Measured,
             failure_cost: None,
             retry: RetryPolicy::default(),
+            record_examples: false,
         }
     }
 
@@ -212,6 +217,8 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     next_id: u64,
     report: RunReport<D>,
     sink: Option<RolloutSink<'d>>,
+    /// The domain's feature schema, asked once, when examples are recorded.
+    schema: Option<opmodel::FeatureSchema>,
     paused: bool,
     /// The robot link was lost while the planner thought beside the loop:
     /// the run ends once the decision is booked.
@@ -245,6 +252,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         }
         let (queue, tasks) = mpsc::channel();
         let rng = Rng::stream(settings.seed, 0xAC70);
+        let schema =
+            if settings.record_examples { domain.features().map(|f| f.schema()) } else { None };
         Ok(Actor {
             domain,
             utility,
@@ -259,6 +268,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             next_id: 0,
             report: RunReport::default(),
             sink: None,
+            schema,
             paused: false,
             lost: None,
             classes: opmodel::testkit::TaskClasses::new(),
@@ -813,6 +823,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                     });
                 }
                 self.stacks[i].record.entries.push(Entry::Choose(answer.chosen.clone()));
+                self.record_example(i, &task, &candidates, &decision.state);
                 self.log_decision(i, task, &candidates, Some(&stats), answer.chosen_index, by, now);
                 let index = self.report.decisions.len() - 1;
                 let d = self.report.decisions.last_mut().expect("log_decision just pushed one");
@@ -832,8 +843,34 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 // and act on the first untried instance as the reference does.
                 self.report.problems.push(Problem::Planner { root: i, message: e.to_string() });
                 self.stacks[i].record.entries.push(Entry::Choose(candidates[0].clone()));
+                self.record_example(i, &task, &candidates, &decision.state);
                 self.log_decision(i, task, &candidates, None, 0, ChoiceBy::Fallback, now);
             }
+        }
+    }
+
+    /// Encode the planner decision about to be logged, if examples are
+    /// recorded (the schema is there only then).
+    fn record_example(
+        &mut self,
+        i: usize,
+        task: &D::Task,
+        candidates: &[Instance<D>],
+        state: &D::State,
+    ) {
+        let Some(schema) = &self.schema else { return };
+        let at = (self.report.decisions.len(), i);
+        let root = &self.stacks[i].record.root;
+        if let Some(e) = crate::examples::Example::encoded(
+            self.domain,
+            schema,
+            at,
+            root,
+            task,
+            candidates,
+            state,
+        ) {
+            self.report.examples.push(e);
         }
     }
 

@@ -132,6 +132,7 @@
 
 mod actor;
 mod check_world;
+pub mod examples;
 mod platform;
 mod report;
 mod sim;

@@ -276,6 +276,10 @@ pub struct RunReport<D: Domain> {
     pub decisions: Vec<DecisionLog<D>>,
     /// Problems met.
     pub problems: Vec<Problem>,
+    /// The planner decisions encoded as examples, when the actor records
+    /// them (in memory only: a dataset is their saved form).
+    #[serde(skip)]
+    pub examples: Vec<crate::examples::Example>,
 }
 
 impl<D: Domain> Default for RunReport<D> {
@@ -285,6 +289,7 @@ impl<D: Domain> Default for RunReport<D> {
             commands: Vec::new(),
             decisions: Vec::new(),
             problems: Vec::new(),
+            examples: Vec::new(),
         }
     }
 }

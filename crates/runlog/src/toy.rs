@@ -155,5 +155,6 @@ pub fn report() -> RunReport<Toy> {
             decision(0, 2.0, Vec::new()),
         ],
         problems: vec![Problem::StepBudget { root: 0 }],
+        examples: Vec::new(),
     }
 }

@@ -38,6 +38,10 @@ pub struct RunOptions {
     pub record_rollouts: bool,
     /// Keep every planner input in the report.
     pub keep_decisions: bool,
+    /// Encode every planner decision with the domain's features into the
+    /// report's examples (for a dataset, see `rae::examples`).
+    #[serde(default)]
+    pub record_examples: bool,
 }
 
 impl Default for RunOptions {
@@ -50,6 +54,7 @@ impl Default for RunOptions {
             deadline_s: None,
             record_rollouts: false,
             keep_decisions: false,
+            record_examples: false,
         }
     }
 }
@@ -175,6 +180,7 @@ fn run_with(
     let settings = ActorSettings {
         seed,
         keep_decision_inputs: opts.keep_decisions,
+        record_examples: opts.record_examples,
         ..ActorSettings::new(mode)
     };
     let world = SimWorld::new(sc, seed);

@@ -14,18 +14,22 @@
 //! - [`RunResult`] and [`summarise`]: the reference's measures of one run
 //!   (success ratio, efficiency, retries), computed from a
 //!   [`rae::RunReport`] the same way for every domain;
+//! - [`Recorded`]: a run's planner decisions as training examples, for a
+//!   domain that declares features;
 //! - [`RunTrace`]: a run's rollouts and refinement tree as text, what the
 //!   heatmap and the tree figure of any domain are drawn from.
 //!
 //! It must not know about any particular domain: no domain crate is a
 //! dependency of this one (they depend on it).
 
+mod examples;
 mod name;
 mod result;
 mod rules;
 mod stream;
 mod trace;
 
+pub use examples::{recorded, Recorded};
 pub use name::{domain_of, DomainName, NameError};
 pub use result::{retries_of, summarise, RunResult};
 pub use rules::{Rules, RunSpec, Ties};
@@ -43,6 +47,9 @@ pub enum SuiteError {
     /// The run could not be set up or ended in an error of the engine.
     #[error("run failed: {0}")]
     Run(String),
+    /// The domain declares no features, so its decisions cannot be examples.
+    #[error("the {0} domain declares no features for learning (see docs/learning-data.md)")]
+    NoFeatures(DomainName),
 }
 
 /// What a check of a problem file found: enough to list a problem set.
@@ -65,4 +72,15 @@ pub trait Suite: Sync {
     /// Run it as [`Suite::run`] does and keep what its figures are drawn
     /// from (the same run: the same measures).
     fn trace(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<RunTrace, SuiteError>;
+    /// Run it as [`Suite::run`] does with every planner decision recorded
+    /// as a training example (the same run: the same measures). The
+    /// default: the domain declares no features.
+    fn examples(
+        &self,
+        _text: &str,
+        _origin: &str,
+        _spec: &RunSpec,
+    ) -> Result<Recorded, SuiteError> {
+        Err(SuiteError::NoFeatures(self.name()))
+    }
 }

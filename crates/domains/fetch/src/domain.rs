@@ -135,6 +135,10 @@ impl Domain for Fetch {
         })
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     fn check_state(&self, s: &State) -> Result<(), Invalid> {
         let p = &self.problem;
         if s.robots.len() != p.robot_names.len() {

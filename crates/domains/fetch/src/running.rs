@@ -7,7 +7,8 @@ use opmodel::{ActingCost, Seconds, Utility};
 use rae::{Actor, ActorSettings, RetryPolicy, SimPlatform};
 use std::sync::Arc;
 use suite::{
-    summarise, DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+    summarise, DomainName, ProblemSummary, Recorded, RunResult, RunSpec, RunTrace, Suite,
+    SuiteError,
 };
 
 /// The fetch domain as the CLI and the evaluations use it.
@@ -31,13 +32,22 @@ pub fn run_problem(
     problem: &Arc<Problem>,
     spec: &RunSpec,
 ) -> Result<rae::RunReport<Fetch>, SuiteError> {
+    run_with(problem, spec, actor_settings(spec))
+}
+
+/// Run a parsed problem as [`run_problem`] does, under `settings`.
+fn run_with(
+    problem: &Arc<Problem>,
+    spec: &RunSpec,
+    settings: ActorSettings,
+) -> Result<rae::RunReport<Fetch>, SuiteError> {
     let clock = if spec.rules.reference_world { Clock::Steps } else { Clock::Seconds };
     let domain = Fetch::with_clock(problem.clone(), clock);
     let world = FetchWorld::new(problem.clone(), clock, spec.seed);
     let mut actor = Actor::new(
         &domain,
         Utility::efficiency(),
-        actor_settings(spec),
+        settings,
         SimPlatform::new(world),
         problem.initial.clone(),
     )
@@ -75,6 +85,14 @@ impl Suite for DomainSuite {
         // Only the names are read: the clock does not change them.
         let domain = Fetch::with_clock(p, Clock::Seconds);
         Ok(RunTrace::new(&domain, &report, summarise(&report)))
+    }
+
+    fn examples(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<Recorded, SuiteError> {
+        let p = Arc::new(parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?);
+        let settings = ActorSettings { record_examples: true, ..actor_settings(spec) };
+        let report = run_with(&p, spec, settings)?;
+        // The features read the map and the methods: the clock changes neither.
+        suite::recorded(&Fetch::with_clock(p, Clock::Seconds), DomainName::Fetch, &report)
     }
 }
 

@@ -158,6 +158,10 @@ impl Domain for Nav {
         })
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     fn check_state(&self, s: &State) -> Result<(), Invalid> {
         let (nr, nd, no) = (self.map.robots.len(), self.map.doors.len(), self.map.objects.len());
         let lens = [

@@ -41,6 +41,7 @@
 
 mod commands;
 mod domain;
+mod features;
 mod map;
 mod methods;
 mod problem;
@@ -53,6 +54,7 @@ pub use commands::{
     run as run_command, Ended, Side, P_MOVE, P_PASS_UNKNOWN, P_UNLATCH1, P_UNLATCH2,
 };
 pub use domain::{Nav, AT_GOAL, NO_FREE_ROBOT};
+pub use features::FEATURE_VERSION;
 pub use map::{Durations, Map, HELP_ROBOT_COST};
 pub use problem::{Arrival, DurationTable, Problem, ProblemError};
 pub use rounds::{run_in_rounds, RoundPlatform};

@@ -49,6 +49,15 @@ pub fn run_problem(
     problem: &Problem,
     spec: &RunSpec,
 ) -> Result<(RunReport<Nav>, NavWorld), SuiteError> {
+    run_with(problem, spec, actor_settings(spec))
+}
+
+/// Run a parsed problem as [`run_problem`] does, under `settings`.
+fn run_with(
+    problem: &Problem,
+    spec: &RunSpec,
+    settings: ActorSettings,
+) -> Result<(RunReport<Nav>, NavWorld), SuiteError> {
     let domain = Nav::new(problem.map.clone());
     let world = NavWorld::new(
         Arc::new(problem.map.clone()),
@@ -61,7 +70,6 @@ pub fn run_problem(
         SuiteError::Run(format!("{}: task {t:?}: {e}", problem.name))
     };
     let utility = Utility::efficiency();
-    let settings = actor_settings(spec);
     let start = problem.state.clone();
     match clock(&spec.rules) {
         Clock::Rounds => {
@@ -109,5 +117,17 @@ impl Suite for DomainSuite {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         let (report, _) = run_problem(&p, spec)?;
         Ok(RunTrace::new(&Nav::new(p.map.clone()), &report, suite::summarise(&report)))
+    }
+
+    fn examples(
+        &self,
+        text: &str,
+        origin: &str,
+        spec: &RunSpec,
+    ) -> Result<suite::Recorded, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let settings = ActorSettings { record_examples: true, ..actor_settings(spec) };
+        let (report, _) = run_with(&p, spec, settings)?;
+        suite::recorded(&Nav::new(p.map.clone()), DomainName::Nav, &report)
     }
 }
