@@ -37,7 +37,7 @@ struct DataArgs {
     /// The folder the dataset file goes into (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// A small set: 3 problems x 1 seed at 50 rollouts (under a minute).
+    /// A small set: 10 problems x 2 seeds at 100 rollouts (seconds).
     #[arg(long, conflicts_with_all = ["scenarios", "seeds", "rollouts"])]
     quick: bool,
     /// Run only share K of N (1-based, as `rae eval --shard`): one file each.
@@ -68,9 +68,9 @@ struct DataArgs {
     json: bool,
 }
 
-const QUICK_PROBLEMS: usize = 3;
-const QUICK_SEEDS: u64 = 1;
-const QUICK_ROLLOUTS: u32 = 50;
+const QUICK_PROBLEMS: usize = 10;
+const QUICK_SEEDS: u64 = 2;
+const QUICK_ROLLOUTS: u32 = 100;
 const SCENARIOS: usize = 100;
 const SEEDS: u64 = 3;
 const ROLLOUTS: u32 = 100;

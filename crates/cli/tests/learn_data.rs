@@ -105,14 +105,14 @@ fn shards_write_one_file_each_and_add_up() {
 fn bad_flags_are_refused_saying_what_is_wrong() {
     let d = temp("bad");
     let d = d.to_str().unwrap();
-    let explore = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/explore/training");
+    let rescue = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/rescue/training");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["learn", "data", "--out", d, "--shard", "3/2"], "--shard 3/2"),
         (vec!["learn", "data", "--out", d, "--shard", "x"], "expected K/N"),
         (vec!["learn", "data", "--out", d, "--domain", "chess"], "--domain"),
         (vec!["learn", "data", "--out", d, "--rollouts", "0"], "--rollouts"),
         (
-            vec!["learn", "data", "--out", d, "--domain", "explore", "--problems", explore],
+            vec!["learn", "data", "--out", d, "--domain", "rescue", "--problems", rescue],
             "no features",
         ),
         (vec!["learn", "data", "--out", d, "--domain", "deliver"], "no such problem folder"),
@@ -135,4 +135,11 @@ fn bad_flags_are_refused_saying_what_is_wrong() {
 fn nav_rows_are_the_planner_decisions_and_reproducible() {
     let problems = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/nav/training");
     dataset_and_eval("nav", &["--domain", "nav", "--problems", problems]);
+}
+
+#[test]
+fn explore_rows_are_the_planner_decisions_and_reproducible() {
+    let problems =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/explore/training");
+    dataset_and_eval("explore", &["--domain", "explore", "--problems", problems]);
 }

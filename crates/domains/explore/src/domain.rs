@@ -78,6 +78,10 @@ impl Domain for Explore {
         &self.methods
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     /// The reference's command function in planning mode: a flight
     /// succeeds with 0.75 whatever the weather (`SenseFly`). A command that
     /// ran costs its duration; one refused costs nothing (see `cost`).

@@ -28,6 +28,7 @@
 //! scripts: it gives [`DomainSuite`] and its parts.
 
 mod domain;
+mod features;
 mod ids;
 mod methods;
 mod problem;
@@ -37,6 +38,7 @@ mod terrain;
 mod world;
 
 pub use domain::{Explore, Observation, NO_PENALTY};
+pub use features::FEATURE_VERSION;
 pub use ids::{Activity, Loc, Robot, Thing, Where};
 pub use methods::{Params, Task};
 pub use problem::{Problem, ProblemError};

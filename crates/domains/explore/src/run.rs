@@ -30,6 +30,15 @@ pub fn actor_settings(spec: &RunSpec) -> ActorSettings {
 /// from the world, until nothing is left to do. The report keeps every
 /// root, events included.
 pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, SuiteError> {
+    run_with(p, spec, actor_settings(spec))
+}
+
+/// Run a parsed problem as [`run_problem`] does, under `settings`.
+fn run_with(
+    p: &Problem,
+    spec: &RunSpec,
+    settings: ActorSettings,
+) -> Result<RunReport<Explore>, SuiteError> {
     let domain = Explore::new(p.terrain.clone());
     let pace = if spec.rules.reference_world { Pace::Rounds } else { Pace::Durations };
     let world = Field::new(
@@ -40,7 +49,6 @@ pub fn run_problem(p: &Problem, spec: &RunSpec) -> Result<RunReport<Explore>, Su
         pace,
         Rng::stream(spec.seed, suite::problem_stream(WORLD_STREAM, &p.source)),
     );
-    let settings = actor_settings(spec);
     let mut actor = Actor::new(
         &domain,
         Utility::efficiency(),
@@ -88,5 +96,20 @@ impl Suite for DomainSuite {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         let report = tasks_only(run_problem(&p, spec)?);
         Ok(RunTrace::new(&Explore::new(p.terrain.clone()), &report, summarise(&report)))
+    }
+
+    fn examples(
+        &self,
+        text: &str,
+        origin: &str,
+        spec: &RunSpec,
+    ) -> Result<suite::Recorded, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let settings = ActorSettings { record_examples: true, ..actor_settings(spec) };
+        let report = run_with(&p, spec, settings)?;
+        // The rows of every root (their indices are the report's); the
+        // measures without the sightings, as `run` gives them.
+        let r = suite::recorded(&Explore::new(p.terrain.clone()), DomainName::Explore, &report)?;
+        Ok(suite::Recorded { result: measures(report), ..r })
     }
 }
