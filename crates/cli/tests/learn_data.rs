@@ -4,16 +4,10 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn rae(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rae")).args(args).output().expect("rae runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+#[path = "support/refused.rs"]
+mod refused;
+use refused::{all_refused, rae};
 
 /// A fresh folder of this test binary's.
 fn temp(name: &str) -> PathBuf {
@@ -118,17 +112,7 @@ fn bad_flags_are_refused_saying_what_is_wrong() {
         (vec!["learn", "data", "--out", d, "--domain", "deliver"], "no such problem folder"),
         (vec!["learn", "data", "--out", d, "--quick", "--seeds", "2"], "--seeds"),
     ];
-    let mut wrong = Vec::new();
-    for (args, says) in cases {
-        let (code, _, err) = rae(&args);
-        if code != 2 || !err.contains(says) {
-            wrong.push(format!(
-                "rae {}: exit {code}, wanted 2 saying `{says}`: {err}",
-                args.join(" ")
-            ));
-        }
-    }
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    all_refused(cases);
 }
 
 #[test]

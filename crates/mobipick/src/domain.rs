@@ -600,23 +600,7 @@ impl Domain for Mobipick {
 
     fn task_class(&self, task: &Task) -> Option<u16> {
         // The variant: every method here refines whole variants.
-        Some(match task {
-            Task::CollectAllObjs(_) => 0,
-            Task::Explore(_) => 1,
-            Task::CollectObjsFromTable(_) => 2,
-            Task::CollectObj(..) => 3,
-            Task::Perceive(..) => 4,
-            Task::Drive(..) => 5,
-            Task::GetObject(..) => 6,
-            Task::PutObject(..) => 7,
-            Task::MoveObject(..) => 8,
-            Task::InsertObject(..) => 9,
-            Task::EStopEngaged(_) => 10,
-            Task::EStopReleased(_) => 11,
-            Task::AtTable(..) => 12,
-            Task::DeliverBox(..) => 13,
-            Task::Holding(..) => 14,
-        })
+        Some(task.variant())
     }
 
     fn model(&self, command: &Command, s: &mut State, rng: &mut Rng) -> Sampled {
@@ -910,6 +894,31 @@ impl Domain for Mobipick {
             Command::Move(..) => Seconds(240.0),
             Command::Wait(_, s) => Seconds(f64::from(*s) + 30.0),
             _ => Seconds(90.0),
+        }
+    }
+}
+
+impl Task {
+    /// The task's variant (the e-stop events tenth and eleventh, where they
+    /// were declared first): the planner's task class and the features'
+    /// one-hot column.
+    pub fn variant(&self) -> u16 {
+        match self {
+            Task::CollectAllObjs(_) => 0,
+            Task::Explore(_) => 1,
+            Task::CollectObjsFromTable(_) => 2,
+            Task::CollectObj(..) => 3,
+            Task::Perceive(..) => 4,
+            Task::Drive(..) => 5,
+            Task::GetObject(..) => 6,
+            Task::PutObject(..) => 7,
+            Task::MoveObject(..) => 8,
+            Task::InsertObject(..) => 9,
+            Task::EStopEngaged(_) => 10,
+            Task::EStopReleased(_) => 11,
+            Task::AtTable(..) => 12,
+            Task::DeliverBox(..) => 13,
+            Task::Holding(..) => 14,
         }
     }
 }

@@ -20,7 +20,7 @@ use opmodel::{Domain, FeatureSchema, Features, Instance};
 /// Raised whenever a column is added, removed or changes meaning.
 pub const FEATURE_VERSION: u32 = 1;
 
-/// The tasks' names, in the order of their one-hot columns.
+/// The tasks' names, in the order of their one-hot columns ([`Task::variant`]).
 const TASKS: [&str; 15] = [
     "collect_all_objs",
     "explore",
@@ -32,11 +32,11 @@ const TASKS: [&str; 15] = [
     "put_object",
     "move_object",
     "insert_object",
+    "estop_engaged",
+    "estop_released",
     "at_table",
     "deliver_box",
     "holding",
-    "estop_engaged",
-    "estop_released",
 ];
 
 /// The parameter kinds' names, in the order of their one-hot columns.
@@ -72,23 +72,7 @@ const OBJ_BLOCK: [&str; 8] =
 const PLACE: [&str; 4] = ["view_pan", "view_lift", "place_side", "place_dist"];
 
 fn task_index(t: &Task) -> usize {
-    match t {
-        Task::CollectAllObjs(..) => 0,
-        Task::Explore(..) => 1,
-        Task::CollectObjsFromTable(..) => 2,
-        Task::CollectObj(..) => 3,
-        Task::Perceive(..) => 4,
-        Task::Drive(..) => 5,
-        Task::GetObject(..) => 6,
-        Task::PutObject(..) => 7,
-        Task::MoveObject(..) => 8,
-        Task::InsertObject(..) => 9,
-        Task::AtTable(..) => 10,
-        Task::DeliverBox(..) => 11,
-        Task::Holding(..) => 12,
-        Task::EStopEngaged(..) => 13,
-        Task::EStopReleased(..) => 14,
-    }
+    usize::from(t.variant())
 }
 
 /// The object a task is about, if one.

@@ -114,16 +114,7 @@ impl Domain for Explore {
     }
 
     fn task_class(&self, t: &Task) -> Option<u16> {
-        Some(match t {
-            Task::DoActivities { .. } => 0,
-            Task::Explore { .. } => 1,
-            Task::GetEquipment { .. } => 2,
-            Task::MoveTo { .. } => 3,
-            Task::FlyTo { .. } => 4,
-            Task::Recharge { .. } => 5,
-            Task::DepositData { .. } => 6,
-            Task::HandleEmergency { .. } => 7,
-            Task::AlienSpotted { .. } => 8,
-        })
+        // The variant: every method here refines whole variants.
+        Some(t.variant())
     }
 }

@@ -44,17 +44,7 @@ const CONTEXT: [&str; 15] = [
 ];
 
 fn task_index(t: &Task) -> usize {
-    match t {
-        Task::DoActivities { .. } => 0,
-        Task::Explore { .. } => 1,
-        Task::GetEquipment { .. } => 2,
-        Task::MoveTo { .. } => 3,
-        Task::FlyTo { .. } => 4,
-        Task::Recharge { .. } => 5,
-        Task::DepositData { .. } => 6,
-        Task::HandleEmergency { .. } => 7,
-        Task::AlienSpotted { .. } => 8,
-    }
+    usize::from(t.variant())
 }
 
 fn task_robot(t: &Task) -> Option<Robot> {

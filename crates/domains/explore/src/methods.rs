@@ -327,3 +327,21 @@ fn emergency_3(cx: &mut dyn Context<Explore>, t: &Task, _: &Params) -> Outcome {
     cx.task(Task::FlyTo { robot, to: at })?;
     cx.command(Command::HandleAlien { robot, at })
 }
+
+impl Task {
+    /// The task's variant, numbered in declaration order: the planner's
+    /// task class and the features' one-hot column.
+    pub fn variant(&self) -> u16 {
+        match self {
+            Task::DoActivities { .. } => 0,
+            Task::Explore { .. } => 1,
+            Task::GetEquipment { .. } => 2,
+            Task::MoveTo { .. } => 3,
+            Task::FlyTo { .. } => 4,
+            Task::Recharge { .. } => 5,
+            Task::DepositData { .. } => 6,
+            Task::HandleEmergency { .. } => 7,
+            Task::AlienSpotted { .. } => 8,
+        }
+    }
+}

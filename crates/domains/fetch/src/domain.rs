@@ -125,14 +125,8 @@ impl Domain for Fetch {
     }
 
     fn task_class(&self, task: &Task) -> Option<u16> {
-        Some(match task {
-            Task::Fetch { .. } => 0,
-            Task::Search { .. } => 1,
-            Task::Recharge { .. } => 2,
-            Task::MoveTo { .. } => 3,
-            Task::Emergency { .. } => 4,
-            Task::NonEmergencyMove { .. } => 5,
-        })
+        // The variant: every method here refines whole variants.
+        Some(task.variant())
     }
 
     fn features(&self) -> Option<&dyn opmodel::Features<Self>> {

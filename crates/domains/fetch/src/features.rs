@@ -32,14 +32,7 @@ const CONTEXT: [&str; 14] = [
 ];
 
 fn task_index(t: &Task) -> usize {
-    match t {
-        Task::Fetch { .. } => 0,
-        Task::Search { .. } => 1,
-        Task::Recharge { .. } => 2,
-        Task::MoveTo { .. } => 3,
-        Task::Emergency { .. } => 4,
-        Task::NonEmergencyMove { .. } => 5,
-    }
+    usize::from(t.variant())
 }
 
 fn task_robot(t: &Task) -> Robot {

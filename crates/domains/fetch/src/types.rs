@@ -146,3 +146,18 @@ pub enum Observation {
     /// `state.emergencyHandling[r] = False`.
     EmergencyOver(Robot),
 }
+
+impl Task {
+    /// The task's variant, numbered in declaration order: the planner's
+    /// task class and the features' one-hot column.
+    pub fn variant(&self) -> u16 {
+        match self {
+            Task::Fetch { .. } => 0,
+            Task::Search { .. } => 1,
+            Task::Recharge { .. } => 2,
+            Task::MoveTo { .. } => 3,
+            Task::Emergency { .. } => 4,
+            Task::NonEmergencyMove { .. } => 5,
+        }
+    }
+}

@@ -148,14 +148,8 @@ impl Domain for Nav {
     }
 
     fn task_class(&self, t: &Task) -> Option<u16> {
-        Some(match t {
-            Task::Fetch { .. } => 0,
-            Task::MoveTo { .. } => 1,
-            Task::Doorway { .. } => 2,
-            Task::Unlatch { .. } => 3,
-            Task::Collision { .. } => 4,
-            Task::Recover { .. } => 5,
-        })
+        // The variant: every method here refines whole variants.
+        Some(t.variant())
     }
 
     fn features(&self) -> Option<&dyn opmodel::Features<Self>> {

@@ -28,14 +28,7 @@ const DOOR: [&str; 7] =
     ["has", "closed", "opened", "held", "kind_unknown", "kind_spring", "kind_ordinary"];
 
 fn task_index(t: &Task) -> usize {
-    match t {
-        Task::Fetch { .. } => 0,
-        Task::MoveTo { .. } => 1,
-        Task::Doorway { .. } => 2,
-        Task::Unlatch { .. } => 3,
-        Task::Collision { .. } => 4,
-        Task::Recover { .. } => 5,
-    }
+    usize::from(t.variant())
 }
 
 fn task_robot(t: &Task) -> Robot {

@@ -203,3 +203,18 @@ pub enum Observation {
     /// A door's kind as now known.
     DoorType(Door, DoorKind),
 }
+
+impl Task {
+    /// The task's variant, numbered in declaration order: the planner's
+    /// task class and the features' one-hot column.
+    pub fn variant(&self) -> u16 {
+        match self {
+            Task::Fetch { .. } => 0,
+            Task::MoveTo { .. } => 1,
+            Task::Doorway { .. } => 2,
+            Task::Unlatch { .. } => 3,
+            Task::Collision { .. } => 4,
+            Task::Recover { .. } => 5,
+        }
+    }
+}
