@@ -6,7 +6,9 @@
 //! models for the planner ([`Domain::model`], and where they are discrete
 //! their enumeration with probabilities, [`Domain::outcomes`], checked by
 //! [`outcomes`]); the [`Context`] a body calls;
-//! [`Utility`] functions; the [`Record`] of what a root task did; and the
+//! [`Utility`] functions; the [`Features`] a domain may declare for
+//! learning (fixed-length encodings of its decisions, [`features`]); the
+//! [`Record`] of what a root task did; and the
 //! [`Runner`] that executes bodies, replaying a record up to its frontier and
 //! handing everything after it to a [`Live`] driver.
 //!

@@ -20,6 +20,10 @@
 //! up to its next command or decision. That keeps bodies plain synchronous
 //! functions, needs no threads, and makes interleaving deterministic.
 //!
+//! Asked to ([`ActorSettings::record_examples`]), it encodes every planner
+//! decision with the domain's features ([`examples`]): the training data
+//! of learned method choice.
+//!
 //! It must not know about any concrete robot, middleware or domain:
 //! [`SimPlatform`] runs a [`World`] a domain crate provides, and
 //! [`ChannelPlatform`] hands the two queues to a middleware bridge.
