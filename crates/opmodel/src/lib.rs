@@ -6,7 +6,9 @@
 //! models for the planner ([`Domain::model`], and where they are discrete
 //! their enumeration with probabilities, [`Domain::outcomes`], checked by
 //! [`outcomes`]); the [`Context`] a body calls;
-//! [`Utility`] functions; the [`Record`] of what a root task did; and the
+//! [`Utility`] functions; the [`Features`] a domain may declare for
+//! learning (fixed-length encodings of its decisions, [`features`]); the
+//! [`Record`] of what a root task did; and the
 //! [`Runner`] that executes bodies, replaying a record up to its frontier and
 //! handing everything after it to a [`Live`] driver.
 //!
@@ -241,6 +243,7 @@ pub mod context;
 pub mod cost;
 pub mod domain;
 mod enumerate;
+pub mod features;
 pub mod fxhash;
 pub mod input;
 pub mod live;
@@ -260,6 +263,7 @@ pub use cost::{ActingCost, CostRule};
 pub use domain::{
     describe, instances, Data, Domain, Instance, Label, Method, MethodId, MethodInstance, Sampled,
 };
+pub use features::{FeatureError, FeaturePart, FeatureSchema, Features};
 pub use input::{read_capped, ReadError};
 pub use live::{AbortKind, Divergence, DomainPanic, Ended, Executed, Frontier, Live};
 pub use outcomes::{Branch, OutcomesError};

@@ -78,6 +78,10 @@ impl Domain for Explore {
         &self.methods
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     /// The reference's command function in planning mode: a flight
     /// succeeds with 0.75 whatever the weather (`SenseFly`). A command that
     /// ran costs its duration; one refused costs nothing (see `cost`).
@@ -110,16 +114,7 @@ impl Domain for Explore {
     }
 
     fn task_class(&self, t: &Task) -> Option<u16> {
-        Some(match t {
-            Task::DoActivities { .. } => 0,
-            Task::Explore { .. } => 1,
-            Task::GetEquipment { .. } => 2,
-            Task::MoveTo { .. } => 3,
-            Task::FlyTo { .. } => 4,
-            Task::Recharge { .. } => 5,
-            Task::DepositData { .. } => 6,
-            Task::HandleEmergency { .. } => 7,
-            Task::AlienSpotted { .. } => 8,
-        })
+        // The variant: every method here refines whole variants.
+        Some(t.variant())
     }
 }
