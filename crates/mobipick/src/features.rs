@@ -14,7 +14,7 @@ use crate::belief::{chance_on, chance_somewhere};
 use crate::domain::{Mobipick, Params, Task};
 use crate::state::State;
 use crate::types::{ArmPose, ObjId, ObjectClass, Place, TableId};
-use opmodel::features::{names, one_hot};
+use opmodel::features::{flag, names, one_hot};
 use opmodel::{Domain, FeatureSchema, Features, Instance};
 
 /// Raised whenever a column is added, removed or changes meaning.
@@ -243,14 +243,6 @@ impl Mobipick {
         let (min, mean) = if unvisited > 0.0 { (min, sum / unvisited) } else { (0.0, 0.0) };
         let target = self.distance_to(s, Place::Base(s.target));
         out.extend([unvisited, scanned, left, with_tools, min, mean, target]);
-    }
-}
-
-fn flag(b: bool) -> f32 {
-    if b {
-        1.0
-    } else {
-        0.0
     }
 }
 

@@ -163,6 +163,15 @@ pub fn one_hot(index: usize, n: usize, out: &mut Vec<f32>) {
     out.extend((0..n).map(|k| if k == index { 1.0 } else { 0.0 }));
 }
 
+/// A yes-or-no column: 1 or 0.
+pub fn flag(b: bool) -> f32 {
+    if b {
+        1.0
+    } else {
+        0.0
+    }
+}
+
 /// Append `prefix` + each name, for one-hot columns.
 pub fn names(prefix: &str, labels: &[&str], out: &mut Vec<String>) {
     out.extend(labels.iter().map(|l| format!("{prefix}{l}")));

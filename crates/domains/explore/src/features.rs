@@ -8,7 +8,7 @@ use crate::domain::Explore;
 use crate::ids::{Activity, Loc, Robot, Where};
 use crate::methods::Task;
 use crate::state::{State, DATA_CAPACITY, FULL_CHARGE};
-use opmodel::features::{names, one_hot};
+use opmodel::features::{flag, names, one_hot};
 use opmodel::{Domain, FeatureSchema, Features, Instance};
 
 /// Raised whenever a column is added, removed or changes meaning.
@@ -65,14 +65,6 @@ fn task_activity(t: &Task) -> Option<Activity> {
     match t {
         Task::Explore { activity, .. } | Task::GetEquipment { activity, .. } => Some(*activity),
         _ => None,
-    }
-}
-
-fn flag(b: bool) -> f32 {
-    if b {
-        1.0
-    } else {
-        0.0
     }
 }
 

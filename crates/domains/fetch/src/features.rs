@@ -6,7 +6,7 @@
 
 use crate::domain::Fetch;
 use crate::types::{Loc, Pos, Robot, State, Task};
-use opmodel::features::{names, one_hot};
+use opmodel::features::{flag, names, one_hot};
 use opmodel::{Domain, FeatureSchema, Features, Instance};
 
 /// Raised whenever a column is added, removed or changes meaning.
@@ -43,14 +43,6 @@ fn task_robot(t: &Task) -> Robot {
         | Task::MoveTo { r, .. }
         | Task::Emergency { r, .. }
         | Task::NonEmergencyMove { r, .. } => r,
-    }
-}
-
-fn flag(b: bool) -> f32 {
-    if b {
-        1.0
-    } else {
-        0.0
     }
 }
 

@@ -5,7 +5,7 @@
 
 use crate::domain::Nav;
 use crate::types::{DoorKind, DoorStatus, Load, Params, Robot, State, Status, Task};
-use opmodel::features::{names, one_hot};
+use opmodel::features::{flag, names, one_hot};
 use opmodel::{Domain, FeatureSchema, Features, Instance};
 
 /// Raised whenever a column is added, removed or changes meaning.
@@ -39,14 +39,6 @@ fn task_robot(t: &Task) -> Robot {
         | Task::Unlatch { robot, .. }
         | Task::Collision { robot }
         | Task::Recover { robot, .. } => *robot,
-    }
-}
-
-fn flag(b: bool) -> f32 {
-    if b {
-        1.0
-    } else {
-        0.0
     }
 }
 
