@@ -75,6 +75,10 @@ pub mod generate;
 #[allow(dead_code)]
 #[path = "sim.rs"]
 pub mod sim;
+// The estimates declared for calibration from run logs (tests/calibrate_delivery.rs).
+#[allow(dead_code)]
+#[path = "calibration.rs"]
+pub mod calibration;
 
 // The building, the utility and the scenario (parts 1 and 7) are part of this API.
 pub use world::*;

@@ -28,6 +28,11 @@
 #[allow(dead_code)]
 #[path = "generate.rs"]
 pub mod generate;
+// The estimates declared for calibration from run logs
+// (tests/calibrate_spring_doors.rs); the other includers do not use it.
+#[allow(dead_code)]
+#[path = "calibration.rs"]
+pub mod calibration;
 #[path = "methods.rs"]
 mod methods;
 #[path = "physics.rs"]

@@ -54,7 +54,8 @@ impl LogField {
     }
 }
 
-/// Where an estimate lives in a TOML settings file.
+/// Where an estimate lives in a TOML settings file. Table and array paths
+/// are dotted (`map.doors` is the array `doors` of the table `map`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Key {
     /// `[table] field`.
@@ -64,15 +65,26 @@ pub enum Key {
         /// The field (`speed`).
         field: String,
     },
-    /// `field` of the item of the array of tables `[[array]]` whose
-    /// `name` is `item`.
+    /// `field` of the item of the array of tables `[[array]]` whose field
+    /// `by` is the string `item`.
     Item {
         /// The array (`objects`).
         array: String,
-        /// The item's `name`.
+        /// The field naming an item (`name`).
+        by: String,
+        /// The item's name.
         item: String,
         /// The field (`success`).
         field: String,
+    },
+    /// Element `index` of the array `field` of `[table]` (`unlatch_s[1]`).
+    Element {
+        /// The table.
+        table: String,
+        /// The array.
+        field: String,
+        /// Which element (0-based).
+        index: usize,
     },
 }
 
@@ -80,7 +92,10 @@ impl fmt::Display for Key {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Key::Field { table, field } => write!(f, "[{table}] {field}"),
-            Key::Item { array, item, field } => write!(f, "[[{array}]] {item:?} {field}"),
+            Key::Item { array, by, item, field } => {
+                write!(f, "[[{array}]] {by} = {item:?}: {field}")
+            }
+            Key::Element { table, field, index } => write!(f, "[{table}] {field}[{index}]"),
         }
     }
 }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum CalibrateError {
     /// A log could not be read, or breaks the log schema (truncated, ...).
+    #[cfg(feature = "logs")]
     #[error("{}: {source}", path.display())]
     Log {
         /// The log.
@@ -54,6 +55,7 @@ impl CalibrateError {
     /// Whether the input is at fault (a log or settings file), not the domain.
     pub fn is_bad_input(&self) -> bool {
         match self {
+            #[cfg(feature = "logs")]
             CalibrateError::Log { source, .. } => source.is_bad_input(),
             CalibrateError::OtherRun { .. }
             | CalibrateError::Payload { .. }

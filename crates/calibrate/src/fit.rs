@@ -32,7 +32,8 @@ pub struct Fit {
     /// Which estimate.
     pub estimate: EstimateId,
     /// The value to write: the posterior mean of a probability, the
-    /// posterior median of a duration or speed; clamped to the declared range.
+    /// posterior median of a duration or speed; rounded so that files stay
+    /// readable ([`rounded`]) and clamped to the declared range.
     pub value: f64,
     /// 95 % credible interval (of the median for durations and speeds).
     pub interval: (f64, f64),
@@ -40,6 +41,13 @@ pub struct Fit {
     pub spread: Option<f64>,
     /// Observations behind it.
     pub observations: usize,
+}
+
+/// A fitted value as written: probabilities to 1e-4, times and speeds to
+/// 1e-3 (a millisecond, a millimetre per second).
+pub fn rounded(kind: EstimateKind, v: f64) -> f64 {
+    let scale = if kind == EstimateKind::Probability { 1e4 } else { 1e3 };
+    (v * scale).round() / scale
 }
 
 /// What a log said of one estimate, gathered.
@@ -152,7 +160,7 @@ pub fn fit(
                 if n == 0 {
                     est.prior
                 } else {
-                    v.clamp(est.range.0, est.range.1)
+                    rounded(est.kind, v).clamp(est.range.0, est.range.1)
                 }
             };
             match est.kind {

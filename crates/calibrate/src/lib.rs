@@ -10,7 +10,7 @@
 //! Bayesian with the declared values as the prior ([`Priors`]):
 //! probabilities under a Beta prior, durations and speeds log-normal, so a
 //! few runs move an estimate a little and many move it to the data
-//! ([`fit`]). [`read_log`] walks a checked `runlog` file; [`rewrite`]
+//! ([`fit`]). `read_log` (feature `logs`) walks a checked `runlog` file; [`rewrite`]
 //! changes only the fitted values of a TOML settings file.
 //!
 //! It must not know any concrete domain (Mobipick, the benchmark domains),
@@ -22,6 +22,7 @@ mod declare;
 mod error;
 mod fit;
 mod lognormal;
+#[cfg(feature = "logs")]
 mod read;
 mod special;
 mod travel;
@@ -33,7 +34,8 @@ pub use declare::{
     Observation, Outcome,
 };
 pub use error::CalibrateError;
-pub use fit::{fit, Fit, Priors};
+pub use fit::{fit, rounded, Fit, Priors};
 pub use lognormal::LogNormalFit;
+#[cfg(feature = "logs")]
 pub use read::{read_log, Expect, LogSummary};
 pub use write::rewrite;

@@ -46,6 +46,8 @@ pub fn is_bad_input(e: &anyhow::Error) -> bool {
             || c.is::<mobipick::ScenarioError>()
             || c.downcast_ref::<runlog::LogError>().is_some_and(runlog::LogError::is_bad_input)
             || c.downcast_ref::<upom::PlanError>().is_some_and(upom::PlanError::is_bad_input)
+            || c.downcast_ref::<calibrate::CalibrateError>()
+                .is_some_and(calibrate::CalibrateError::is_bad_input)
     })
 }
 

@@ -241,13 +241,16 @@ impl<'c> Recorder<'c> {
     }
 }
 
+/// The domain a Mobipick run's log header names.
+pub const DOMAIN: &str = "mobipick";
+
 /// The run header of a log.
 fn header(sc: &Scenario, opts: &RunOptions, seed: u64) -> RunHeader {
     RunHeader {
         trial: sc.trial.clone(),
         name: sc.name.clone(),
         seed,
-        domain: "mobipick".into(),
+        domain: DOMAIN.into(),
         settings: json!({ "options": opts, "planner": sc.planner }),
     }
 }

@@ -1,5 +1,6 @@
 //! `rae`: run the paper's trials on the simulated Mobipick, or one scenario.
 
+mod calibrate;
 mod clash;
 mod eval;
 mod faults;
@@ -244,6 +245,10 @@ enum Cmd {
     /// scenarios times seeds: mean utility with 95 % intervals, paired
     /// differences; one share of it with --shard, merged by `eval merge`.
     Eval(eval::EvalArgs),
+    /// Fit a scenario's estimates from run logs of it (Bayesian, the
+    /// scenario's values as the prior) and write them to a new scenario
+    /// file; print what moved, with intervals and observations.
+    Calibrate(calibrate::CalibrateArgs),
     /// Run one scenario and print what the robot does (with --ros2: on a
     /// robot already serving over ROS 2, e.g. `rae robot-sim --ros2`).
     Run {
@@ -736,6 +741,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Eval(args) => eval::run(args)?,
+        Cmd::Calibrate(args) => calibrate::run(&args)?,
         Cmd::Generate(args) => generate::run(&args)?,
         Cmd::Ranges => {
             rae_cli::output::write(format_args!("{}", flags::ranges_markdown()))?;

@@ -403,7 +403,7 @@ impl Mobipick {
     /// The factor on a detection of a located object from the side the
     /// base is at: 1 from a side it was seen from (or when none is known),
     /// `side_visible` from another.
-    fn side_factor(&self, s: &State, o: ObjId) -> f32 {
+    pub(crate) fn side_factor(&self, s: &State, o: ObjId) -> f32 {
         let seen_from = s.obj(o).seen_from;
         let side = s.side();
         if seen_from == 0 || seen_from & (1 << side) != 0 {

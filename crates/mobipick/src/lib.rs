@@ -12,13 +12,16 @@
 //! files with their validation, and
 //! the checks of decisions, logs and robot reports against the layout (the
 //! `check_*` hooks of `opmodel::Domain`: ids in range, poses within
-//! [`LAB_BOUND_M`], views in the perception sets, consistent facts).
+//! [`LAB_BOUND_M`], views in the perception sets, consistent facts), and
+//! the declaration of its estimates for calibration from run logs
+//! ([`Calibration`]: which commands inform which estimate).
 //!
 //! It must not know about the actor, the planner's internals or the
 //! simulated world's truth beyond reading it from scenario files: the
 //! simulator and the command line live in crates that depend on this one.
 
 mod belief;
+mod calibration;
 mod check;
 mod config;
 mod domain;
@@ -31,6 +34,7 @@ mod state;
 mod types;
 mod view;
 
+pub use calibration::Calibration;
 pub use check::{check_pose, HEADING_BOUND_RAD, JOINT_LIMIT_DEG, LAB_BOUND_M};
 pub use config::{Estimates, Exploration, Layout, Methods, ObjectSpec, Perception, TableSpec};
 pub use domain::{Command, Mobipick, Observation, Params, Task};
