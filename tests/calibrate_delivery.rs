@@ -93,8 +93,7 @@ fn the_logs_move_the_estimates_to_the_building() {
         assert_eq!(f.value, ests[f.estimate.0].prior);
     }
     // The fitted values applied change those estimates and nothing else.
-    let fitted: Vec<calibrate::Fitted> =
-        fits.iter().map(|f| calibrate::Fitted { estimate: f.estimate, value: f.value }).collect();
+    let fitted: Vec<calibrate::Fitted> = fits.iter().map(calibrate::Fit::fitted).collect();
     let new = cal.with_fitted(&fitted).expect("applied");
     assert_eq!(new.truth, sc.truth);
     assert_eq!(new.start, sc.start);

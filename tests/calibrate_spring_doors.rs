@@ -75,8 +75,7 @@ fn the_logs_move_the_estimates_to_the_physics() {
     let (_, f) = by("p_spring");
     assert!(f.observations > 0, "{f:?}");
     // The problem with the values applied: only the estimates differ.
-    let fitted: Vec<Fitted> =
-        fits.iter().map(|f| Fitted { estimate: f.estimate, value: f.value }).collect();
+    let fitted: Vec<Fitted> = fits.iter().map(calibrate::Fit::fitted).collect();
     let new = cal.with_fitted(&fitted).expect("applied");
     assert_eq!(new.physics, problem.physics);
     assert_eq!(new.truth, problem.truth);

@@ -82,6 +82,7 @@ impl Calibrate for Calibration {
                     _ => vec![Command, Ok, Duration],
                 },
                 key: Key::Field { table: "model".into(), field: name.into() },
+                spread_key: None,
                 range: if kind == EstimateKind::Probability { (0.0, 1.0) } else { (0.1, 3600.0) },
             })
             .collect();
@@ -93,35 +94,45 @@ impl Calibrate for Calibration {
                 item: door.clone(),
                 field: field.into(),
             };
-            out.push(Estimate {
-                name: format!("{door}.seconds"),
-                kind: EstimateKind::Duration,
-                prior: spec.seconds,
-                doc: format!("driving time through the {door} door (a move that got through)"),
-                informed_by: vec![Command, Ok, Duration],
-                key: key("seconds"),
-                range: (0.1, 3600.0),
-            });
-            out.push(Estimate {
-                name: format!("{door}.p_locked"),
-                kind: EstimateKind::Probability,
-                prior: spec.p_locked,
-                doc: format!("chance that the {door} door is locked when first met"),
-                informed_by: vec![Command, StateBefore, StateAfter],
-                key: key("p_locked"),
-                range: (0.0, 1.0),
-            });
-            out.push(Estimate {
-                name: format!("{door}.p_unlock"),
-                kind: EstimateKind::Probability,
-                prior: spec.p_unlock,
-                doc: format!(
-                    "chance that the {door} door's reader accepts the card (a locked door)"
+            let per_door = [
+                (
+                    "seconds",
+                    EstimateKind::Duration,
+                    spec.seconds,
+                    "driving time through it (a move that got through)",
+                    vec![Command, Ok, Duration],
                 ),
-                informed_by: vec![Command, Ok, StateBefore],
-                key: key("p_unlock"),
-                range: (0.0, 1.0),
-            });
+                (
+                    "p_locked",
+                    EstimateKind::Probability,
+                    spec.p_locked,
+                    "chance that it is locked when first met",
+                    vec![Command, StateBefore, StateAfter],
+                ),
+                (
+                    "p_unlock",
+                    EstimateKind::Probability,
+                    spec.p_unlock,
+                    "chance that its reader accepts the card (a locked door)",
+                    vec![Command, Ok, StateBefore],
+                ),
+            ];
+            for (field, kind, prior, doc, informed_by) in per_door {
+                out.push(Estimate {
+                    name: format!("{door}.{field}"),
+                    kind,
+                    prior,
+                    doc: format!("the {door} door: {doc}"),
+                    informed_by,
+                    key: key(field),
+                    spread_key: None,
+                    range: if kind == EstimateKind::Probability {
+                        (0.0, 1.0)
+                    } else {
+                        (0.1, 3600.0)
+                    },
+                });
+            }
         }
         out
     }

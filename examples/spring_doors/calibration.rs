@@ -105,6 +105,7 @@ impl Calibrate for Calibration {
                         _ => vec![Command, Ok, StateBefore],
                     },
                     key,
+                    spread_key: None,
                     range: if kind == EstimateKind::Probability {
                         (0.0, 1.0)
                     } else {

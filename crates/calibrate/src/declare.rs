@@ -119,6 +119,9 @@ pub struct Estimate {
     pub informed_by: Vec<LogField>,
     /// Where it is written in the settings file.
     pub key: Key,
+    /// Where the fitted spread (σ of the log) of a duration or speed is
+    /// written, if the domain's models sample from it.
+    pub spread_key: Option<Key>,
     /// The range the settings accept: a fitted value is clamped into it.
     pub range: (f64, f64),
 }
@@ -195,6 +198,8 @@ pub struct Fitted {
     pub estimate: EstimateId,
     /// Its new value.
     pub value: f64,
+    /// Its fitted spread (σ of the log), for an estimate with a `spread_key`.
+    pub spread: Option<f64>,
 }
 
 /// A domain's side of calibration: its estimates, the evidence of its

@@ -1,7 +1,7 @@
 //! Fitting every declared estimate from the evidence of many logs.
 
 use crate::beta::{self, Trials};
-use crate::declare::{Estimate, EstimateId, EstimateKind, Evidence, Observation};
+use crate::declare::{Estimate, EstimateId, EstimateKind, Evidence, Fitted, Observation};
 use crate::lognormal;
 use crate::travel::{self, Drive};
 use crate::CalibrateError;
@@ -41,6 +41,15 @@ pub struct Fit {
     pub spread: Option<f64>,
     /// Observations behind it.
     pub observations: usize,
+}
+
+impl Fit {
+    /// The value to apply, with the spread (rounded to 1e-3) when the fit
+    /// has one and any observation behind it.
+    pub fn fitted(&self) -> Fitted {
+        let spread = self.spread.filter(|_| self.observations > 0).map(|s| (s * 1e3).round() / 1e3);
+        Fitted { estimate: self.estimate, value: self.value, spread }
+    }
 }
 
 /// A fitted value as written: probabilities to 1e-4, times and speeds to
@@ -207,6 +216,7 @@ mod tests {
             doc: String::new(),
             informed_by: Vec::new(),
             key: Key::Field { table: "estimates".into(), field: name.into() },
+            spread_key: None,
             range: (0.0, 100.0),
         }
     }

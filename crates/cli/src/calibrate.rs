@@ -1,11 +1,12 @@
 //! `rae calibrate LOG... --scenario FILE --out NEW`: the scenario's
 //! estimates fitted from run logs of it (the `calibrate` crate, with the
 //! declaration `mobipick::Calibration`), written to a new scenario file
-//! that differs from FILE only in the values that moved.
+//! that differs from FILE only in the values that moved (and the fitted
+//! spreads of the times the models sample from).
 
 use crate::logs::DOMAIN;
 use anyhow::{Context, Result};
-use calibrate::{Calibrate, Estimate, Expect, Fit, Fitted, Priors};
+use calibrate::{Calibrate, Estimate, Expect, Fit, Fitted, Key, Priors};
 use clap::Args;
 use mobipick::{Calibration, Scenario};
 use rae_cli::exit::BadInput;
@@ -86,13 +87,24 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         commands += calibrate::read_log(&cal, log, &expect, &mut evidence)?.commands;
     }
     let fits = calibrate::fit(&estimates, &evidence, &priors)?;
-    let changed: Vec<(&Estimate, f64)> = fits
+    // What moved: the values, and the spreads the models sample from.
+    let fitted: Vec<Fitted> = fits
         .iter()
-        .map(|f| (&estimates[f.estimate.0], f.value))
-        .filter(|(e, v)| *v != e.prior)
+        .map(Fit::fitted)
+        .filter(|f| f.value != estimates[f.estimate.0].prior || f.spread.is_some())
         .collect();
-    let new_text = calibrate::rewrite(&args.scenario, &text, &changed)?;
-    check_written(&cal, &fits, &estimates, &args.out, &new_text)?;
+    let mut writes: Vec<(&Key, f64)> = Vec::new();
+    for f in &fitted {
+        let e = &estimates[f.estimate.0];
+        if f.value != e.prior {
+            writes.push((&e.key, f.value));
+        }
+        if let (Some(key), Some(s)) = (&e.spread_key, f.spread) {
+            writes.push((key, s));
+        }
+    }
+    let new_text = calibrate::rewrite(&args.scenario, &text, &writes)?;
+    check_written(&cal, &fitted, &args.out, &new_text)?;
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)
@@ -105,7 +117,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         args.logs.len(),
         evidence.len(),
         args.out.display(),
-        changed.len()
+        writes.len()
     )?;
     Ok(())
 }

@@ -103,8 +103,9 @@ fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
     h
 }
 
-/// The regularised incomplete beta function `I_x(a, b)`.
-fn inc_beta(a: f64, b: f64, x: f64) -> f64 {
+/// The regularised incomplete beta function `I_x(a, b)` (the calibrate
+/// crate's Beta posteriors use it too).
+pub fn inc_beta(a: f64, b: f64, x: f64) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }

@@ -97,6 +97,22 @@ fn scalar_mut(e: &mut Estimates, i: usize) -> Option<&mut f64> {
     })
 }
 
+/// The spread the models sample a scalar estimate from (times and the
+/// speed; `None` for the others, the overhead included: a drive samples
+/// its speed).
+fn spread_mut(e: &mut Estimates, i: usize) -> Option<&mut Option<f64>> {
+    Some(match i {
+        id::SPEED => &mut e.speed_spread,
+        id::ARM_TIME => &mut e.arm_time_spread,
+        id::PERCEIVE_TIME => &mut e.perceive_time_spread,
+        id::READ_TIME => &mut e.read_time_spread,
+        id::GRASP_TIME => &mut e.grasp_time_spread,
+        id::PLACE_TIME => &mut e.place_time_spread,
+        id::STORE_TIME => &mut e.store_time_spread,
+        _ => return None,
+    })
+}
+
 /// The accepted range of a scenario field (an open bound at 0 becomes a
 /// thousandth: a fitted time or speed is never 0).
 fn range(field: &str) -> (f64, f64) {
@@ -153,6 +169,10 @@ impl Calibrate for Calibration {
                     doc: doc.to_string(),
                     informed_by,
                     key: Key::Field { table: "estimates".into(), field: name.into() },
+                    spread_key: spread_mut(&mut Estimates::default(), i).map(|_| Key::Field {
+                        table: "estimates".into(),
+                        field: format!("{name}_spread"),
+                    }),
                     range: range(&format!("estimates.{name}")),
                 }
             })
@@ -173,6 +193,7 @@ impl Calibrate for Calibration {
                     item: spec.name.clone(),
                     field: "success".into(),
                 },
+                spread_key: None,
                 range: range("objects[].success"),
             });
         }
@@ -191,6 +212,9 @@ impl Calibrate for Calibration {
             if i < n {
                 if let Some(field) = scalar_mut(&mut sc.estimates, i) {
                     *field = f.value;
+                }
+                if let (Some(spread), Some(s)) = (spread_mut(&mut sc.estimates, i), f.spread) {
+                    *spread = Some(s);
                 }
             } else {
                 let spec =
@@ -225,13 +249,21 @@ mod tests {
             assert_eq!(scalar(&e, i), 0.123, "{}", SCALARS[i].0);
         }
         let fitted = [
-            Fitted { estimate: EstimateId(id::GRASP_TIME), value: 20.0 },
-            Fitted { estimate: c.object(2), value: 0.5 },
+            Fitted { estimate: EstimateId(id::GRASP_TIME), value: 20.0, spread: Some(0.1) },
+            Fitted { estimate: c.object(2), value: 0.5, spread: None },
         ];
         let new = c.with_fitted(&fitted).unwrap();
         assert_eq!(new.estimates.grasp_time, 20.0);
+        assert_eq!(new.estimates.grasp_time_spread, Some(0.1));
+        assert_eq!(new.estimates.place_time_spread, None);
+        let spread = |name: &str| ests.iter().find(|e| e.name == name).unwrap().spread_key.clone();
+        assert_eq!(spread("grasp_time").unwrap().to_string(), "[estimates] grasp_time_spread");
+        assert_eq!(spread("drive_overhead"), None);
+        assert_eq!(spread("nav_success"), None);
         assert_eq!(new.layout.objects[2].success, 0.5);
         assert_eq!(new.truth, sc.truth);
-        assert!(c.with_fitted(&[Fitted { estimate: EstimateId(99), value: 0.5 }]).is_err());
+        assert!(c
+            .with_fitted(&[Fitted { estimate: EstimateId(99), value: 0.5, spread: None }])
+            .is_err());
     }
 }

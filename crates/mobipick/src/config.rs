@@ -128,6 +128,29 @@ pub struct Estimates {
     /// of its table at all (not turned away from it): a miss from one side
     /// says less about the others (the learning belief).
     pub side_visible: f64,
+    /// Spread (σ of the log) of the drive speed: present, the model draws
+    /// each drive's speed log-normally with `speed` as its median (`rae
+    /// calibrate` fits it); absent, the point estimate, and no draw.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_spread: Option<f64>,
+    /// Spread of `arm_time`, as `speed_spread` is of `speed`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arm_time_spread: Option<f64>,
+    /// Spread of `perceive_time`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perceive_time_spread: Option<f64>,
+    /// Spread of `read_time`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub read_time_spread: Option<f64>,
+    /// Spread of `grasp_time`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grasp_time_spread: Option<f64>,
+    /// Spread of `place_time`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub place_time_spread: Option<f64>,
+    /// Spread of `store_time`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub store_time_spread: Option<f64>,
 }
 
 /// Which methods and belief the domain runs.
@@ -179,6 +202,13 @@ impl Default for Estimates {
             stays: 0.98,
             prior_on_tables: 0.9,
             side_visible: 0.8,
+            speed_spread: None,
+            arm_time_spread: None,
+            perceive_time_spread: None,
+            read_time_spread: None,
+            grasp_time_spread: None,
+            place_time_spread: None,
+            store_time_spread: None,
         }
     }
 }

@@ -305,8 +305,11 @@ impl Mobipick {
         self.layout.table_at(pose.x, pose.y).map_or(0.0, |t| self.layout.table(t).height)
     }
 
-    fn drive_time(&self, from: Pose, to: Pose) -> f64 {
-        from.distance(&to) / self.estimates.speed + self.estimates.drive_overhead
+    /// A drive's time: at the estimated speed, or at one drawn around it
+    /// when its spread is given.
+    fn drive_time(&self, from: Pose, to: Pose, rng: &mut Rng) -> f64 {
+        let speed = time(self.estimates.speed, self.estimates.speed_spread, rng);
+        from.distance(&to) / speed + self.estimates.drive_overhead
     }
 
     /// Set `on` from the pose estimate (the symbolic fact derived from poses).
@@ -582,6 +585,16 @@ fn found_label(sampled: Sampled, found: bool) -> Sampled {
     }
 }
 
+/// A command's time (or the speed): the estimate, or with a spread (σ of
+/// the log) a log-normal draw whose median it is. Without a spread nothing
+/// is drawn, so the rollouts' chance stays as it was.
+fn time(median: f64, spread: Option<f64>, rng: &mut Rng) -> f64 {
+    match spread {
+        Some(s) if s > 0.0 => median * rng.normal(0.0, s).exp(),
+        _ => median,
+    }
+}
+
 /// A perception that found something and succeeded.
 const FOUND: Label = Label(2);
 /// A read that failed on its own object but found others in its view.
@@ -627,7 +640,7 @@ impl Domain for Mobipick {
         match *command {
             Command::Move(_, _, to) => {
                 let goal = self.place_pose(to);
-                let t = self.drive_time(s.base, goal);
+                let t = self.drive_time(s.base, goal, rng);
                 if rng.chance(e.nav_success) {
                     s.base = goal;
                     s.at = Some(to);
@@ -644,18 +657,23 @@ impl Domain for Mobipick {
                 s.pan = pan;
                 s.lift = lift;
                 s.arm = ArmPose::Observe;
-                Sampled::success(e.arm_time)
+                Sampled::success(time(e.arm_time, e.arm_time_spread, rng))
             }
             Command::MoveArmToPose(_, pose) => {
                 s.arm = pose;
-                Sampled::success(e.arm_time)
+                Sampled::success(time(e.arm_time, e.arm_time_spread, rng))
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
                 let found = self.sample_look(s, tb, (pan, lift), None, rng);
-                found_label(Sampled::success(e.perceive_time), found)
+                found_label(
+                    Sampled::success(time(e.perceive_time, e.perceive_time_spread, rng)),
+                    found,
+                )
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
-            Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
+            Command::PerceiveTable(..) => {
+                Sampled::success(time(e.perceive_time, e.perceive_time_spread, rng))
+            }
             Command::ReadCurrentPose(_, o, pan, lift) if self.learns() => {
                 let pd = self.read_detect(s, o, pan, lift);
                 let here = s.obj(o).on.map_or(0.0, |tb| belief::chance_on(s, o, tb));
@@ -672,16 +690,17 @@ impl Domain for Mobipick {
                     Some(tb) => self.sample_look(s, tb, (pan, lift), Some(o), rng),
                     None => false,
                 };
-                let read =
-                    if ok { Sampled::success(e.read_time) } else { Sampled::failure(e.read_time) };
+                let t = time(e.read_time, e.read_time_spread, rng);
+                let read = if ok { Sampled::success(t) } else { Sampled::failure(t) };
                 found_label(read, seen)
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
+                let t = time(e.read_time, e.read_time_spread, rng);
                 if self.within_reach(s, o) && self.sees(s, o, pan, lift) {
                     s.obj_mut(o).fine = true;
-                    Sampled::success(e.read_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.read_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Grasp(_, o, from) => {
@@ -704,6 +723,7 @@ impl Domain for Mobipick {
                 if !b.fine && matches!(from, Surface::Table(_)) {
                     p *= 0.5;
                 }
+                let t = time(e.grasp_time, e.grasp_time_spread, rng);
                 if rng.chance(p) {
                     s.holding = Some(o);
                     s.obj_mut(o).on = None;
@@ -711,20 +731,21 @@ impl Domain for Mobipick {
                     if self.learns() {
                         belief::certain(s, o);
                     }
-                    Sampled::success(e.grasp_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.grasp_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Place(_, o, tb) => {
                 if s.holding != Some(o) || s.at.and_then(Place::beside) != Some(tb) {
                     return Sampled::failure(2.0);
                 }
+                let t = time(e.place_time, e.place_time_spread, rng);
                 if rng.chance(e.place_success) {
                     self.placed(s, o, tb);
-                    Sampled::success(e.place_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.place_time)
+                    Sampled::failure(t)
                 }
             }
             Command::StoreObject(_, tb, o, bx) => {
@@ -740,6 +761,7 @@ impl Domain for Mobipick {
                 let doubted = self.learns() && s.obj(bx).missed;
                 let there = f64::from(belief::chance_on(s, bx, tb));
                 let p = if doubted { e.place_success * there } else { e.place_success };
+                let t = time(e.store_time, e.store_time_spread, rng);
                 if rng.chance(p) {
                     s.holding = None;
                     let b = s.obj_mut(o);
@@ -749,9 +771,9 @@ impl Domain for Mobipick {
                         // It was just put in: the box is where it is believed.
                         belief::certain(s, bx);
                     }
-                    Sampled::success(e.store_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.store_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Wait(_, secs) => {

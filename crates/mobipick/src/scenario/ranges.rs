@@ -109,6 +109,10 @@ const LAB_RADIUS_M: f64 = crate::check::LAB_BOUND_M;
 pub const MAX_DURATION_S: f64 = 1.0e6;
 /// Longest single command time, seconds (an hour).
 pub const MAX_COMMAND_S: f64 = 3600.0;
+
+/// Largest spread (σ of the log) of a sampled time: a factor of e^5 (150)
+/// either way is nonsense already.
+pub const MAX_SPREAD: f64 = 5.0;
 /// Largest reward of one object.
 pub const MAX_REWARD: f64 = 1.0e6;
 /// A full turn in radians (headings are accepted within one turn each way).
@@ -147,6 +151,13 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     f("estimates.stays", R, C(0.0), C(1.0), "probability"),
     f("estimates.prior_on_tables", R, C(0.0), C(1.0), "probability"),
     f("estimates.side_visible", R, C(0.0), C(1.0), "probability"),
+    f("estimates.speed_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.arm_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.perceive_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.read_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.grasp_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.place_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
+    f("estimates.store_time_spread", R, C(0.0), C(MAX_SPREAD), "σ of ln"),
     f("perception.hfov_deg", R, O(0.0), O(180.0), "deg"),
     f("perception.vfov_deg", R, O(0.0), O(180.0), "deg"),
     f("perception.near", R, O(0.0), C(10.0), "m"),

@@ -506,6 +506,21 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
     for (section, key, v) in values {
         ck.key_range(section, key, v)?;
     }
+    // The spreads the models sample times from, when given.
+    let spreads = [
+        ("speed_spread", e.speed_spread),
+        ("arm_time_spread", e.arm_time_spread),
+        ("perceive_time_spread", e.perceive_time_spread),
+        ("read_time_spread", e.read_time_spread),
+        ("grasp_time_spread", e.grasp_time_spread),
+        ("place_time_spread", e.place_time_spread),
+        ("store_time_spread", e.store_time_spread),
+    ];
+    for (key, v) in spreads {
+        if let Some(v) = v {
+            ck.key_range("estimates", key, v)?;
+        }
+    }
     // `start = { x = .. }` on one line, or a `[start]` section.
     let start_line = ck
         .text
