@@ -124,19 +124,8 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
 
 /// The new text must read back as the scenario with the fitted values
 /// applied, and nothing else changed (a bug here, not the input's fault).
-fn check_written(
-    cal: &Calibration,
-    fits: &[Fit],
-    estimates: &[Estimate],
-    out: &Path,
-    text: &str,
-) -> Result<()> {
-    let fitted: Vec<Fitted> = fits
-        .iter()
-        .filter(|f| f.value != estimates[f.estimate.0].prior)
-        .map(|f| Fitted { estimate: f.estimate, value: f.value })
-        .collect();
-    let expected = cal.with_fitted(&fitted).map_err(anyhow::Error::msg)?;
+fn check_written(cal: &Calibration, fitted: &[Fitted], out: &Path, text: &str) -> Result<()> {
+    let expected = cal.with_fitted(fitted).map_err(anyhow::Error::msg)?;
     let read = Scenario::parse(&out.display().to_string(), text)
         .context("the calibrated scenario does not read back (a bug of rae calibrate)")?;
     if read != expected {

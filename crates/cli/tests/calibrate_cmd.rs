@@ -113,17 +113,14 @@ fn logs_of_a_worse_lab_move_the_estimates_and_nothing_else() {
     // With its fitted spread, for the model to draw grasp times from.
     let spread = fitted["estimates"]["grasp_time_spread"].as_float().expect("a spread written");
     assert!(spread > 0.0 && spread < 1.0, "grasp_time_spread {spread}");
-    // The tools grasped most often move down from what the expert said,
-    // toward the lab's 0.45 (less the pose error's loss).
-    let moved: Vec<(&str, f64, f64)> = ["multimeter", "power_drill", "mustard", "relay"]
-        .into_iter()
-        .map(|o| (o, success_of(&old, o), success_of(&fitted, o)))
-        .filter(|(_, a, b)| a != b)
-        .collect();
-    assert!(!moved.is_empty(), "{stdout}");
-    for (o, a, b) in moved {
-        assert!(b < a && b > 0.2, "{o}: {a} -> {b}");
-    }
+    // The tools' grasps, about half as good as believed: their fitted
+    // successes are lower on the whole (a tool grasped 4 times, 4 times
+    // well, may move up), and the box's loaded grasps too.
+    let tools = ["multimeter", "power_drill", "mustard", "relay"];
+    let mean = |v: &toml::Value| tools.iter().map(|o| success_of(v, o)).sum::<f64>() / 4.0;
+    assert!(mean(&fitted) < mean(&old) - 0.02, "{} -> {}: {stdout}", mean(&old), mean(&fitted));
+    let loaded = fitted["estimates"]["loaded_box_grasp"].as_float().expect("loaded_box_grasp");
+    assert!(loaded < 0.9, "loaded_box_grasp {loaded}");
     // NEW reads as a scenario rae runs.
     let check = rae(&["check", s(&new)]);
     assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
@@ -169,5 +166,21 @@ fn truncated_logs_and_logs_of_other_scenarios_are_refused() {
     // NEW may not be the scenario itself.
     let out = rae(&["calibrate", s(&log), "--scenario", s(&scenario), "--out", s(&scenario)]);
     assert_eq!(out.status.code(), Some(2));
+    // A prior weight of nothing is no prior.
+    let flag = [
+        "calibrate",
+        s(&log),
+        "--scenario",
+        s(&scenario),
+        "--out",
+        s(&new),
+        "--probability-weight",
+        "0",
+    ];
+    let out = rae(&flag);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--probability-weight 0 is out of range"), "{err}");
+    assert!(!new.exists());
     std::fs::remove_dir_all(&dir).expect("cleaned");
 }
