@@ -128,11 +128,11 @@ impl Calibrate for Calibration {
             |out: &mut Vec<Evidence>, i| push(out, i, Observation::Outcome { ok, factor: 1.0 });
         let known = |r: super::Robot| (r.0 as usize) < s.robots.len();
         match *e.command {
-            Command::Move { robot, to } if known(robot) => {
-                if l.edge(s.bot(robot).at, to) == Some(None) {
-                    time(out, 0);
-                    chance(out, 8);
-                }
+            Command::Move { robot, to }
+                if known(robot) && l.edge(s.bot(robot).at, to) == Some(None) =>
+            {
+                time(out, 0);
+                chance(out, 8);
             }
             Command::Unlatch { robot, door, how } if known(robot) => {
                 let b = s.bot(robot);
@@ -173,10 +173,10 @@ impl Calibrate for Calibration {
                     time(out, 6);
                 }
             }
-            Command::Put { robot, item } if known(robot) && ok => {
-                if s.bot(robot).load == Load::Carrying(item) {
-                    time(out, 7);
-                }
+            Command::Put { robot, item }
+                if known(robot) && ok && s.bot(robot).load == Load::Carrying(item) =>
+            {
+                time(out, 7);
             }
             _ => {}
         }

@@ -243,10 +243,10 @@ mod tests {
         assert_eq!(by("mustard.success").prior, 0.85);
         assert_eq!(by("speed").range, (1e-3, 5.0));
         // Every scalar reads and writes the same field.
-        for i in 0..SCALARS.len() {
+        for (i, (name, ..)) in SCALARS.iter().enumerate() {
             let mut e = sc.estimates.clone();
             *scalar_mut(&mut e, i).unwrap() = 0.123;
-            assert_eq!(scalar(&e, i), 0.123, "{}", SCALARS[i].0);
+            assert_eq!(scalar(&e, i), 0.123, "{name}");
         }
         let fitted = [
             Fitted { estimate: EstimateId(id::GRASP_TIME), value: 20.0, spread: Some(0.1) },
