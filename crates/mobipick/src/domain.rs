@@ -306,8 +306,11 @@ impl Mobipick {
         self.layout.table_at(pose.x, pose.y).map_or(0.0, |t| self.layout.table(t).height)
     }
 
-    fn drive_time(&self, from: Pose, to: Pose) -> f64 {
-        from.distance(&to) / self.estimates.speed + self.estimates.drive_overhead
+    /// A drive's time: at the estimated speed, or at one drawn around it
+    /// when its spread is given.
+    fn drive_time(&self, from: Pose, to: Pose, rng: &mut Rng) -> f64 {
+        let speed = time(self.estimates.speed, self.estimates.speed_spread, rng);
+        from.distance(&to) / speed + self.estimates.drive_overhead
     }
 
     /// Set `on` from the pose estimate (the symbolic fact derived from poses).
@@ -400,7 +403,7 @@ impl Mobipick {
     /// The factor on a detection of a located object from the side the
     /// base is at: 1 from a side it was seen from (or when none is known),
     /// `side_visible` from another.
-    fn side_factor(&self, s: &State, o: ObjId) -> f32 {
+    pub(crate) fn side_factor(&self, s: &State, o: ObjId) -> f32 {
         let seen_from = s.obj(o).seen_from;
         let side = s.side();
         if seen_from == 0 || seen_from & (1 << side) != 0 {
@@ -579,6 +582,16 @@ fn found_label(sampled: Sampled, found: bool) -> Sampled {
     }
 }
 
+/// A command's time (or the speed): the estimate, or with a spread (σ of
+/// the log) a log-normal draw whose median it is. Without a spread nothing
+/// is drawn, so the rollouts' chance stays as it was.
+fn time(median: f64, spread: Option<f64>, rng: &mut Rng) -> f64 {
+    match spread {
+        Some(s) if s > 0.0 => median * rng.normal(0.0, s).exp(),
+        _ => median,
+    }
+}
+
 /// A perception that found something and succeeded.
 const FOUND: Label = Label(2);
 /// A read that failed on its own object but found others in its view.
@@ -608,7 +621,7 @@ impl Domain for Mobipick {
         match *command {
             Command::Move(_, _, to) => {
                 let goal = self.place_pose(to);
-                let t = self.drive_time(s.base, goal);
+                let t = self.drive_time(s.base, goal, rng);
                 if rng.chance(e.nav_success) {
                     s.base = goal;
                     s.at = Some(to);
@@ -625,18 +638,23 @@ impl Domain for Mobipick {
                 s.pan = pan;
                 s.lift = lift;
                 s.arm = ArmPose::Observe;
-                Sampled::success(e.arm_time)
+                Sampled::success(time(e.arm_time, e.arm_time_spread, rng))
             }
             Command::MoveArmToPose(_, pose) => {
                 s.arm = pose;
-                Sampled::success(e.arm_time)
+                Sampled::success(time(e.arm_time, e.arm_time_spread, rng))
             }
             Command::PerceiveTable(_, tb, pan, lift) if self.learns() => {
                 let found = self.sample_look(s, tb, (pan, lift), None, rng);
-                found_label(Sampled::success(e.perceive_time), found)
+                found_label(
+                    Sampled::success(time(e.perceive_time, e.perceive_time_spread, rng)),
+                    found,
+                )
             }
             // The paper's model cannot know what the scan will find: it finds nothing new.
-            Command::PerceiveTable(..) => Sampled::success(e.perceive_time),
+            Command::PerceiveTable(..) => {
+                Sampled::success(time(e.perceive_time, e.perceive_time_spread, rng))
+            }
             Command::ReadCurrentPose(_, o, pan, lift) if self.learns() => {
                 let pd = self.read_detect(s, o, pan, lift);
                 let here = s.obj(o).on.map_or(0.0, |tb| belief::chance_on(s, o, tb));
@@ -653,16 +671,17 @@ impl Domain for Mobipick {
                     Some(tb) => self.sample_look(s, tb, (pan, lift), Some(o), rng),
                     None => false,
                 };
-                let read =
-                    if ok { Sampled::success(e.read_time) } else { Sampled::failure(e.read_time) };
+                let t = time(e.read_time, e.read_time_spread, rng);
+                let read = if ok { Sampled::success(t) } else { Sampled::failure(t) };
                 found_label(read, seen)
             }
             Command::ReadCurrentPose(_, o, pan, lift) => {
+                let t = time(e.read_time, e.read_time_spread, rng);
                 if self.within_reach(s, o) && self.sees(s, o, pan, lift) {
                     s.obj_mut(o).fine = true;
-                    Sampled::success(e.read_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.read_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Grasp(_, o, from) => {
@@ -685,6 +704,7 @@ impl Domain for Mobipick {
                 if !b.fine && matches!(from, Surface::Table(_)) {
                     p *= 0.5;
                 }
+                let t = time(e.grasp_time, e.grasp_time_spread, rng);
                 if rng.chance(p) {
                     s.holding = Some(o);
                     s.obj_mut(o).on = None;
@@ -692,20 +712,21 @@ impl Domain for Mobipick {
                     if self.learns() {
                         belief::certain(s, o);
                     }
-                    Sampled::success(e.grasp_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.grasp_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Place(_, o, tb) => {
                 if s.holding != Some(o) || s.at.and_then(Place::beside) != Some(tb) {
                     return Sampled::failure(2.0);
                 }
+                let t = time(e.place_time, e.place_time_spread, rng);
                 if rng.chance(e.place_success) {
                     self.placed(s, o, tb);
-                    Sampled::success(e.place_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.place_time)
+                    Sampled::failure(t)
                 }
             }
             Command::StoreObject(_, tb, o, bx) => {
@@ -721,6 +742,7 @@ impl Domain for Mobipick {
                 let doubted = self.learns() && s.obj(bx).missed;
                 let there = f64::from(belief::chance_on(s, bx, tb));
                 let p = if doubted { e.place_success * there } else { e.place_success };
+                let t = time(e.store_time, e.store_time_spread, rng);
                 if rng.chance(p) {
                     s.holding = None;
                     let b = s.obj_mut(o);
@@ -730,9 +752,9 @@ impl Domain for Mobipick {
                         // It was just put in: the box is where it is believed.
                         belief::certain(s, bx);
                     }
-                    Sampled::success(e.store_time)
+                    Sampled::success(t)
                 } else {
-                    Sampled::failure(e.store_time)
+                    Sampled::failure(t)
                 }
             }
             Command::Wait(_, secs) => {
