@@ -372,7 +372,10 @@ impl<D: Domain> Loop<'_, '_, D> {
     ) -> Result<Searched<D::Params>, PlanError> {
         runner = runner.step_budget(self.settings.step_budget);
         let mut done = 0u32;
-        let mut records = Vec::new();
+        // Room for this worker's quota at once: a doubling vector would hold
+        // up to twice the records, and three times while it moves them.
+        let room = if self.settings.record_rollouts { self.quota.unwrap_or(0) } else { 0 };
+        let mut records = Vec::with_capacity(room.min(1 << 22) as usize);
         let mut panics = Vec::new();
         loop {
             if self.quota.is_some_and(|q| done >= q) {
