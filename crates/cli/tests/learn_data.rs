@@ -34,6 +34,21 @@ fn eval_decisions(dir: &Path) -> usize {
         .sum()
 }
 
+/// The context length docs/learning-data.md gives a domain's schema
+/// version: its section's `C = N`.
+fn documented_context(domain: &str, version: u32) -> Option<usize> {
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/learning-data.md"
+    ))
+    .expect("the dataset guide")
+    .to_lowercase();
+    let heading = format!("### {} (schema version {version})", domain.to_lowercase());
+    let section = doc.split(&heading).nth(1)?.split("\n### ").next()?;
+    let n = section.split("(c = ").nth(1)?.split(')').next()?;
+    n.trim().parse().ok()
+}
+
 /// Learn data and evaluate the same plan; rows, decisions and the file.
 fn dataset_and_eval(name: &str, domain: &[&str]) {
     let (data, eval) = (temp(&format!("{name}-data")), temp(&format!("{name}-eval")));
@@ -49,6 +64,11 @@ fn dataset_and_eval(name: &str, domain: &[&str]) {
     let (meta, read) = learn::read_file(&file).expect("the file reads back");
     assert_eq!(read, rows);
     assert_eq!(meta.format, learn::FORMAT);
+    assert_eq!(
+        Some(meta.features.context.len()),
+        documented_context(&meta.features.domain, meta.features.version),
+        "docs/learning-data.md gives the {name} context's length as the schema has it"
+    );
     ok(&[
         &["eval", "--modes", "upom", "--jobs", "1", "--json", "--out", eval.to_str().unwrap()],
         domain,
@@ -99,16 +119,11 @@ fn shards_write_one_file_each_and_add_up() {
 fn bad_flags_are_refused_saying_what_is_wrong() {
     let d = temp("bad");
     let d = d.to_str().unwrap();
-    let rescue = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/rescue/training");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["learn", "data", "--out", d, "--shard", "3/2"], "--shard 3/2"),
         (vec!["learn", "data", "--out", d, "--shard", "x"], "expected K/N"),
         (vec!["learn", "data", "--out", d, "--domain", "chess"], "--domain"),
         (vec!["learn", "data", "--out", d, "--rollouts", "0"], "--rollouts"),
-        (
-            vec!["learn", "data", "--out", d, "--domain", "rescue", "--problems", rescue],
-            "no features",
-        ),
         (vec!["learn", "data", "--out", d, "--domain", "deliver"], "no such problem folder"),
         (vec!["learn", "data", "--out", d, "--quick", "--seeds", "2"], "--seeds"),
     ];
@@ -119,6 +134,19 @@ fn bad_flags_are_refused_saying_what_is_wrong() {
 fn nav_rows_are_the_planner_decisions_and_reproducible() {
     let problems = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/nav/training");
     dataset_and_eval("nav", &["--domain", "nav", "--problems", problems]);
+}
+
+#[test]
+fn rescue_rows_are_the_planner_decisions_and_reproducible() {
+    let problems = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/rescue/training");
+    dataset_and_eval("rescue", &["--domain", "rescue", "--problems", problems]);
+}
+
+/// deliver has no `training/` problems: its `auto/` ones, named.
+#[test]
+fn deliver_rows_are_the_planner_decisions_and_reproducible() {
+    let problems = concat!(env!("CARGO_MANIFEST_DIR"), "/../../problems/reference/deliver/auto");
+    dataset_and_eval("deliver", &["--domain", "deliver", "--problems", problems]);
 }
 
 #[test]

@@ -35,6 +35,7 @@
 
 mod commands;
 mod durations;
+mod features;
 mod map;
 mod methods;
 mod mt;
@@ -48,6 +49,7 @@ use std::sync::Arc;
 use opmodel::{Cost, Domain, Method, Rng, Sampled, Seconds};
 
 pub use commands::{step, wants_redo, Step, P_LOAD, P_MOVE, P_PICKUP, P_PUTDOWN, REDO};
+pub use features::FEATURE_VERSION;
 pub use methods::{focus, shuffled};
 pub use mt::{NumpyLegacy, PyRandom};
 pub use problem::{Problem, ProblemError};
@@ -234,6 +236,10 @@ impl Domain for Deliver {
 
     /// The reference's `Heuristic2`, of the rollout's root order (its
     /// planner evaluates the heuristic of the root task at every cut).
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     fn heuristic(&self, root: &Task, _task: &Task, s: &State) -> f64 {
         match root {
             Task::OrderStart { order } | Task::Order { order, .. } => {

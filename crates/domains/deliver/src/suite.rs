@@ -3,7 +3,9 @@
 
 use opmodel::{ActingCost, Seconds, Utility};
 use rae::{Actor, ActorSettings, RunReport, SimPlatform};
-use suite::{DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError};
+use suite::{
+    DomainName, ProblemSummary, Recorded, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+};
 
 use crate::problem::Problem;
 use crate::world::Factory;
@@ -79,6 +81,18 @@ impl Suite for DomainSuite {
         let (domain, report) = parse_and_run(text, origin, spec)?;
         Ok(RunTrace::new(&domain, &report, suite::summarise(&report)))
     }
+
+    fn examples(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<Recorded, SuiteError> {
+        let options = RunOptions {
+            settings: ActorSettings {
+                record_examples: true,
+                ..spec.actor_settings(ActingCost::Model)
+            },
+            ..RunOptions::from_spec(spec)
+        };
+        let (domain, report) = parse_and_run_with(text, origin, spec, &options)?;
+        suite::recorded(&domain, DomainName::Deliver, &report)
+    }
 }
 
 /// The problem in `text`, run as `spec` says, with the domain it ran in.
@@ -87,12 +101,22 @@ fn parse_and_run(
     origin: &str,
     spec: &RunSpec,
 ) -> Result<(Deliver, RunReport<Deliver>), SuiteError> {
+    parse_and_run_with(text, origin, spec, &RunOptions::from_spec(spec))
+}
+
+/// The problem in `text`, run with `options`, with the domain it ran in.
+fn parse_and_run_with(
+    text: &str,
+    origin: &str,
+    spec: &RunSpec,
+    options: &RunOptions,
+) -> Result<(Deliver, RunReport<Deliver>), SuiteError> {
     let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
     let domain = if spec.rules.reference_world {
         Deliver::new(p).reference_planner()
     } else {
         Deliver::new(p)
     };
-    let report = run(&domain, &RunOptions::from_spec(spec))?;
+    let report = run(&domain, options)?;
     Ok((domain, report))
 }

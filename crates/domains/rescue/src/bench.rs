@@ -7,7 +7,8 @@ use crate::world::RescueWorld;
 use opmodel::{ActingCost, Rng, Seconds, Utility};
 use rae::{Actor, ActorSettings, SimPlatform};
 use suite::{
-    summarise, DomainName, ProblemSummary, RunResult, RunSpec, RunTrace, Suite, SuiteError,
+    summarise, DomainName, ProblemSummary, Recorded, RunResult, RunSpec, RunTrace, Suite,
+    SuiteError,
 };
 
 /// The stream of a run's seed the simulated world draws from (the actor and
@@ -37,6 +38,15 @@ pub fn run_problem(
     problem: &Problem,
     spec: &RunSpec,
 ) -> Result<rae::RunReport<Rescue>, SuiteError> {
+    run_with(problem, spec, actor_settings(spec))
+}
+
+/// Run a problem as `spec` says with these actor settings.
+fn run_with(
+    problem: &Problem,
+    spec: &RunSpec,
+    settings: ActorSettings,
+) -> Result<rae::RunReport<Rescue>, SuiteError> {
     let domain = Rescue::new(problem.map.clone());
     let world = RescueWorld::new(
         problem.map.clone(),
@@ -47,7 +57,7 @@ pub fn run_problem(
     let mut actor = Actor::new(
         &domain,
         Utility::efficiency(),
-        actor_settings(spec),
+        settings,
         SimPlatform::new(world),
         problem.initial.clone(),
     )
@@ -78,6 +88,13 @@ impl Suite for DomainSuite {
         let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
         let report = run_problem(&p, spec)?;
         Ok(RunTrace::new(&Rescue::new(p.map.clone()), &report, summarise(&report)))
+    }
+
+    fn examples(&self, text: &str, origin: &str, spec: &RunSpec) -> Result<Recorded, SuiteError> {
+        let p = Problem::parse(text, origin).map_err(|e| SuiteError::Problem(e.to_string()))?;
+        let settings = ActorSettings { record_examples: true, ..actor_settings(spec) };
+        let report = run_with(&p, spec, settings)?;
+        suite::recorded(&Rescue::new(p.map.clone()), DomainName::Rescue, &report)
     }
 }
 

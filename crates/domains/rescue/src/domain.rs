@@ -101,6 +101,10 @@ impl Domain for Rescue {
         }
     }
 
+    fn features(&self) -> Option<&dyn opmodel::Features<Self>> {
+        Some(self)
+    }
+
     fn check_state(&self, state: &State) -> Result<(), Invalid> {
         crate::check::state(&self.map, state)
     }
