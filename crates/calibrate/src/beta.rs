@@ -28,15 +28,18 @@ pub struct BetaFit {
     pub trials: usize,
 }
 
-/// Trials of one factor: `successes` of `trials`.
+/// Trials of one factor: `successes` of `trials`, each counted with its
+/// weight (1 offline; less for older evidence online).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trials {
     /// The model's factor on the estimate.
     pub factor: f64,
-    /// Successes.
-    pub successes: usize,
-    /// Trials.
-    pub trials: usize,
+    /// Successes, weighed.
+    pub successes: f64,
+    /// Trials, weighed.
+    pub trials: f64,
+    /// Trials, counted.
+    pub count: usize,
 }
 
 /// The posterior of a probability with prior mean `prior` and `weight`
@@ -44,10 +47,11 @@ pub struct Trials {
 pub fn fit(prior: f64, weight: f64, groups: &[Trials]) -> BetaFit {
     let a = (weight * prior).max(MIN_PSEUDO);
     let b = (weight * (1.0 - prior)).max(MIN_PSEUDO);
-    let trials = groups.iter().map(|g| g.trials).sum();
+    let trials = groups.iter().map(|g| g.count).sum();
     if groups.iter().all(|g| g.factor >= 1.0) {
-        let k: usize = groups.iter().map(|g| g.successes).sum();
-        let (a, b) = (a + k as f64, b + (trials - k) as f64);
+        let k: f64 = groups.iter().map(|g| g.successes).sum();
+        let n: f64 = groups.iter().map(|g| g.trials).sum();
+        let (a, b) = (a + k, b + (n - k));
         let interval = (beta_quantile(a, b, 0.025), beta_quantile(a, b, 0.975));
         return BetaFit { mean: a / (a + b), interval, trials };
     }
@@ -66,9 +70,8 @@ fn grid(a: f64, b: f64, groups: &[Trials], trials: usize) -> BetaFit {
                 .iter()
                 .map(|g| {
                     let q = (g.factor * p).clamp(1e-300, 1.0);
-                    let fails = (g.trials - g.successes) as f64;
-                    g.successes as f64 * q.ln()
-                        + if fails > 0.0 { fails * (-q).ln_1p() } else { 0.0 }
+                    let fails = g.trials - g.successes;
+                    g.successes * q.ln() + if fails > 0.0 { fails * (-q).ln_1p() } else { 0.0 }
                 })
                 .sum()
         })
@@ -98,7 +101,11 @@ mod tests {
     use super::*;
 
     fn ones(successes: usize, trials: usize) -> Vec<Trials> {
-        vec![Trials { factor: 1.0, successes, trials }]
+        vec![group(1.0, successes, trials)]
+    }
+
+    fn group(factor: f64, successes: usize, trials: usize) -> Trials {
+        Trials { factor, successes: successes as f64, trials: trials as f64, count: trials }
     }
 
     #[test]
@@ -143,7 +150,7 @@ mod tests {
         // A factor just under 1 goes by the grid; it must land where the
         // exact update does.
         let exact = fit(0.8, 10.0, &ones(30, 40));
-        let g = fit(0.8, 10.0, &[Trials { factor: 1.0 - 1e-12, successes: 30, trials: 40 }]);
+        let g = fit(0.8, 10.0, &[group(1.0 - 1e-12, 30, 40)]);
         assert!((exact.mean - g.mean).abs() < 1e-3, "{} {}", exact.mean, g.mean);
         assert!((exact.interval.0 - g.interval.0).abs() < 2e-3);
         assert!((exact.interval.1 - g.interval.1).abs() < 2e-3);
@@ -152,7 +159,7 @@ mod tests {
     #[test]
     fn a_known_factor_is_divided_out() {
         // Trials at half the chance: 400 of 1000 say the estimate is 0.8.
-        let f = fit(0.5, 10.0, &[Trials { factor: 0.5, successes: 400, trials: 1000 }]);
+        let f = fit(0.5, 10.0, &[group(0.5, 400, 1000)]);
         assert!((f.mean - 0.8).abs() < 0.02, "{}", f.mean);
     }
 

@@ -41,6 +41,9 @@ pub struct Fit {
     pub spread: Option<f64>,
     /// Observations behind it.
     pub observations: usize,
+    /// What they count for, their weights summed (`observations` offline;
+    /// less online, where older evidence is forgotten).
+    pub weight: f64,
 }
 
 impl Fit {
@@ -63,7 +66,8 @@ pub fn rounded(kind: EstimateKind, v: f64) -> f64 {
 #[derive(Default)]
 struct Gathered {
     trials: Vec<Trials>,
-    durations: Vec<f64>,
+    /// (seconds, weight).
+    durations: Vec<(f64, f64)>,
     drives: Vec<Drive>,
     /// The overhead estimate the drives include, if any.
     overhead: Option<EstimateId>,
@@ -85,8 +89,19 @@ pub fn fit(
     evidence: &[Evidence],
     priors: &Priors,
 ) -> Result<Vec<Fit>, CalibrateError> {
+    fit_weighed(estimates, evidence.iter().map(|e| (e, 1.0)), priors)
+}
+
+/// [`fit`] with each piece of evidence counted with its weight in (0, 1]
+/// (online calibration forgets older evidence so); weights of 1 give
+/// [`fit`]'s values bit for bit.
+pub fn fit_weighed<'e>(
+    estimates: &[Estimate],
+    evidence: impl IntoIterator<Item = (&'e Evidence, f64)>,
+    priors: &Priors,
+) -> Result<Vec<Fit>, CalibrateError> {
     let mut got: Vec<Gathered> = estimates.iter().map(|_| Gathered::default()).collect();
-    for e in evidence {
+    for (e, w) in evidence {
         let Some(est) = estimates.get(e.estimate.0) else {
             return Err(CalibrateError::Declaration(format!(
                 "evidence for estimate #{} of {} declared",
@@ -117,15 +132,17 @@ pub fn fit(
                         est.name
                     )));
                 }
+                let won = if ok { w } else { 0.0 };
                 match g.trials.iter_mut().find(|t| t.factor == factor) {
                     Some(t) => {
-                        t.trials += 1;
-                        t.successes += usize::from(ok);
+                        t.trials += w;
+                        t.successes += won;
+                        t.count += 1;
                     }
-                    None => g.trials.push(Trials { factor, successes: usize::from(ok), trials: 1 }),
+                    None => g.trials.push(Trials { factor, successes: won, trials: w, count: 1 }),
                 }
             }
-            Observation::Duration { seconds } => g.durations.push(seconds),
+            Observation::Duration { seconds } => g.durations.push((seconds, w)),
             Observation::Travel { metres, seconds, overhead } => {
                 if let Some(o) = overhead {
                     if estimates.get(o.0).map(|x| x.kind) != Some(EstimateKind::Duration) {
@@ -136,7 +153,7 @@ pub fn fit(
                     }
                 }
                 g.overhead = overhead;
-                g.drives.push(Drive { metres, seconds });
+                g.drives.push(Drive { metres, seconds, weight: w });
             }
         }
     }
@@ -181,10 +198,11 @@ pub fn fit(
                         interval: f.interval,
                         spread: None,
                         observations: f.trials,
+                        weight: g.trials.iter().map(|t| t.trials).sum(),
                     }
                 }
                 EstimateKind::Duration | EstimateKind::Speed => {
-                    let f = lognormal::fit(
+                    let f = lognormal::fit_weighed(
                         est.prior,
                         priors.duration_spread,
                         priors.duration_weight,
@@ -196,6 +214,7 @@ pub fn fit(
                         interval: f.interval,
                         spread: Some(f.spread),
                         observations: f.observations,
+                        weight: f.weight,
                     }
                 }
             }
@@ -204,11 +223,12 @@ pub fn fit(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::declare::Key;
 
-    fn est(name: &str, kind: EstimateKind, prior: f64) -> Estimate {
+    /// An estimate `[estimates] name` of `kind` and `prior`, range [0, 100].
+    pub(crate) fn est(name: &str, kind: EstimateKind, prior: f64) -> Estimate {
         Estimate {
             name: name.into(),
             kind,

@@ -11,7 +11,8 @@
 //! probabilities under a Beta prior, durations and speeds log-normal, so a
 //! few runs move an estimate a little and many move it to the data
 //! ([`fit`]). `read_log` (feature `logs`) walks a checked `runlog` file; [`rewrite`]
-//! changes only the fitted values of a TOML settings file.
+//! changes only the fitted values of a TOML settings file. [`Online`]
+//! keeps the fits current while acting, older evidence forgotten at a rate.
 //!
 //! It must not know any concrete domain (Mobipick, the benchmark domains),
 //! the command line, the actor or the planner: commands and states come in
@@ -22,6 +23,7 @@ mod declare;
 mod error;
 mod fit;
 mod lognormal;
+mod online;
 #[cfg(feature = "logs")]
 mod read;
 mod special;
@@ -34,8 +36,9 @@ pub use declare::{
     Observation, Outcome,
 };
 pub use error::CalibrateError;
-pub use fit::{fit, rounded, Fit, Priors};
+pub use fit::{fit, fit_weighed, rounded, Fit, Priors};
 pub use lognormal::LogNormalFit;
+pub use online::{Online, DEFAULT_FORGETTING};
 #[cfg(feature = "logs")]
 pub use read::{read_log, Expect, LogSummary};
 pub use write::rewrite;

@@ -19,19 +19,33 @@ pub struct LogNormalFit {
     pub interval: (f64, f64),
     /// Observations behind it.
     pub observations: usize,
+    /// What they count for (their weights summed).
+    pub weight: f64,
 }
 
 /// The posterior of a positive quantity with prior median `prior`, prior
 /// spread `spread` and `weight` pseudo-observations, after `values` (those
 /// not finite and positive are skipped).
+#[cfg(test)]
 pub fn fit(prior: f64, spread: f64, weight: f64, values: &[f64]) -> LogNormalFit {
-    let logs: Vec<f64> =
-        values.iter().filter(|v| v.is_finite() && **v > 0.0).map(|v| v.ln()).collect();
-    let n = logs.len() as f64;
+    let weighed: Vec<(f64, f64)> = values.iter().map(|&v| (v, 1.0)).collect();
+    fit_weighed(prior, spread, weight, &weighed)
+}
+
+/// [`fit`] with each value counted with its weight, `(value, weight)`: a
+/// weight of 1 is one observation (a sum of weights 1 is the same
+/// arithmetic, bit for bit, as a count).
+pub fn fit_weighed(prior: f64, spread: f64, weight: f64, values: &[(f64, f64)]) -> LogNormalFit {
+    let logs: Vec<(f64, f64)> = values
+        .iter()
+        .filter(|(v, w)| v.is_finite() && *v > 0.0 && *w > 0.0)
+        .map(|&(v, w)| (v.ln(), w))
+        .collect();
+    let n: f64 = logs.iter().map(|(_, w)| w).sum();
     let mu0 = prior.ln();
     let (kappa0, nu0) = (weight, weight);
-    let mean = if logs.is_empty() { mu0 } else { logs.iter().sum::<f64>() / n };
-    let ss: f64 = logs.iter().map(|y| (y - mean).powi(2)).sum();
+    let mean = if logs.is_empty() { mu0 } else { logs.iter().map(|(y, w)| w * y).sum::<f64>() / n };
+    let ss: f64 = logs.iter().map(|(y, w)| w * (y - mean).powi(2)).sum();
     let kappa = kappa0 + n;
     let mu = (kappa0 * mu0 + n * mean) / kappa;
     let nu = nu0 + n;
@@ -44,6 +58,7 @@ pub fn fit(prior: f64, spread: f64, weight: f64, values: &[f64]) -> LogNormalFit
         spread: sigma,
         interval: ((mu - half).exp(), (mu + half).exp()),
         observations: logs.len(),
+        weight: n,
     }
 }
 

@@ -23,16 +23,19 @@ pub struct Drive {
     pub metres: f64,
     /// Seconds, overhead included.
     pub seconds: f64,
+    /// What it counts for (1 offline; less for older drives online).
+    pub weight: f64,
 }
 
-/// The drives split: speed observations (m/s) and overhead observations (s).
+/// The drives split: speed observations (m/s) and overhead observations
+/// (s), each `(value, the drive's weight)`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Split {
     /// One per drive of at least [`MIN_METRES`] whose distance took at
     /// least as long as the overhead.
-    pub speeds: Vec<f64>,
+    pub speeds: Vec<(f64, f64)>,
     /// One per drive that took longer than its distance at the speed.
-    pub overheads: Vec<f64>,
+    pub overheads: Vec<(f64, f64)>,
 }
 
 /// Split `drives` with prior `speed` (m/s) and `overhead` (s; 0 for none)
@@ -49,7 +52,11 @@ pub fn split(
         .iter()
         .copied()
         .filter(|d| {
-            d.metres.is_finite() && d.seconds.is_finite() && d.metres >= 0.0 && d.seconds > 0.0
+            d.metres.is_finite()
+                && d.seconds.is_finite()
+                && d.metres >= 0.0
+                && d.seconds > 0.0
+                && d.weight > 0.0
         })
         .collect();
     if drives.is_empty() {
@@ -61,10 +68,14 @@ pub fn split(
     let speeds = drives
         .iter()
         .filter(|d| d.metres >= MIN_METRES && d.seconds - o >= o.max(f64::MIN_POSITIVE))
-        .map(|d| d.metres / (d.seconds - o))
+        .map(|d| (d.metres / (d.seconds - o), d.weight))
         .collect();
     let overheads = if with_overhead {
-        drives.iter().map(|d| d.seconds - d.metres * pace).filter(|v| *v > 0.0).collect()
+        drives
+            .iter()
+            .map(|d| (d.seconds - d.metres * pace, d.weight))
+            .filter(|(v, _)| *v > 0.0)
+            .collect()
     } else {
         Vec::new()
     };
@@ -72,12 +83,14 @@ pub fn split(
 }
 
 /// The weighted least-squares line (intercept, slope) through the drives
-/// and the prior's pseudo-drives; the prior's where the fit is degenerate.
+/// (each of its weight) and the prior's pseudo-drives; the prior's where
+/// the fit is degenerate.
 fn line(drives: &[Drive], pace0: f64, o0: f64, weight: f64) -> (f64, f64) {
-    let mean_d = drives.iter().map(|d| d.metres).sum::<f64>() / drives.len() as f64;
+    let total: f64 = drives.iter().map(|d| d.weight).sum();
+    let mean_d = drives.iter().map(|d| d.weight * d.metres).sum::<f64>() / total;
     let half = weight / 2.0;
     let mut points: Vec<(f64, f64, f64)> =
-        drives.iter().map(|d| (1.0, d.metres, d.seconds)).collect();
+        drives.iter().map(|d| (d.weight, d.metres, d.seconds)).collect();
     points.push((half, 0.0, o0));
     points.push((half, mean_d, o0 + mean_d * pace0));
     let (mut w, mut sd, mut st, mut sdd, mut sdt) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -105,7 +118,10 @@ mod tests {
     use super::*;
 
     fn drives(speed: f64, overhead: f64, lengths: &[f64]) -> Vec<Drive> {
-        lengths.iter().map(|&m| Drive { metres: m, seconds: m / speed + overhead }).collect()
+        lengths
+            .iter()
+            .map(|&m| Drive { metres: m, seconds: m / speed + overhead, weight: 1.0 })
+            .collect()
     }
 
     #[test]
@@ -113,7 +129,7 @@ mod tests {
         // The truth: 0.5 m/s and 4 s; the prior: 0.4 m/s and 6 s.
         let lengths: Vec<f64> = (0..200).map(|i| 1.0 + (i % 10) as f64).collect();
         let s = split(&drives(0.5, 4.0, &lengths), 0.4, 6.0, 10.0, true);
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let mean = |v: &[(f64, f64)]| v.iter().map(|x| x.0).sum::<f64>() / v.len() as f64;
         assert!((mean(&s.speeds) - 0.5).abs() < 0.015, "{}", mean(&s.speeds));
         // The prior's pseudo-drives at 0 m hold the intercept a little.
         assert!((mean(&s.overheads) - 4.0).abs() < 0.2, "{}", mean(&s.overheads));
@@ -128,13 +144,13 @@ mod tests {
         // Every drive 5 m in 14 s: the prior's overhead (6 s) keeps its
         // share, the rest is the speed's: 5 / 8.
         let s = split(&drives(0.5, 4.0, &[5.0; 20]), 0.4, 6.0, 10.0, true);
-        assert!(s.speeds.iter().all(|v| (v - 0.625).abs() < 1e-9), "{:?}", s.speeds);
+        assert!(s.speeds.iter().all(|v| (v.0 - 0.625).abs() < 1e-9), "{:?}", s.speeds);
     }
 
     #[test]
     fn without_an_overhead_every_second_is_the_distance() {
         let s = split(&drives(2.0, 0.0, &[4.0, 0.2]), 1.0, 0.0, 10.0, false);
-        assert_eq!(s.speeds, vec![2.0]);
+        assert_eq!(s.speeds, vec![(2.0, 1.0)]);
         assert!(s.overheads.is_empty());
     }
 }

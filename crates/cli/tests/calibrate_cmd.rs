@@ -4,31 +4,14 @@
 //! `[truth]` included) is the original's; bad logs refused naming the
 //! file and line; no file overwritten.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "support/rae_cmd.rs"]
+mod rae_cmd;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use rae_cmd::{rae, root, s};
+use std::path::{Path, PathBuf};
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("calibrate-{test}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
-
-fn rae(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rae"))
-        .current_dir(root())
-        .args(args)
-        .output()
-        .expect("rae runs")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("a UTF-8 path")
+    rae_cmd::scratch("calibrate", test)
 }
 
 /// Trial 1.1 with grasps of about half the chance the expert gives

@@ -150,7 +150,8 @@ impl<'t> LineFeed<'t> {
             Event::Run { .. }
             | Event::Problem { .. }
             | Event::RunEnded { .. }
-            | Event::Rollout { .. } => {}
+            | Event::Rollout { .. }
+            | Event::EstimatesUpdated { .. } => {}
         }
         Ok(())
     }

@@ -247,6 +247,22 @@ pub struct PlannerSpec {
     /// `label` (the model's outcome label alone) or `state` (the label and
     /// the resulting state, as the reference keys them).
     pub outcome_keys: upom::OutcomeKeys,
+    /// Calibrate the estimates while acting: each ended command is
+    /// evidence (as `rae calibrate` reads it from a log), the planner's
+    /// next decisions use the updated values, and the log records each
+    /// update. Off by default (and in the six trial files).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub calibrate_online: bool,
+    /// How fast online calibration forgets, per observation of an
+    /// estimate: each new one multiplies the weight of the earlier ones by
+    /// `1 - forgetting` ([`calibrate::DEFAULT_FORGETTING`], 0.05, unless set).
+    #[serde(skip_serializing_if = "is_default_forgetting")]
+    pub forgetting: f64,
+}
+
+/// Whether a forgetting rate is the default one (then a file need not say it).
+fn is_default_forgetting(f: &f64) -> bool {
+    *f == calibrate::DEFAULT_FORGETTING
 }
 
 impl Default for PlannerSpec {
@@ -262,6 +278,8 @@ impl Default for PlannerSpec {
             simulate_retries: true,
             expansion: upom::Expansion::All,
             outcome_keys: upom::OutcomeKeys::default(),
+            calibrate_online: false,
+            forgetting: calibrate::DEFAULT_FORGETTING,
         }
     }
 }

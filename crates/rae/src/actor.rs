@@ -1,6 +1,7 @@
 //! The actor: a task queue, one refinement stack per root task, Retry, and
 //! the loop that dispatches commands and adopts what the robot reports.
 
+use crate::learn::{CommandEnd, Ending, Learner, ModelUpdate};
 use crate::platform::{CommandId, Platform, PlatformError, Status};
 use crate::report::{
     CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport,
@@ -228,6 +229,8 @@ pub struct Actor<'d, D: Domain, P: Platform<D>> {
     /// The belief's version: counts every change from outside a body (an
     /// observation adopted) and every stop of a body that may have written.
     belief: u64,
+    /// What learns the planner's model from ended commands, if anything.
+    learner: Option<Box<dyn Learner<D> + 'd>>,
 }
 
 impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
@@ -273,7 +276,16 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             lost: None,
             classes: opmodel::testkit::TaskClasses::new(),
             belief: 0,
+            learner: None,
         })
+    }
+
+    /// Show every ended command to `learner`, and plan with the model it
+    /// gives (see [`crate::learn`]); what it changes is logged in the
+    /// report's `updates`.
+    pub fn with_learner(mut self, learner: Box<dyn Learner<D> + 'd>) -> Self {
+        self.learner = Some(learner);
+        self
     }
 
     /// Hand each decision's recorded rollouts to `sink` instead of keeping
@@ -569,6 +581,7 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
     fn resume(&mut self, i: usize, ok: bool, timed_out: bool, ran: bool) {
         let now = self.platform.now();
         let StackState::Waiting { dispatched, log, .. } = self.stacks[i].state else { return };
+        self.learn(i, log, ok, timed_out, ran, now - dispatched);
         let stack = &mut self.stacks[i];
         let command = self.report.commands[log].command.clone();
         let domain = self.domain;
@@ -596,6 +609,57 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         c.ended = Some(now);
         c.ok = Some(ok);
         c.timed_out = timed_out;
+    }
+
+    /// Show the learner, if any, stack `i`'s command that just ended
+    /// (report command `log`), before it is booked: the root's last state
+    /// is still the one the command went out from.
+    fn learn(&mut self, i: usize, log: usize, ok: bool, timed_out: bool, ran: bool, took: Seconds) {
+        let Some(learner) = self.learner.as_mut() else { return };
+        let record = &self.stacks[i].record;
+        let before = record
+            .entries
+            .iter()
+            .rev()
+            .find_map(|e| match e {
+                Entry::Command(c) => Some(&*c.state_after),
+                _ => None,
+            })
+            .unwrap_or(&*record.start);
+        let ending = match (ok, timed_out, ran) {
+            (true, ..) => Ending::Ok,
+            (false, true, _) => Ending::TimedOut,
+            (false, false, false) => Ending::Refused,
+            (false, false, true) => Ending::Failed,
+        };
+        let at = self.platform.now();
+        let end = CommandEnd {
+            root: i,
+            index: log,
+            command: &self.report.commands[log].command,
+            ending,
+            seconds: took.0,
+            at,
+            before,
+            after: &self.state,
+        };
+        // A learner is domain code: its errors and panics are reported, not
+        // fatal (the planner keeps the model it had).
+        match catch_unwind(AssertUnwindSafe(|| learner.ended(&end))) {
+            Ok(Ok(values)) if values.is_empty() => {}
+            Ok(Ok(values)) => {
+                self.report.updates.push(ModelUpdate { root: i, command: log, at, values })
+            }
+            Ok(Err(why)) => self
+                .report
+                .problems
+                .push(Problem::Planner { root: i, message: format!("the model's learner: {why}") }),
+            Err(p) => self.report.problems.push(Problem::Panic {
+                root: i,
+                method: "the model's learner".into(),
+                message: faults::panic_message(&*p),
+            }),
+        }
     }
 
     /// Re-run stack `i`'s root task up to its next command or decision.
@@ -797,10 +861,13 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
         settings.cost = self.settings.cost_rule();
         settings.seed =
             Rng::stream(self.settings.seed, self.report.decisions.len() as u64 + 1).next_u64();
+        // The learner's model, if it has one (see `crate::learn`).
+        let model = self.learner.as_mut().and_then(|l| l.model());
         let planned = if self.settings.plan_beside {
-            self.plan_beside(&decision, &settings)
+            self.plan_beside(model.as_deref(), &decision, &settings)
         } else {
-            upom::plan(self.domain, &self.utility, &decision, &settings)
+            let domain = model.as_deref().unwrap_or(self.domain);
+            upom::plan(domain, &self.utility, &decision, &settings)
         };
         // Cancelled while the planner thought beside the loop: its answer
         // has no root left to act on.

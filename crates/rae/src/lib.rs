@@ -22,7 +22,8 @@
 //!
 //! Asked to ([`ActorSettings::record_examples`]), it encodes every planner
 //! decision with the domain's features ([`examples`]): the training data
-//! of learned method choice.
+//! of learned method choice. Given a [`Learner`] ([`learn`]), it shows it
+//! every command as it ends and plans with the model it gives.
 //!
 //! It must not know about any concrete robot, middleware or domain:
 //! [`SimPlatform`] runs a [`World`] a domain crate provides, and
@@ -137,6 +138,7 @@
 mod actor;
 mod check_world;
 pub mod examples;
+pub mod learn;
 mod platform;
 mod report;
 mod sim;
@@ -146,6 +148,7 @@ pub use actor::{
     SubmitError, TaskQueue,
 };
 pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
+pub use learn::{CommandEnd, Ending, Learner, ModelUpdate, ModelValue};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};

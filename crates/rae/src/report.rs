@@ -276,6 +276,10 @@ pub struct RunReport<D: Domain> {
     pub decisions: Vec<DecisionLog<D>>,
     /// Problems met.
     pub problems: Vec<Problem>,
+    /// What a learner changed in the planner's model, in order (empty
+    /// without one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub updates: Vec<crate::learn::ModelUpdate>,
     /// The planner decisions encoded as examples, when the actor records
     /// them (in memory only: a dataset is their saved form).
     #[serde(skip)]
@@ -289,6 +293,7 @@ impl<D: Domain> Default for RunReport<D> {
             commands: Vec::new(),
             decisions: Vec::new(),
             problems: Vec::new(),
+            updates: Vec::new(),
             examples: Vec::new(),
         }
     }

@@ -270,6 +270,25 @@ impl Checker {
                     return Err(rule(line, "dispatched", what));
                 }
             }
+            Event::EstimatesUpdated { root, id, values } => {
+                self.live_root(line, *root)?;
+                match self.commands.get(id) {
+                    Some((r, true)) if r == root => {}
+                    Some((r, true)) => {
+                        let what = format!("{id}, a command of root {r}, not of root {root}");
+                        return Err(rule(line, "id", what));
+                    }
+                    Some(_) => return Err(rule(line, "id", format!("command {id} has not ended"))),
+                    None => return Err(rule(line, "id", format!("command {id} never went out"))),
+                }
+                for v in values {
+                    value(line, "values.value", v.value)?;
+                    value(line, "values.evidence", v.evidence)?;
+                    if let Some(s) = v.spread {
+                        value(line, "values.spread", s)?;
+                    }
+                }
+            }
             Event::Observation { root, id, reward, .. } => {
                 self.live_root(line, *root)?;
                 value(line, "reward", *reward)?;

@@ -34,6 +34,8 @@ enum Item {
     Dispatch(usize),
     /// Command `k` ended.
     Ended(usize),
+    /// Update `u` of the planner's model (on a command's end).
+    Updated(usize),
     /// The state after the root's `slot`-th command (report command `k`,
     /// entry `entry` of the root's record).
     Observed { root: usize, slot: usize, k: usize, entry: usize },
@@ -340,6 +342,17 @@ fn chains<'r, D: Domain>(
             })?
             .push(k);
     }
+    // The model's updates by the command whose end made them.
+    let mut updates: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for (u, up) in report.updates.iter().enumerate() {
+        if report.commands.get(up.command).is_none_or(|c| c.root != up.root) {
+            return Err(LogError::Report(format!(
+                "model update {u} names command #{} of root {}, not a command of that root",
+                up.command, up.root
+            )));
+        }
+        updates.entry(up.command).or_default().push(u);
+    }
     let mut chains = Vec::with_capacity(n_roots);
     for (i, root) in report.roots.iter().enumerate() {
         let mut chain = Vec::new();
@@ -370,6 +383,10 @@ fn chains<'r, D: Domain>(
             ));
             let Some(ended) = c.ended else { continue };
             chain.push((time(|| format!("command {id} ended"), ended.0)?, Item::Ended(k)));
+            for &u in updates.get(&k).into_iter().flatten() {
+                let at = time(|| format!("model update {u}"), report.updates[u].at.0)?;
+                chain.push((at, Item::Updated(u)));
+            }
             if let Some(&entry) = records.get(slot) {
                 let Entry::Command(r) = &rec.entries[entry] else {
                     unreachable!("entry {entry} was found to be a command")
@@ -430,6 +447,14 @@ fn event<'r, D: Domain>(
                 timed_out: c.timed_out,
                 dispatched: c.dispatched.0,
                 refused: c.refused.clone(),
+            }
+        }
+        Item::Updated(u) => {
+            let up = &report.updates[u];
+            Event::EstimatesUpdated {
+                root: up.root,
+                id: report.commands[up.command].id.0,
+                values: up.values.clone(),
             }
         }
         Item::Observed { root, slot, k, entry } => {

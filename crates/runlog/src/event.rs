@@ -221,6 +221,16 @@ pub enum Event {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         refused: Option<String>,
     },
+    /// Online calibration moved estimates of the planner's model on a
+    /// command's end (only in runs that calibrate online).
+    EstimatesUpdated {
+        /// Which root.
+        root: usize,
+        /// The command whose end moved them.
+        id: u64,
+        /// The estimates that moved, with their new values.
+        values: Vec<rae::ModelValue>,
+    },
     /// The actor's state after a command, as the root's body resumed with
     /// it (the command's observations adopted).
     Observation {
@@ -293,6 +303,7 @@ impl Event {
             Event::Rollout { .. } => "rollout",
             Event::CommandDispatched { .. } => "command_dispatched",
             Event::CommandEnded { .. } => "command_ended",
+            Event::EstimatesUpdated { .. } => "estimates_updated",
             Event::Observation { .. } => "observation",
             Event::RootEnded { .. } => "root_ended",
             Event::Problem { .. } => "problem",
@@ -313,7 +324,7 @@ impl Event {
 }
 
 /// Every `type` a line can have, in the schema's order.
-pub const EVENT_TYPES: [&str; 11] = [
+pub const EVENT_TYPES: [&str; 12] = [
     "run",
     "root_submitted",
     "event",
@@ -321,6 +332,7 @@ pub const EVENT_TYPES: [&str; 11] = [
     "rollout",
     "command_dispatched",
     "command_ended",
+    "estimates_updated",
     "observation",
     "root_ended",
     "problem",
@@ -483,6 +495,16 @@ mod tests {
                 timed_out: false,
                 dispatched: 0.0,
                 refused: Some("busy".into()),
+            },
+            Event::EstimatesUpdated {
+                root: 0,
+                id: 1,
+                values: vec![rae::ModelValue {
+                    name: "grasp_time".into(),
+                    value: 15.5,
+                    spread: Some(0.2),
+                    evidence: 1.0,
+                }],
             },
             Event::Observation {
                 root: 0,

@@ -39,7 +39,9 @@ pub fn topic(event: &Event) -> &'static str {
         }
         Event::Decision { .. } => TOPIC_DECISIONS,
         Event::Rollout { .. } => TOPIC_ROLLOUTS,
-        Event::CommandDispatched { .. } | Event::CommandEnded { .. } => TOPIC_COMMANDS,
+        Event::CommandDispatched { .. }
+        | Event::CommandEnded { .. }
+        | Event::EstimatesUpdated { .. } => TOPIC_COMMANDS,
         Event::Observation { .. } => TOPIC_STATE,
     }
 }
@@ -438,12 +440,13 @@ pub fn builtin_schema(topic: &str) -> Value {
             }),
         ),
         TOPIC_COMMANDS => (
-            "Commands: dispatch and end",
-            &["command_dispatched", "command_ended"],
+            "Commands: dispatch and end (and the estimates an end moved)",
+            &["command_dispatched", "command_ended", "estimates_updated"],
             json!({
                 "id": {"type": "integer"}, "root": {"type": "integer"}, "command": {},
                 "label": {"type": "string"}, "ok": {"type": "boolean"},
-                "timed_out": {"type": "boolean"}, "dispatched": number()
+                "timed_out": {"type": "boolean"}, "dispatched": number(),
+                "values": {"type": "array"}
             }),
         ),
         _ => (

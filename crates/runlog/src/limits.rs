@@ -125,6 +125,11 @@ fn visit(e: &mut Event, f: &mut Visit<'_>) -> Result<(), LogError> {
             }
         }
         Event::CommandEnded { refused: Some(why), .. } => one(Field::Refused, why)?,
+        Event::EstimatesUpdated { values, .. } => {
+            for v in values {
+                one(Field::Label, &mut v.name)?;
+            }
+        }
         Event::Problem { problem } => match problem {
             Problem::Panic { method, message, .. } => {
                 one(Field::Method, method)?;

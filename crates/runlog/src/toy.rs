@@ -155,6 +155,7 @@ pub fn report() -> RunReport<Toy> {
             decision(0, 2.0, Vec::new()),
         ],
         problems: vec![Problem::StepBudget { root: 0 }],
+        updates: Vec::new(),
         examples: Vec::new(),
     }
 }

@@ -9,15 +9,19 @@
 //! platform, so a trial takes milliseconds of wall time.
 //!
 //! It must not be read by the planner: the domain's command models use the
-//! expert's estimates, and the gap between the two is the point. It knows
-//! nothing of how the actor or planner work inside.
+//! expert's estimates, and the gap between the two is the point (a run
+//! that calibrates online learns them from the commands' ends, as a robot
+//! would: [`OnlineCalibration`]). It knows nothing of how the actor or
+//! planner work inside.
 
 pub mod bench;
 mod detect;
+mod online;
 mod trial;
 mod world;
 
 pub use detect::{confidence, THRESHOLD};
+pub use online::OnlineCalibration;
 pub use trial::{
     first_table_choice, planner_settings, row, run, run_observed, Chooser, RunOptions, Seen,
     SimActor, TrialResult, TrialRun,

@@ -1,6 +1,7 @@
 //! Running one scenario end to end: the actor with the planner (or a
 //! baseline) on the simulated robot, and the figures of the paper's Table II.
 
+use crate::online::OnlineCalibration;
 use crate::world::SimWorld;
 use mobipick::{Command, Mobipick, ObjectClass, Scenario, Task};
 use rae::{
@@ -186,6 +187,11 @@ fn run_with(
     let world = SimWorld::new(sc, seed);
     let state = domain.initial_state();
     let mut actor = Actor::new(&domain, sc.utility(), settings, SimPlatform::new(world), state)?;
+    if sc.planner.calibrate_online && matches!(opts.chooser, Chooser::Planner) {
+        let learner =
+            OnlineCalibration::new(sc).map_err(|e| ActorError::Settings(e.to_string()))?;
+        actor = actor.with_learner(Box::new(learner));
+    }
     if let Some(sink) = sink {
         actor = actor.with_rollout_sink(sink);
     }

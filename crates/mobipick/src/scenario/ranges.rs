@@ -133,6 +133,7 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     f("planner.exploration", R, C(0.0), C(1.0e6), "utility"),
     f("planner.workers", I, C(1.0), C(upom::MAX_WORKERS as f64), "threads"),
     f("planner.deadline_s", R, O(0.0), C(upom::MAX_DEADLINE_S), "s"),
+    f("planner.forgetting", R, C(0.0), O(1.0), "per observation"),
     f("estimates.speed", R, O(0.0), C(5.0), "m/s"),
     f("estimates.drive_overhead", R, C(0.0), C(MAX_COMMAND_S), "s"),
     f("estimates.nav_success", R, C(0.0), C(1.0), "probability"),

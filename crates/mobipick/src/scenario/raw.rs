@@ -457,6 +457,7 @@ pub(super) fn check_settings(ck: &Checker<'_>, raw: &RawScenario) -> Result<(), 
         ("depth", f64::from(pl.depth)),
         ("workers", pl.workers as f64),
         ("exploration", pl.exploration),
+        ("forgetting", pl.forgetting),
     ] {
         ck.key_range("planner", key, v)?;
     }

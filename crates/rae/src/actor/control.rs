@@ -118,10 +118,11 @@ impl<D: Domain, P: Platform<D>> Actor<'_, D, P> {
     /// root tasks; their bodies advance once the decision is made.
     pub(super) fn plan_beside(
         &mut self,
+        model: Option<&D>,
         decision: &upom::Decision<D>,
         settings: &upom::Settings,
     ) -> Result<upom::Answer<D>, upom::PlanError> {
-        let domain = self.domain;
+        let domain = model.unwrap_or(self.domain);
         let utility = self.utility.clone();
         let mut lost: Option<PlatformError> = None;
         let planned = std::thread::scope(|s| {
