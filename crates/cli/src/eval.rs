@@ -66,7 +66,7 @@ struct RunFlags {
     /// upom at 100 and 1,000 rollouts (raw UCB), and normalised UCB at 1,000.
     #[arg(
         long,
-        conflicts_with_all = ["scenarios", "seeds", "modes", "rollouts", "deadline", "ucb"]
+        conflicts_with_all = ["scenarios", "seeds", "rollouts", "deadline", "ucb"]
     )]
     quick: bool,
     /// Print the summary as JSON (a share: what it wrote).
@@ -78,9 +78,14 @@ struct RunFlags {
     /// Seeds per scenario [default: 3].
     #[arg(long)]
     seeds: Option<u64>,
-    /// Modes: first (RAE alone), random, upom (or planner) [default: all three].
+    /// Modes: first (RAE alone), random, upom (or planner), learned (needs
+    /// --policy) [default: all of them; learned only with --policy].
     #[arg(long, value_delimiter = ',')]
     modes: Vec<String>,
+    /// The policy model of the `learned` mode (`rae learn train --kind
+    /// policy`), trained for this domain's features.
+    #[arg(long, value_name = "MODEL")]
+    policy: Option<PathBuf>,
     /// UPOM's rollouts per decision, one arm each [default: 10,100,1000,10000,
     /// unless --deadline is given].
     #[arg(long, value_delimiter = ',')]
@@ -208,14 +213,7 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
     }
     let seeds = if f.quick { QUICK_SEEDS } else { f.seeds.unwrap_or(DOMAIN_SEEDS) };
     flags::check("--seeds", seeds as f64)?;
-    let modes: Vec<Mode> = if f.modes.is_empty() {
-        vec![Mode::First, Mode::Random, Mode::Upom]
-    } else {
-        f.modes
-            .iter()
-            .map(|m| m.trim().parse::<Mode>().map_err(|e| BadInput(format!("--modes: {e}"))))
-            .collect::<Result<_, _>>()?
-    };
+    let modes = crate::policy_arg::modes(&f.modes, f.policy.is_some())?;
     let rollouts: Vec<u32> = if f.quick {
         QUICK_DOMAIN_ROLLOUTS.to_vec()
     } else if f.rollouts.is_empty() {
@@ -232,6 +230,7 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
             Mode::First => arms.push(Arm::FIRST),
             Mode::Random => arms.push(Arm::RANDOM),
             Mode::Upom => arms.extend(rollouts.iter().map(|&n| crate::suites::upom_arm(n))),
+            Mode::Learned => arms.push(Arm::LEARNED),
         }
     }
     let plan = Plan::new(
@@ -257,7 +256,11 @@ fn evaluate_domain(f: &RunFlags, s: &'static dyn suite::Suite) -> Result<()> {
     if let Some(which) = &f.shared_roots {
         rules.shared_roots = named("--shared-roots", which)?;
     }
-    let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs, shard };
+    let policy = match &f.policy {
+        Some(p) => Some(crate::policy_arg::load_for_domain(p, s.name().as_str())?),
+        None => None,
+    };
+    let eval = crate::suites::DomainEval { suite: s, files, plan, rules, jobs, shard, policy };
     let bar = std::io::stderr().is_terminal();
     let started = Instant::now();
     let rows = eval.run(&|done, total| {
@@ -388,14 +391,7 @@ fn plan(f: &RunFlags) -> Result<Plan> {
     for &d in &f.deadline {
         flags::check("--deadline", d)?;
     }
-    let modes: Vec<Mode> = if f.modes.is_empty() {
-        vec![Mode::First, Mode::Random, Mode::Upom]
-    } else {
-        f.modes
-            .iter()
-            .map(|m| m.trim().parse::<Mode>().map_err(|e| BadInput(format!("--modes: {e}"))))
-            .collect::<Result<_, _>>()?
-    };
+    let modes = crate::policy_arg::modes(&f.modes, f.policy.is_some())?;
     let budgets_given = !f.rollouts.is_empty() || !f.deadline.is_empty();
     let rollouts: Vec<u32> = if f.quick {
         QUICK_ROLLOUTS.to_vec()
@@ -437,6 +433,7 @@ fn plan(f: &RunFlags) -> Result<Plan> {
                     );
                 }
             }
+            Mode::Learned => arms.push(Arm::LEARNED),
         }
     }
     let mut generator = mobipick::generate::GeneratorSettings::default();
@@ -466,6 +463,11 @@ fn evaluate(f: &RunFlags) -> Result<()> {
     let label = if shard.count > 1 { format!("rae eval {shard}") } else { "rae eval".into() };
     let started = Instant::now();
     let runner = crate::mobipick_eval::GeneratedRuns::new(&plan, shard).map_err(classify)?;
+    let policy = match (&f.policy, runner.schema()) {
+        (Some(p), Some(schema)) => Some(crate::policy_arg::load(p, &schema)?),
+        _ => None,
+    };
+    let runner = runner.with_policy(policy);
     let rows = rae_eval::run_share(&plan, shard, jobs, &runner, &|done, total| {
         if bar {
             let width = 30;

@@ -26,6 +26,9 @@ enum LearnCmd {
     /// a training example (domain features, candidates' Q and visits, the
     /// choice, the utility earned) into DIR/decisions-K-of-N.arrow.
     Data(DataArgs),
+    /// Train a model on every decisions-*.arrow of DIR (some runs held out,
+    /// their accuracy printed) and write it as safetensors.
+    Train(crate::learn_train::TrainArgs),
 }
 
 #[derive(Args)]
@@ -79,6 +82,7 @@ const ROLLOUTS: u32 = 100;
 pub fn run(args: LearnArgs) -> Result<()> {
     match args.command {
         LearnCmd::Data(a) => data(&a),
+        LearnCmd::Train(a) => crate::learn_train::run(&a),
     }
 }
 

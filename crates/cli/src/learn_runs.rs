@@ -154,7 +154,7 @@ impl DataRunner for ProblemRuns<'_> {
     fn run(&self, spec: &RunSpec) -> Result<(RunData, Row), EvalError> {
         let file = &self.files[spec.scenario];
         let origin = file.display().to_string();
-        let run_spec = crate::suites::spec_of(&self.arm, spec.seed, &suite::Rules::ours());
+        let run_spec = crate::suites::spec_of(&self.arm, spec.seed, &suite::Rules::ours(), None)?;
         let started = Instant::now();
         let r = match self.suite.examples(&self.texts[spec.scenario], &origin, &run_spec) {
             Ok(r) => r,

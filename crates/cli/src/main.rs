@@ -8,10 +8,12 @@ mod foxglove;
 mod generate;
 mod learn;
 mod learn_runs;
+mod learn_train;
 mod live;
 mod logs;
 mod mobipick_eval;
 mod paper;
+mod policy_arg;
 mod report;
 mod ros2cmd;
 mod suite_runs;
@@ -261,6 +263,10 @@ enum Cmd {
         file: PathBuf,
         #[command(flatten)]
         run: RunArgs,
+        /// Choose with this policy model (`rae learn train --kind policy`)
+        /// instead of --mode: the candidate it scores highest, no planning.
+        #[arg(long, value_name = "MODEL")]
+        policy: Option<PathBuf>,
         /// Print the result as JSON.
         #[arg(long)]
         json: bool,
@@ -475,6 +481,7 @@ fn run(cli: Cli) -> Result<()> {
             reference_rules,
             reference_world,
             shared_roots,
+            policy,
             ..
         } => {
             if let Some((s, text)) = suites::benchmark_file(file)? {
@@ -491,7 +498,11 @@ fn run(cli: Cli) -> Result<()> {
                 } else {
                     rules_of(*reference_rules)
                 };
-                let spec = benchmark_spec(args, rules, shared_roots.as_deref())?;
+                let mut spec = benchmark_spec(args, rules, shared_roots.as_deref())?;
+                if let Some(p) = policy {
+                    spec.mode =
+                        rae::Mode::Learned(policy_arg::load_for_domain(p, s.name().as_str())?);
+                }
                 return suites::run(s, &text, file, &spec, *json);
             }
             if shared_roots.is_some() {
@@ -870,6 +881,7 @@ fn run(cli: Cli) -> Result<()> {
             wait_robot,
             fox,
             logs: LogArgs { log, mcap },
+            policy,
             ..
         } if ros.ros2 => {
             check_wait(wait_robot)?;
@@ -877,6 +889,7 @@ fn run(cli: Cli) -> Result<()> {
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            let opts = policy_arg::attach(policy.as_deref(), &sc, opts)?;
             logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
             // Created before the robot is reached: an unwritable path fails at once.
             let channels = logs::channels(&sc);
@@ -908,11 +921,12 @@ fn run(cli: Cli) -> Result<()> {
             let faults = faults::faults(&report, true);
             print_run(&result, faults, json, stop.seen(), &mut |_| Ok(()))?;
         }
-        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, fox, .. } => {
+        Cmd::Run { file, run: args, json, logs: LogArgs { log, mcap }, fox, policy, .. } => {
             fox.check()?;
             let logfiles = logs::LogFiles { log, mcap };
             let opts = args.options(logfiles.any())?;
             let sc = load_scenario(&file, &opts)?;
+            let opts = policy_arg::attach(policy.as_deref(), &sc, opts)?;
             logfiles.refuse_clashes(std::slice::from_ref(&file), None)?;
             let domain = sc.domain();
             let live = !json && std::io::stdout().is_terminal();

@@ -27,6 +27,7 @@ pub fn options(arm: &Arm, seed: u64) -> RunOptions {
     let (chooser, rollouts) = match arm.mode {
         Mode::First => (Chooser::First, None),
         Mode::Random => (Chooser::Random, None),
+        Mode::Learned => (Chooser::Learned, None),
         // By deadline the rollouts only cap the search: the deadline ends it.
         Mode::Upom => (Chooser::Planner, Some(arm.rollouts.unwrap_or(upom::MAX_ROLLOUTS))),
     };
@@ -87,6 +88,8 @@ pub fn row_of(spec: &RunSpec, run: &simrobot::TrialRun, wall_s: f64) -> Row {
 /// The scenarios one share of a plan needs, generated once, and its runs.
 pub struct GeneratedRuns {
     scenarios: BTreeMap<usize, Scenario>,
+    /// The policy of the `learned` arms.
+    policy: Option<rae::PolicyRef>,
 }
 
 impl GeneratedRuns {
@@ -105,7 +108,20 @@ impl GeneratedRuns {
             })?;
             scenarios.insert(spec.scenario, g.scenario);
         }
-        Ok(GeneratedRuns { scenarios })
+        Ok(GeneratedRuns { scenarios, policy: None })
+    }
+
+    /// The `learned` arms choose with `policy`.
+    pub fn with_policy(self, policy: Option<rae::PolicyRef>) -> GeneratedRuns {
+        GeneratedRuns { policy, ..self }
+    }
+
+    /// Mobipick's feature schema, as this share's first scenario declares
+    /// it (`None` without scenarios).
+    pub fn schema(&self) -> Option<opmodel::FeatureSchema> {
+        let sc = self.scenarios.values().next()?;
+        let domain = sc.domain();
+        opmodel::Domain::features(&domain).map(|f| f.schema())
     }
 
     /// The generated scenario of index `index`, if it is of this share.
@@ -120,7 +136,7 @@ impl Runner for GeneratedRuns {
             what: spec.what(),
             message: "its scenario is not of this share".into(),
         })?;
-        let opts = options(&spec.arm, spec.seed);
+        let opts = RunOptions { policy: self.policy.clone(), ..options(&spec.arm, spec.seed) };
         let sc = under_arm(sc, &spec.arm);
         let started = Instant::now();
         let run = simrobot::run(&sc, &opts)

@@ -6,10 +6,10 @@
 use anyhow::{Context, Result};
 use mobipick::{Command, Mobipick, Scenario, State, Task};
 use mobipick_ros2::{MobipickBindings, RobotConfig, RobotSimOptions};
-use rae::{Actor, ActorSettings, Mode, Platform, RunReport};
+use rae::{Actor, ActorError, ActorSettings, Platform, RunReport};
 use rae_cli::exit::BadInput;
 use rae_ros2::{Ros2Platform, RosNode, ServeOptions};
-use simrobot::{Chooser, RunOptions, Seen, TrialResult};
+use simrobot::{RunOptions, Seen, TrialResult};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -108,18 +108,14 @@ fn platform(
     Ok(platform)
 }
 
-fn actor_settings(sc: &Scenario, opts: &RunOptions) -> ActorSettings {
-    let mode = match opts.chooser {
-        Chooser::Planner => Mode::Plan(simrobot::planner_settings(sc, opts)),
-        Chooser::First => Mode::First,
-        Chooser::Random => Mode::Random,
-    };
+fn actor_settings(sc: &Scenario, opts: &RunOptions) -> Result<ActorSettings, ActorError> {
+    let mode = simrobot::actor_mode(sc, opts)?;
     // On a robot time runs on while the planner thinks: plan beside the loop.
-    ActorSettings {
+    Ok(ActorSettings {
         seed: opts.seed.unwrap_or(sc.seed),
         plan_beside: true,
         ..ActorSettings::new(mode)
-    }
+    })
 }
 
 /// `rae serve --ros2 SCENARIO`: serve RunTask goals until stopped.
@@ -150,7 +146,7 @@ pub fn serve(
     let served = rae_ros2::serve_with(
         &domain,
         sc.utility(),
-        actor_settings(sc, opts),
+        actor_settings(sc, opts)?,
         platform,
         state,
         &serve_opts,
@@ -186,7 +182,7 @@ pub fn run(
     let cfg = ros.config()?;
     let domain = sc.domain();
     let platform = platform(&domain, &cfg, wait_robot)?;
-    let settings = actor_settings(sc, opts);
+    let settings = actor_settings(sc, opts)?;
     let seed = settings.seed;
     let mut actor = Actor::new(&domain, sc.utility(), settings, platform, domain.initial_state())?;
     if let Some(rec) = &logs {

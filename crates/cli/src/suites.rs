@@ -121,13 +121,25 @@ pub struct DomainEval {
     pub jobs: usize,
     /// The share of the plan this process runs.
     pub shard: rae_eval::Shard,
+    /// The policy of the `learned` arms.
+    pub policy: Option<rae::PolicyRef>,
 }
 
-/// The arm's run spec with `seed`.
-pub fn spec_of(arm: &Arm, seed: u64, rules: &Rules) -> RunSpec {
+/// The arm's run spec with `seed` (a `learned` arm's with `policy`).
+pub fn spec_of(
+    arm: &Arm,
+    seed: u64,
+    rules: &Rules,
+    policy: Option<&rae::PolicyRef>,
+) -> Result<RunSpec, EvalError> {
     let mode = match arm.mode {
         Mode::First => rae::Mode::First,
         Mode::Random => rae::Mode::Random,
+        Mode::Learned => rae::Mode::Learned(
+            policy
+                .cloned()
+                .ok_or_else(|| EvalError::Plan("the learned mode needs --policy MODEL".into()))?,
+        ),
         Mode::Upom => {
             let mut p = planner(arm.rollouts.unwrap_or(upom::MAX_ROLLOUTS));
             p.deadline_s = arm.deadline_s;
@@ -138,7 +150,7 @@ pub fn spec_of(arm: &Arm, seed: u64, rules: &Rules) -> RunSpec {
             rae::Mode::Plan(p)
         }
     };
-    RunSpec { mode, seed, rules: rules.clone() }
+    Ok(RunSpec { mode, seed, rules: rules.clone() })
 }
 
 /// The arm of UPOM at `n` rollouts under the reference's UCB rule.
@@ -199,7 +211,7 @@ impl rae_eval::Runner for ProblemRuns<'_> {
         let e = &self.eval;
         let file = e.files[spec.scenario].display().to_string();
         let started = std::time::Instant::now();
-        let run_spec = spec_of(&spec.arm, spec.seed, &e.rules);
+        let run_spec = spec_of(&spec.arm, spec.seed, &e.rules, e.policy.as_ref())?;
         match e.suite.run(&self.texts[spec.scenario], &file, &run_spec) {
             Ok(r) => Ok(row_of(spec, &r, started.elapsed().as_secs_f64())),
             // A problem file the domain refuses is bad input.

@@ -45,6 +45,7 @@ fn name(m: Mode) -> &'static str {
         Mode::First => "first (RAE alone)",
         Mode::Random => "random",
         Mode::Upom => "upom",
+        Mode::Learned => "learned (policy)",
     }
 }
 

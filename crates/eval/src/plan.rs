@@ -22,6 +22,8 @@ pub enum Mode {
     /// UPOM chooses (the CLI's `planner`).
     #[serde(alias = "planner")]
     Upom,
+    /// A learned policy chooses (`rae eval --policy MODEL`).
+    Learned,
 }
 
 impl Mode {
@@ -31,6 +33,7 @@ impl Mode {
             Mode::First => "first",
             Mode::Random => "random",
             Mode::Upom => "upom",
+            Mode::Learned => "learned",
         }
     }
 }
@@ -49,8 +52,9 @@ impl FromStr for Mode {
             "first" => Ok(Mode::First),
             "random" => Ok(Mode::Random),
             "upom" | "planner" => Ok(Mode::Upom),
+            "learned" => Ok(Mode::Learned),
             _ => Err(EvalError::Plan(format!(
-                "unknown mode `{s}`: expected first, random or upom (or planner)"
+                "unknown mode `{s}`: expected first, random, upom (or planner) or learned"
             ))),
         }
     }
@@ -173,6 +177,9 @@ impl Arm {
     /// A random applicable instance.
     pub const RANDOM: Arm =
         Arm { mode: Mode::Random, rollouts: None, deadline_s: None, ucb: None, exploration: None };
+    /// A learned policy (the model is the runner's, not the plan's).
+    pub const LEARNED: Arm =
+        Arm { mode: Mode::Learned, rollouts: None, deadline_s: None, ucb: None, exploration: None };
 
     /// UPOM at `n` rollouts per decision, raw UCB at [`RAW_EXPLORATION`].
     pub fn upom(n: u32) -> Arm {
@@ -198,7 +205,7 @@ impl Arm {
     pub fn with_rule(self, rule: Rule) -> Arm {
         match self.mode {
             Mode::Upom => Arm { ucb: Some(rule.ucb), exploration: Some(rule.exploration), ..self },
-            Mode::First | Mode::Random => self,
+            Mode::First | Mode::Random | Mode::Learned => self,
         }
     }
 
@@ -238,7 +245,7 @@ impl Arm {
 
     fn check(&self) -> Result<(), EvalError> {
         let ok = match self.mode {
-            Mode::First | Mode::Random => {
+            Mode::First | Mode::Random | Mode::Learned => {
                 self.rollouts.is_none()
                     && self.deadline_s.is_none()
                     && self.ucb.is_none()

@@ -254,6 +254,7 @@ impl Paired {
             }
             Mode::First => Arm::FIRST,
             Mode::Random => Arm::RANDOM,
+            Mode::Learned => Arm::LEARNED,
         }
     }
 }

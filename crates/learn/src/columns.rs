@@ -51,6 +51,7 @@ fn by_name(by: ChoiceBy) -> &'static str {
         ChoiceBy::Tie => "tie",
         ChoiceBy::First => "first",
         ChoiceBy::Random => "random",
+        ChoiceBy::Policy => "policy",
     }
 }
 

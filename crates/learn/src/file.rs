@@ -72,6 +72,30 @@ pub enum DataError {
     /// Arrow refused a column or the file.
     #[error("arrow: {0}")]
     Arrow(#[from] ArrowError),
+    /// A folder holds no dataset file.
+    #[error("{}: no decisions-*.arrow dataset file (write one with `rae learn data --out DIR`)", dir.display())]
+    Empty {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A file of another domain or feature schema than the folder's first.
+    #[error("{}: {why}", path.display())]
+    Mixed {
+        /// The file.
+        path: PathBuf,
+        /// How it differs.
+        why: String,
+    },
+    /// A column is missing or not as documented.
+    #[error("{}: column `{column}`: {why}", path.display())]
+    Column {
+        /// The file.
+        path: PathBuf,
+        /// The column.
+        column: &'static str,
+        /// What is wrong.
+        why: String,
+    },
     /// The file cannot be written or read.
     #[error("{path}: {source}")]
     Io {

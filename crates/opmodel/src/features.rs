@@ -158,6 +158,32 @@ pub fn checked(
     }
 }
 
+/// How `made_for` (a model's or a dataset's schema) differs from `have`
+/// (the domain's), as a sentence; `None` when they are the same.
+pub fn mismatch(made_for: &FeatureSchema, have: &FeatureSchema) -> Option<String> {
+    if made_for == have {
+        return None;
+    }
+    Some(if made_for.domain != have.domain {
+        format!("it is for domain {}, not {}", made_for.domain, have.domain)
+    } else if made_for.version != have.version {
+        format!(
+            "it is for {} feature schema version {}, the domain's is version {}",
+            made_for.domain, made_for.version, have.version
+        )
+    } else {
+        format!(
+            "its {} feature columns ({} context, {} candidate) differ from the domain's ({} context, {} candidate) at the same version {}",
+            made_for.domain,
+            made_for.context.len(),
+            made_for.candidate.len(),
+            have.context.len(),
+            have.candidate.len(),
+            have.version
+        )
+    })
+}
+
 /// Append a one-hot encoding of `index` among `n` (all zeros when out of range).
 pub fn one_hot(index: usize, n: usize, out: &mut Vec<f32>) {
     out.extend((0..n).map(|k| if k == index { 1.0 } else { 0.0 }));
@@ -201,6 +227,21 @@ mod tests {
         );
         let e = checked(&s, FeaturePart::Candidate, &[f32::NAN]).expect_err("not finite");
         assert_eq!(e.to_string(), "toy candidate feature `c` is NaN, not a finite number");
+    }
+
+    #[test]
+    fn a_mismatch_names_the_domain_then_the_version_then_the_columns() {
+        let s = schema();
+        assert_eq!(mismatch(&s, &s), None);
+        let other = FeatureSchema { domain: "fetch".into(), ..schema() };
+        assert_eq!(mismatch(&other, &s).as_deref(), Some("it is for domain fetch, not toy"));
+        let old = FeatureSchema { version: 2, ..schema() };
+        assert_eq!(
+            mismatch(&old, &s).as_deref(),
+            Some("it is for toy feature schema version 2, the domain's is version 3")
+        );
+        let short = FeatureSchema { candidate: vec![], ..schema() };
+        assert!(mismatch(&short, &s).is_some_and(|m| m.contains("(2 context, 0 candidate)")));
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! the loop that dispatches commands and adopts what the robot reports.
 
 use crate::platform::{CommandId, Platform, PlatformError, Status};
+use crate::policy::PolicyRef;
 use crate::report::{
     CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport,
 };
@@ -37,6 +38,9 @@ pub enum Mode {
     First,
     /// No planning: a uniformly random applicable instance.
     Random,
+    /// No planning: the candidate a learned policy scores highest, from
+    /// the domain's features (the policy must be made for its schema).
+    Learned(PolicyRef),
 }
 
 /// The actor's settings.
@@ -108,6 +112,9 @@ pub enum ActorError {
     /// The planner settings make no sense.
     #[error("bad planner settings: {0}")]
     Settings(String),
+    /// The policy was not made for this domain's features.
+    #[error("{0}")]
+    Policy(String),
 }
 
 enum StackState {
@@ -151,9 +158,45 @@ enum Request<D: Domain> {
 struct Acting<'x, D: Domain> {
     mode: &'x Mode,
     rng: &'x mut Rng,
+    /// The domain's features (for [`Mode::Learned`]) and the stack's root task.
+    features: Option<&'x dyn opmodel::features::Features<D>>,
+    root: &'x D::Task,
     request: Option<Request<D>>,
     stop_state: Option<D::State>,
-    baseline: Vec<(D::Task, Vec<Instance<D>>, usize)>,
+    baseline: Vec<Baseline<D>>,
+}
+
+/// A choice made without the planner, to be logged.
+struct Baseline<D: Domain> {
+    task: D::Task,
+    candidates: Vec<Instance<D>>,
+    pick: usize,
+    by: ChoiceBy,
+    /// Wall time the choice took (a policy's inference), s.
+    secs: f64,
+}
+
+impl<D: Domain> Acting<'_, D> {
+    /// The policy's pick, or the first when the decision cannot be encoded
+    /// or scored (a domain's or model's bug: logged as a fallback).
+    fn learned(
+        &self,
+        policy: &PolicyRef,
+        task: &D::Task,
+        candidates: &[Instance<D>],
+        state: &D::State,
+    ) -> (usize, ChoiceBy) {
+        let Some(f) = self.features else { return (0, ChoiceBy::Fallback) };
+        let schema = policy.0.schema();
+        let Ok(e) = opmodel::features::encode(f, schema, self.root, task, candidates, state) else {
+            return (0, ChoiceBy::Fallback);
+        };
+        let mut scratch = Vec::with_capacity(candidates.len());
+        match policy.best(&e.context, &e.candidates, &mut scratch) {
+            Some(k) => (k, ChoiceBy::Policy),
+            None => (0, ChoiceBy::Fallback),
+        }
+    }
 }
 
 impl<D: Domain> Live<D> for Acting<'_, D> {
@@ -170,9 +213,11 @@ impl<D: Domain> Live<D> for Acting<'_, D> {
         if candidates.len() == 1 {
             return Ok(0);
         }
-        let pick = match self.mode {
-            Mode::First => 0,
-            Mode::Random => self.rng.below(candidates.len()),
+        let started = std::time::Instant::now();
+        let (pick, by) = match self.mode {
+            Mode::First => (0, ChoiceBy::First),
+            Mode::Random => (self.rng.below(candidates.len()), ChoiceBy::Random),
+            Mode::Learned(p) => self.learned(p, task, candidates, state),
             Mode::Plan(_) => {
                 self.request =
                     Some(Request::Decide { task: task.clone(), candidates: candidates.to_vec() });
@@ -180,7 +225,15 @@ impl<D: Domain> Live<D> for Acting<'_, D> {
                 return Err(AbortKind::Stop);
             }
         };
-        self.baseline.push((task.clone(), candidates.to_vec(), pick));
+        self.baseline.push(Baseline {
+            task: task.clone(),
+            candidates: candidates.to_vec(),
+            pick,
+            by,
+            // Only a policy's choice takes time worth booking; the
+            // baselines' stays 0 as it always was.
+            secs: if by == ChoiceBy::Policy { started.elapsed().as_secs_f64() } else { 0.0 },
+        });
         Ok(pick)
     }
 
@@ -193,6 +246,23 @@ impl<D: Domain> Live<D> for Acting<'_, D> {
         self.request = Some(Request::Dispatch(command.clone()));
         self.stop_state = Some(state.clone());
         Err(AbortKind::Stop)
+    }
+}
+
+/// Whether `policy` was made for `domain`'s feature schema (domain,
+/// version and every column's name), else why not.
+fn policy_fits<D: Domain>(domain: &D, policy: &PolicyRef) -> Result<(), ActorError> {
+    let want = policy.0.schema();
+    let Some(f) = domain.features() else {
+        return Err(ActorError::Policy(format!(
+            "policy {} is for domain {}, and this domain has no features",
+            policy.0.name(),
+            want.domain
+        )));
+    };
+    match opmodel::features::mismatch(want, &f.schema()) {
+        None => Ok(()),
+        Some(why) => Err(ActorError::Policy(format!("policy {}: {why}", policy.0.name()))),
     }
 }
 
@@ -243,6 +313,9 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
             if let Some(problem) = s.problem() {
                 return Err(ActorError::Settings(problem));
             }
+        }
+        if let Mode::Learned(p) = &settings.mode {
+            policy_fits(domain, p)?;
         }
         if let Some(problem) = settings.cost_rule().problem() {
             return Err(ActorError::Settings(problem));
@@ -609,6 +682,8 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                 let acting = Acting {
                     mode: &self.settings.mode,
                     rng: &mut self.rng,
+                    features: self.domain.features(),
+                    root: &stack.record.root,
                     request: None,
                     stop_state: None,
                     baseline: Vec::new(),
@@ -643,13 +718,11 @@ impl<'d, D: Domain, P: Platform<D>> Actor<'d, D, P> {
                     message: p.message,
                 });
             }
-            for (task, cands, pick) in baseline {
-                let by = if matches!(self.settings.mode, Mode::Random) {
-                    ChoiceBy::Random
-                } else {
-                    ChoiceBy::First
-                };
-                self.log_decision(i, task, &cands, None, pick, by, now);
+            for b in baseline {
+                self.log_decision(i, b.task, &b.candidates, None, b.pick, b.by, now);
+                if let Some(d) = self.report.decisions.last_mut() {
+                    d.planning_s = b.secs;
+                }
             }
             if cfg!(debug_assertions) {
                 self.check_task_classes(i, &tail);

@@ -138,6 +138,7 @@ mod actor;
 mod check_world;
 pub mod examples;
 mod platform;
+pub mod policy;
 mod report;
 mod sim;
 
@@ -147,5 +148,6 @@ pub use actor::{
 };
 pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
+pub use policy::{Policy, PolicyRef};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};

@@ -21,6 +21,8 @@ pub enum ChoiceBy {
     First,
     /// The random baseline.
     Random,
+    /// A learned policy scored it highest (`Mode::Learned`).
+    Policy,
 }
 
 /// One candidate at a decision, as logged.

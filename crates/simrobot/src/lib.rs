@@ -19,7 +19,7 @@ mod world;
 
 pub use detect::{confidence, THRESHOLD};
 pub use trial::{
-    first_table_choice, planner_settings, row, run, run_observed, Chooser, RunOptions, Seen,
-    SimActor, TrialResult, TrialRun,
+    actor_mode, first_table_choice, planner_settings, row, run, run_observed, Chooser, RunOptions,
+    Seen, SimActor, TrialResult, TrialRun,
 };
 pub use world::{Happening, SimWorld, Whereabouts};

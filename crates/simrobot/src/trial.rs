@@ -18,6 +18,8 @@ pub enum Chooser {
     First,
     /// A random applicable instance (no planning).
     Random,
+    /// The candidate the run options' policy scores highest (no planning).
+    Learned,
 }
 
 /// Overrides of a scenario's settings for one run.
@@ -42,6 +44,10 @@ pub struct RunOptions {
     /// report's examples (for a dataset, see `rae::examples`).
     #[serde(default)]
     pub record_examples: bool,
+    /// The policy of [`Chooser::Learned`] (not serialised: it is loaded
+    /// from its model file).
+    #[serde(skip)]
+    pub policy: Option<rae::PolicyRef>,
 }
 
 impl Default for RunOptions {
@@ -55,6 +61,7 @@ impl Default for RunOptions {
             record_rollouts: false,
             keep_decisions: false,
             record_examples: false,
+            policy: None,
         }
     }
 }
@@ -133,6 +140,19 @@ pub fn planner_settings(sc: &Scenario, opts: &RunOptions) -> upom::Settings {
     }
 }
 
+/// The actor's mode for a run's chooser (the learned one needs the
+/// options' policy).
+pub fn actor_mode(sc: &Scenario, opts: &RunOptions) -> Result<Mode, ActorError> {
+    Ok(match opts.chooser {
+        Chooser::Planner => Mode::Plan(planner_settings(sc, opts)),
+        Chooser::First => Mode::First,
+        Chooser::Random => Mode::Random,
+        Chooser::Learned => Mode::Learned(opts.policy.clone().ok_or_else(|| {
+            ActorError::Policy("the learned chooser needs a policy (--policy MODEL)".into())
+        })?),
+    })
+}
+
 /// Run a scenario once.
 pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<TrialRun, ActorError> {
     run_observed(sc, opts, &mut |_| {})
@@ -172,11 +192,7 @@ fn run_with(
 ) -> Result<TrialRun, ActorError> {
     let domain = sc.domain();
     let seed = opts.seed.unwrap_or(sc.seed);
-    let mode = match opts.chooser {
-        Chooser::Planner => Mode::Plan(planner_settings(sc, opts)),
-        Chooser::First => Mode::First,
-        Chooser::Random => Mode::Random,
-    };
+    let mode = actor_mode(sc, opts)?;
     let settings = ActorSettings {
         seed,
         keep_decision_inputs: opts.keep_decisions,
