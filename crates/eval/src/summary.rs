@@ -60,7 +60,7 @@ pub enum IntervalOver {
 /// One arm over every (scenario, seed) pair.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModeSummary {
-    /// `first`, `random` or `upom`.
+    /// `first`, `random`, `upom` or `learned`.
     pub mode: Mode,
     /// Rollouts per decision (none without planning or by deadline).
     pub rollouts: Option<u32>,
