@@ -13,10 +13,7 @@ use refused::{all_refused, rae};
 
 /// A fresh folder of this test binary's.
 fn temp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("eval").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    refused::temp_in("eval", name)
 }
 
 /// Run `rae` and parse its standard output as JSON, or fail with its stderr.

@@ -9,20 +9,11 @@ use std::path::PathBuf;
 
 #[path = "support/refused.rs"]
 mod refused;
-use refused::{all_refused, rae};
+use refused::{all_refused, ok};
 
 /// A fresh folder of this test binary's.
 fn temp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("learn-policy").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
-
-fn ok(args: &[&str]) -> String {
-    let (code, out, err) = rae(args);
-    assert_eq!(code, 0, "rae {}: {err}", args.join(" "));
-    out
+    refused::temp_in("learn-policy", name)
 }
 
 fn fetch_problems(set: &str) -> String {

@@ -214,12 +214,12 @@ mod tests {
         let mut grad = vec![0.0; m.theta.len()];
         m.backward(&pass, &ds, &mut grad);
         let eps = 1e-2;
-        for p in 0..m.theta.len() {
+        for (p, &g) in grad.iter().enumerate() {
             let (mut up, mut down) = (m.clone(), m.clone());
             up.theta[p] += eps;
             down.theta[p] -= eps;
             let numeric = (loss(&up) - loss(&down)) / (2.0 * eps);
-            assert!((numeric - grad[p]).abs() < 2e-3, "parameter {p}: {numeric} vs {}", grad[p]);
+            assert!((numeric - g).abs() < 2e-3, "parameter {p}: {numeric} vs {g}");
         }
     }
 

@@ -163,12 +163,12 @@ fn the_model_file_is_safetensors_with_its_metadata_and_refused_for_other_feature
     assert_eq!(m.get("seed").map(String::as_str), Some("1"));
 
     assert!(load_policy(&path, &schema("toy", 1)).is_ok());
-    let e = load_policy(&path, &schema("fetch", 1)).err().expect("another domain").to_string();
+    let e = load_policy(&path, &schema("fetch", 1)).expect_err("another domain").to_string();
     assert!(
         e.contains("policy.safetensors") && e.contains("it is for domain toy, not fetch"),
         "{e}"
     );
-    let e = load_policy(&path, &schema("toy", 2)).err().expect("another version").to_string();
+    let e = load_policy(&path, &schema("toy", 2)).expect_err("another version").to_string();
     assert!(e.contains("version 1, the domain's is version 2"), "{e}");
 
     let mut damaged = bytes.clone();

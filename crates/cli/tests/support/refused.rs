@@ -1,5 +1,6 @@
 //! Running `rae` from a test, and checking that bad input is refused.
 
+use std::path::PathBuf;
 use std::process::Command;
 
 /// Run `rae` with `args`: exit code, stdout, stderr.
@@ -25,4 +26,20 @@ pub fn all_refused(cases: Vec<(Vec<&str>, &str)>) {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Run `rae` with `args`, which must succeed: its standard output.
+#[allow(dead_code)] // Not every test binary that includes this uses it.
+pub fn ok(args: &[&str]) -> String {
+    let (code, out, err) = rae(args);
+    assert_eq!(code, 0, "rae {}: {err}", args.join(" "));
+    out
+}
+
+/// A fresh folder `group/name` of this test binary's.
+pub fn temp_in(group: &str, name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(group).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
 }
