@@ -140,6 +140,7 @@ mod check_world;
 pub mod examples;
 pub mod learn;
 mod platform;
+pub mod policy;
 mod report;
 mod sim;
 
@@ -150,5 +151,6 @@ pub use actor::{
 pub use check_world::{check_world, Gap, WorldCheck, WorldCheckError, WorldReport};
 pub use learn::{CommandEnd, Ending, Learner, ModelUpdate, ModelValue};
 pub use platform::{ChannelPlatform, CommandId, Platform, PlatformError, RobotLink, Status};
+pub use policy::{Policy, PolicyRef};
 pub use report::{CandidateLog, ChoiceBy, CommandLog, DecisionLog, Problem, RootReport, RunReport};
 pub use sim::{Report, SimPlatform, World};
