@@ -36,17 +36,6 @@ const OBJECTS: [&str; 2] = ["count", "machine_dist"];
 const PALLET: [&str; 2] = ["has", "machine_dist"];
 const ROBOT: [&str; 5] = ["has", "busy", "loaded", "dist", "capacity"];
 
-fn task_index(t: &Task) -> usize {
-    match t {
-        Task::OrderStart { .. } => 0,
-        Task::Order { .. } => 1,
-        Task::PickupAndLoad { .. } => 2,
-        Task::UnloadAndDeliver { .. } => 3,
-        Task::MoveToPallet { .. } => 4,
-        Task::Redo(_) => 5,
-    }
-}
-
 fn task_machine(t: &Task) -> Option<MachineId> {
     match *t {
         Task::PickupAndLoad { machine, .. } | Task::UnloadAndDeliver { machine, .. } => {
@@ -124,7 +113,8 @@ impl Features<Deliver> for Deliver {
     }
 
     fn context(&self, _root: &Task, task: &Task, s: &State, out: &mut Vec<f32>) {
-        one_hot(task_index(task), TASKS.len(), out);
+        // The task's variant (every variant has its class, in TASKS' order).
+        one_hot(self.task_class(task).map_or(TASKS.len(), usize::from), TASKS.len(), out);
         let p = &self.problem;
         let on_robot = s.packages.iter().filter(|k| matches!(k.at, Place::OnRobot(_))).count();
         out.extend(

@@ -40,18 +40,6 @@ const PERSON: [&str; 5] = ["has", "unknown", "ok", "injured", "dead"];
 const LOC: [&str; 3] = ["unknown", "debris", "clear"];
 const WEATHER: [&str; 5] = ["none", "clear", "rainy", "foggy", "dust_storm"];
 
-fn task_index(t: &Task) -> usize {
-    match t {
-        Task::MoveTo { .. } => 0,
-        Task::Rescue { .. } => 1,
-        Task::HelpPerson { .. } => 2,
-        Task::GetSupplies { .. } => 3,
-        Task::Survey { .. } => 4,
-        Task::GetRobot => 5,
-        Task::AdjustAltitude { .. } => 6,
-    }
-}
-
 fn task_robot(t: &Task) -> Option<Robot> {
     match *t {
         Task::MoveTo { robot, .. }
@@ -156,7 +144,8 @@ impl Features<Rescue> for Rescue {
     }
 
     fn context(&self, _root: &Task, task: &Task, s: &State, out: &mut Vec<f32>) {
-        one_hot(task_index(task), TASKS.len(), out);
+        // The task's variant (every variant has its class, in TASKS' order).
+        one_hot(self.task_class(task).map_or(TASKS.len(), usize::from), TASKS.len(), out);
         let map = self.map();
         let persons = |st: PersonStatus| s.person_status.iter().filter(|&&p| p == st).count();
         let locs = |i: usize| s.loc_status.iter().filter(|e| loc_index(Some(e.1)) == i).count();
