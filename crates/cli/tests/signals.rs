@@ -12,15 +12,17 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Start a long run (many rollouts per decision), send `signal` after a
-/// second and a half, and wait at most 60 s for it to end.
+/// Start a long run (many rollouts per decision: the whole run takes
+/// about 25 s of one core, where 20,000 rollouts took 2.5 s and could end
+/// before the signal), send `signal` after a second and a half, and wait
+/// at most 60 s for it to end.
 fn interrupted(signal: &str) {
     let dir = std::env::temp_dir().join(format!("rae-signals-{signal}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary folder");
     let (log, mcap) = (dir.join("run.jsonl"), dir.join("run.mcap"));
     let mut child = Command::new(env!("CARGO_BIN_EXE_rae"))
         .current_dir(root())
-        .args(["run", "scenarios/1.1-box-used.toml", "--rollouts", "20000", "--json"])
+        .args(["run", "scenarios/1.1-box-used.toml", "--rollouts", "200000", "--json"])
         .arg("--log")
         .arg(&log)
         .arg("--mcap")
@@ -30,7 +32,11 @@ fn interrupted(signal: &str) {
         .spawn()
         .expect("rae starts");
     std::thread::sleep(Duration::from_millis(1500));
-    assert!(child.try_wait().expect("waitable").is_none(), "the run ended before the signal");
+    if let Some(early) = child.try_wait().expect("waitable") {
+        let mut err = String::new();
+        let _ = child.stderr.take().expect("piped").read_to_string(&mut err);
+        panic!("the run ended before the signal ({early}): {err}");
+    }
     let sent = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status();
     assert!(sent.is_ok_and(|s| s.success()), "kill -{signal} failed");
     let start = Instant::now();
